@@ -1,0 +1,154 @@
+"""Mass flow rate, its steady window and uncertainty, and the solids mass balance.
+
+Plain functions over numpy arrays (the time series the function objects of
+the case write), so every rule here is tested on synthetic series.
+
+Steady-window rule (stated once, used by ``run`` to stop and ``analyze`` to
+report).  Rates are averaged as the experiment weighs: a batch's mean flow rate
+is the mass it discharged divided by its duration.
+
+1. Start-up transient: cut the series into short batches (``min_window / 20``)
+   and truncate where the MSER statistic (White's Marginal Standard Error
+   Rule: sum of squared deviations of the remaining batch means / (count)^2)
+   is smallest, searching the first half of the series only.
+2. The window [t_s, t_end] from there on must be at least ``min_window`` long.
+3. Split it into ``n_batches`` = 10 equal batches: W is the window mean, its
+   uncertainty the batch-means standard error, and the window counts as
+   steady when the least-squares trend of the batch means is either not
+   significant (|slope / standard error| below the two-sided 95 % Student-t
+   value) or negligible (drift across the window below ``drift_tol`` x W).
+4. A remaining drift is an uncertainty too: W_err combines the batch-means
+   standard error with the drift's standard deviation (range / sqrt 12).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+# two-sided 95 % Student-t quantiles by degrees of freedom
+_T95 = {1: 12.71, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365,
+        8: 2.306, 9: 2.262, 10: 2.228, 12: 2.179, 15: 2.131, 20: 2.086, 30: 2.042}
+
+
+def t95(dof: int) -> float:
+    keys = sorted(_T95)
+    for k in keys:
+        if dof <= k:
+            return _T95[k]
+    return 1.96
+
+
+def cumulative(t: np.ndarray, rate: np.ndarray, t_begin: float = 0.0) -> np.ndarray:
+    """Integral of a per-time-step rate: each value holds over the step that ends at t.
+
+    That is how OpenFOAM's function objects report a step's flux (written
+    at the step's end time), so the sum reproduces the discrete transport.
+    """
+    t = np.asarray(t, float)
+    rate = np.asarray(rate, float)
+    dt = np.diff(t, prepend=t_begin)
+    return np.cumsum(rate * dt)
+
+
+@dataclass
+class SteadyWindow:
+    steady: bool
+    t_start_s: float
+    t_end_s: float
+    W_kg_s: float
+    W_err_kg_s: float
+    trend_t: float
+    """t-statistic of the batch-means trend over the window."""
+    drift_kg_s: float
+    """Change of the fitted trend line across the window."""
+    batch_se_kg_s: float
+    batch_means_kg_s: list[float]
+
+    @property
+    def length_s(self) -> float:
+        return self.t_end_s - self.t_start_s
+
+
+def batch_means(t: np.ndarray, mass: np.ndarray, t_start: float, t_end: float,
+                n_batches: int) -> np.ndarray:
+    """Mean rate of each of ``n_batches`` equal batches of [t_start, t_end]."""
+    edges = np.linspace(t_start, t_end, n_batches + 1)
+    m = np.interp(edges, t, mass)
+    return np.diff(m) / np.diff(edges)
+
+
+def window_stats(t: np.ndarray, mass: np.ndarray, t_start: float,
+                 n_batches: int = 10, drift_tol: float = 0.01) -> SteadyWindow:
+    t_end = float(t[-1])
+    means = batch_means(t, mass, t_start, t_end, n_batches)
+    W = float((np.interp(t_end, t, mass) - np.interp(t_start, t, mass)) / (t_end - t_start))
+    err = float(np.std(means, ddof=1) / math.sqrt(n_batches))
+    x = np.arange(n_batches, dtype=float)
+    x -= x.mean()
+    slope = float(np.dot(x, means - means.mean()) / np.dot(x, x))
+    resid = means - means.mean() - slope * x
+    se = math.sqrt(float(np.dot(resid, resid)) / (n_batches - 2) / float(np.dot(x, x)))
+    if se > 0:
+        trend = slope / se
+    else:
+        trend = 0.0 if slope == 0 else math.inf
+    drift = slope * n_batches
+    significant = abs(trend) >= t95(n_batches - 2)
+    return SteadyWindow(
+        steady=not significant or abs(drift) < drift_tol * abs(W),
+        t_start_s=float(t_start), t_end_s=t_end, W_kg_s=W,
+        W_err_kg_s=math.hypot(err, drift / math.sqrt(12.0)) if significant else err,
+        trend_t=trend, drift_kg_s=drift, batch_se_kg_s=err,
+        batch_means_kg_s=[float(v) for v in means],
+    )
+
+
+def mser_truncation(means: np.ndarray) -> int:
+    """Index of the first batch kept by MSER (searched over the first half)."""
+    means = np.asarray(means, float)
+    n = means.size
+    best, best_d = math.inf, 0
+    for d in range(0, max(1, n // 2)):
+        rest = means[d:]
+        stat = float(np.sum((rest - rest.mean()) ** 2)) / rest.size**2
+        if stat < best:
+            best, best_d = stat, d
+    return best_d
+
+
+def steady_window(t: np.ndarray, rate: np.ndarray, min_window_s: float,
+                  n_batches: int = 10, t_begin: float = 0.0,
+                  drift_tol: float = 0.01) -> SteadyWindow | None:
+    """W over the steady window found by the rule of the module doc.
+
+    Returns None when the series is shorter than ``min_window_s``.
+    """
+    t = np.asarray(t, float)
+    rate = np.asarray(rate, float)
+    if t.size < 2 * n_batches or t[-1] - t_begin < min_window_s:
+        return None
+    mass = np.concatenate([[0.0], cumulative(t, rate, t_begin)])
+    t = np.concatenate([[t_begin], t])
+    short = min_window_s / 20.0
+    n_short = int((t[-1] - t_begin) / short)
+    t_first = float(t[-1]) - n_short * short  # short batches end exactly at t_end
+    d = mser_truncation(batch_means(t, mass, t_first, float(t[-1]), n_short))
+    t_s = min(t_first + d * short, float(t[-1]) - min_window_s)
+    return window_stats(t, mass, max(t_s, t_begin), n_batches, drift_tol)
+
+
+@dataclass
+class MassBalance:
+    initial_kg: float
+    final_kg: float
+    discharged_kg: float
+    error: float
+    """(final + discharged - initial) / initial."""
+
+
+def mass_balance(initial_kg: float, final_kg: float, discharged_kg: float) -> MassBalance:
+    err = (final_kg + discharged_kg - initial_kg) / initial_kg
+    return MassBalance(initial_kg, final_kg, discharged_kg, err)

@@ -1,0 +1,104 @@
+"""A twoPhaseEulerFoam case directory from the one template in cases/silo.
+
+The template dictionaries are plain OpenFOAM files that ``#include``
+constant/sceneDict; this module writes that file (every value with its unit)
+from the typed :class:`~hopperfoam.scene.Scene`, copies the template, and
+builds the mesh.  No dictionary text lives in Python, and nothing is copied
+per angle.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+from . import CASE_TEMPLATE, mesh
+from .scene import Scene
+
+SCENE_JSON = "scene.json"
+
+
+def scene_entries(scene: Scene) -> list[tuple[str, str, str]]:
+    """(name, OpenFOAM value, comment) for every template variable."""
+    geo, mat, gran, num, run = (scene.geometry, scene.material, scene.granular,
+                                scene.numerics, scene.run)
+    return [
+        ("g_z", "-9.81", "gravity along z, m/s^2"),
+        ("d_p", f"{mat.d_p_m:g}", "particle diameter, m"),
+        ("rho_p", f"{mat.rho_p_kg_m3:g}", "particle material density, kg/m^3"),
+        ("e_eff", f"{mat.e_eff:.6f}",
+         f"Chialvo-Sundaresan e_n - 1.5 mu exp(-3 mu), e_n = {mat.e_n:g}, "
+         f"mu = tan({mat.friction_angle_deg:g} deg)"),
+        ("frictionAngle", f"{mat.friction_angle_deg:g}", "internal friction angle, deg"),
+        ("airMu", f"{mat.air_mu_Pa_s:g}", "air dynamic viscosity, Pa s"),
+        ("airMolWeight", f"{mat.air_molar_mass_kg_kmol:g}", "air molar mass, kg/kmol"),
+        ("T0", f"{mat.T_K:g}", "temperature of both phases, K"),
+        ("p0", f"{mat.p_Pa:g}", "ambient pressure at outlet and top, Pa"),
+        ("alphaMax", f"{gran.phi_max:g}", "packing limit phi_max"),
+        ("alphaMinFriction", f"{gran.phi_min:g}", "frictional onset phi_min"),
+        ("Fr", f"{gran.Fr_Pa:g}", "Johnson-Jackson prefactor, Pa"),
+        ("Fr_eta", f"{gran.Fr_eta:g}", "exponent of (phi - phi_min)"),
+        ("Fr_p", f"{gran.Fr_p:g}", "exponent of (phi_max - phi)"),
+        ("alphaDeltaMin", f"{gran.alpha_delta_min:g}", "floor of phi_max - phi"),
+        ("maxNut", f"{gran.max_nut_m2_s:g}", "cap of the particle viscosity, m^2/s"),
+        ("wallSlipFraction", f"{gran.wall_slip_fraction:g}",
+         "partialSlip valueFraction on hopper and silo walls (0 slip .. 1 no-slip)"),
+        ("dragModels", drag_table(gran.drag), "gas-solid drag ('none' = empty)"),
+        ("phi0", f"{gran.phi_0:g}", "initial solid fraction of the fill"),
+        ("phiAir0", f"{1.0 - gran.phi_0:g}", "initial air fraction of the fill"),
+        ("fillHeight", f"{geo.fill_m:.6g}", "initial bed surface above the orifice, m"),
+        ("maxCo", f"{num.max_co:g}", "Courant limit"),
+        ("maxAlphaCo", f"{num.max_alpha_co:g}", "phase-fraction Courant limit"),
+        ("maxDeltaT", f"{num.max_dt_s:g}", "largest time step, s"),
+        ("nOuter", f"{num.n_outer:d}", "PIMPLE outer correctors"),
+        ("nCorr", f"{num.n_corr:d}", "PIMPLE pressure correctors"),
+        ("nAlphaSubCycles", f"{num.n_alpha_subcycles:d}", "alpha sub-cycles"),
+        ("endTime", f"{run.end_time_s:g}", "last simulated time, s (steady stop earlier)"),
+        ("writeInterval", f"{run.write_interval_s:g}", "field write interval, s"),
+    ]
+
+
+def drag_table(model: str) -> str:
+    if model == "none":
+        return "()"
+    return (f"( (particles in air) {{ type {model}; residualRe 1e-3; "
+            "swarmCorrection { type none; } } )")
+
+
+def scene_dict_text(scene: Scene) -> str:
+    lines = [
+        "/* Written by hopperfoam from the scene in ../scene.json: edit the scene,",
+        "   not this file.  Included by every dictionary of the case. */",
+    ]
+    width = max(len(n) for n, _, _ in scene_entries(scene))
+    for name, value, comment in scene_entries(scene):
+        lines.append(f"{name:<{width}}  {value};  // {comment}")
+    return "\n".join(lines) + "\n"
+
+
+def write(scene: Scene, out: Path) -> mesh.MeshReport:
+    """Create the case ``out`` for ``scene``: template, sceneDict, mesh."""
+    out = Path(out)
+    if out.exists() and any(out.iterdir()):
+        raise FileExistsError(f"{out} exists and is not empty: choose a new --out or remove it")
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        for part in ("0.orig", "constant", "system"):
+            shutil.copytree(CASE_TEMPLATE / part, out / part)
+        shutil.copy(CASE_TEMPLATE / "Allrun", out / "Allrun")
+        (out / "constant" / "sceneDict").write_text(scene_dict_text(scene))
+        (out / SCENE_JSON).write_text(json.dumps(scene.to_dict(), indent=2) + "\n")
+        return mesh.build(scene, out)
+    except BaseException:
+        shutil.rmtree(out, ignore_errors=True)  # nothing half-written left behind
+        raise
+
+
+def read_scene(case: Path) -> Scene:
+    path = Path(case) / SCENE_JSON
+    if not path.exists():
+        raise FileNotFoundError(f"{path} not found: {case} is not a hopperfoam case "
+                                "(create one with `hopperfoam case`)")
+    return Scene.from_dict(json.loads(path.read_text()))
+

@@ -1,0 +1,154 @@
+"""The ``hopperfoam`` command: mesh, case, run, analyze (and all four in a row)."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import shutil
+import sys
+import time
+from pathlib import Path
+
+from . import case as case_mod
+from . import mesh as mesh_mod
+from . import report, run as run_mod
+from .foam import FoamError
+from .run import RunError
+from .scene import LEVELS, Scene, SceneError
+
+EPILOG = """examples:
+  hopperfoam case --alpha 90 --level coarse --out runs/flat
+  hopperfoam run runs/flat && hopperfoam analyze runs/flat
+  hopperfoam all --alpha 90 --level smoke --out runs/smoke --set run.end_time_s=0.5
+"""
+
+
+def _scene_args(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group("scene (defaults: seed 002, see tools/hopperfoam/scene.py)")
+    g.add_argument("--alpha", type=float, default=90.0, metavar="DEG",
+                   help="hopper half-angle from the vertical, 10..90 deg (90 = flat bottom; default 90)")
+    g.add_argument("--level", choices=list(LEVELS), default="coarse",
+                   help="mesh resolution: cell size at the orifice = "
+                        + ", ".join(f"{k} R*{v:g}" for k, v in LEVELS.items()) + " (default coarse)")
+    g.add_argument("--R", type=float, default=None, metavar="M",
+                   help="orifice radius in m (default 0.010)")
+    g.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
+                   help="override any scene field, e.g. --set granular.drag=none "
+                        "--set run.end_time_s=1.5 (repeatable)")
+
+
+def _out_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", type=Path, default=None,
+                   help="case directory to create (default runs/<scene name>)")
+    p.add_argument("--force", action="store_true",
+                   help="replace --out if it already holds a hopperfoam case")
+
+
+def scene_from_args(args: argparse.Namespace) -> Scene:
+    overrides: dict[str, dict] = {"geometry": {"alpha_deg": args.alpha},
+                                  "numerics": {"level": args.level}}
+    if args.R is not None:
+        overrides["geometry"]["R_m"] = args.R
+    base = Scene()
+    for item in args.set:
+        key, sep, value = item.partition("=")
+        group, _, name = key.partition(".")
+        if not sep or not name or not hasattr(base, group):
+            raise SceneError(f"--set {item!r}: expected GROUP.FIELD=VALUE, GROUP one of "
+                             "geometry, material, granular, numerics, run")
+        fields = {f.name: f for f in dataclasses.fields(getattr(base, group))}
+        if name not in fields:
+            raise SceneError(f"--set {item!r}: {group} has no field {name!r}; "
+                             f"fields: {', '.join(fields)}")
+        overrides.setdefault(group, {})[name] = _parse_value(value)
+    return base.with_overrides(**overrides)
+
+
+def _parse_value(text: str):
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError:
+        return text
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="hopperfoam", description="Granular silo/hopper discharge with OpenFOAM "
+        "(twoPhaseEulerFoam, kinetic theory).", epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("mesh", help="write and check the wedge mesh of a scene")
+    _scene_args(p)
+    p.add_argument("--out", type=Path, required=True, help="directory to write (new)")
+
+    p = sub.add_parser("case", help="write a ready-to-run case (template + scene + mesh)")
+    _scene_args(p)
+    _out_args(p)
+
+    p = sub.add_parser("run", help="set the fill and run the solver until W is steady")
+    p.add_argument("case", type=Path, help="case directory made by `hopperfoam case`")
+
+    p = sub.add_parser("analyze", help="W, its steady window and error, mass balance -> results.json")
+    p.add_argument("case", type=Path)
+
+    p = sub.add_parser("clean", help="remove run output, keep mesh and scene")
+    p.add_argument("case", type=Path)
+
+    p = sub.add_parser("all", help="case + run + analyze in one go")
+    _scene_args(p)
+    _out_args(p)
+
+    args = parser.parse_args(argv)
+    try:
+        return _dispatch(args)
+    except (SceneError, FoamError, RunError, FileExistsError, FileNotFoundError) as err:
+        print(f"hopperfoam {args.command}: error: {err}", file=sys.stderr)
+        return 2
+
+
+def _dispatch(args: argparse.Namespace) -> int:
+    t0 = time.monotonic()
+    if args.command == "mesh":
+        scene = scene_from_args(args)
+        if args.out.exists() and any(args.out.iterdir()):
+            raise FileExistsError(f"{args.out} exists and is not empty")
+        rep = mesh_mod.build(scene, args.out)
+        print(f"mesh {args.out}: {rep.cells} cells, max non-orthogonality "
+              f"{rep.max_non_orthogonality_deg:.1f} deg, max skewness {rep.max_skewness:.2f}, "
+              f"volume error {100 * rep.volume_error:.3f} %")
+    elif args.command in ("case", "all"):
+        scene = scene_from_args(args)
+        if args.out is None:
+            args.out = Path("runs") / scene.name
+        if args.force and (args.out / case_mod.SCENE_JSON).exists():
+            shutil.rmtree(args.out)
+        rep = case_mod.write(scene, args.out)
+        print(f"case {args.out} ({scene.name}): {rep.cells} cells, "
+              f"e_eff = {scene.material.e_eff:.4f}")
+        if args.command == "all":
+            run_mod.run(args.out)
+            _analyze(args.out, time.monotonic() - t0)
+    elif args.command == "run":
+        run_mod.run(args.case)
+    elif args.command == "analyze":
+        _analyze(args.case, None)
+    elif args.command == "clean":
+        run_mod.clean(args.case)
+    return 0
+
+
+def _analyze(case: Path, total_wall_s: float | None) -> None:
+    res = report.analyze(case)
+    print(f"{case}: {report.summary_line(res)}")
+    if res["alpha_deg"] == 90.0 and abs(res["R_m"] - 0.010) < 1e-9:
+        print(f"  measured (seed 002, flat, R = 10 mm): 142.33 +- 0.47 g/s; "
+              f"this run / measured = {res['W_g_s'] / 142.33:.3f}")
+    if total_wall_s is not None:
+        print(f"  total wall time (mesh + run + analysis): {total_wall_s:.0f} s")
+    print(f"  wrote {case / report.RESULTS_JSON}, {case / report.W_CSV}, {case / report.W_PNG}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

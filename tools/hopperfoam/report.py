@@ -1,0 +1,165 @@
+"""Results of a finished run: results.json, W(t) as CSV and PNG, a printed summary.
+
+Reads the case's time series (:mod:`hopperfoam.series`), applies the rules of
+:mod:`hopperfoam.analysis`, and writes what a user reads.  Fluxes and volumes
+of the wedge are scaled to the full silo by 1 / wedge_fraction.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+from pathlib import Path
+
+import numpy as np
+
+from . import REPO, series
+from .analysis import batch_means, cumulative, mass_balance, steady_window
+from .case import read_scene
+from .geometry import fill_volume_m3, wedge_fraction
+from .run import RUN_JSON, RunError
+
+RESULTS_JSON = "results.json"
+W_CSV = "W_t.csv"
+W_PNG = "W_t.png"
+
+WALL_MODEL_NOTE = (
+    "U.particles walls: partialSlip (valueFraction = wall_slip_fraction) stands in "
+    "for the Johnson-Jackson slip wall; Theta walls: zeroGradient (stock v1912 "
+    "JohnsonJacksonParticleSlip/Theta are unusable here, see README)"
+)
+
+
+def analyze(case: Path) -> dict:
+    case = Path(case)
+    scene = read_scene(case)
+    run_path = case / RUN_JSON
+    if not run_path.exists():
+        raise RunError(f"{run_path} not found: run the case first (`hopperfoam run {case}`)")
+    run = json.loads(run_path.read_text())
+    if run["status"] == "failed":
+        raise RunError(f"the run in {case} failed ({run['reason']}): no result to analyze")
+
+    to_full = 1.0 / wedge_fraction(scene.geometry)
+    rho = scene.material.rho_p_kg_m3
+    t, out_flux = series.patch_flux(case, "solidsOutlet")
+    t_top, top_flux = series.patch_flux(case, "solidsTop")
+    t_inv, inv = series.vol_integral(case, "solidsInventory")
+    W = out_flux * to_full  # kg/s, full silo
+
+    window = steady_window(t, W, scene.run.steady_min_window_s,
+                           drift_tol=scene.run.steady_drift_tol)
+    if window is None:
+        raise RunError(
+            f"only {t[-1]:.3f} s simulated in {case}: shorter than the steady window "
+            f"({scene.run.steady_min_window_s} s); raise end_time_s"
+        )
+
+    # Balance from the end of the first step (function objects start there):
+    # inventory(t1) - inventory(t_end) = solids out through outlet + top after t1.
+    inventory_kg = inv * rho * to_full
+    discharged = cumulative(t, W) + np.interp(t, t_top, cumulative(t_top, top_flux * to_full))
+    balance = mass_balance(float(inventory_kg[0]), float(inventory_kg[-1]),
+                           float(discharged[-1] - discharged[0]))
+    fill_analytic_kg = scene.granular.phi_0 * rho * fill_volume_m3(scene.geometry)
+    alpha = series.field_min_max(case, "alpha.particles")
+    mesh_report = json.loads((case / "mesh.json").read_text())
+
+    results = {
+        "case": str(case),
+        "scene": scene.name,
+        "alpha_deg": scene.geometry.alpha_deg,
+        "R_m": scene.geometry.R_m,
+        "level": scene.numerics.level,
+        "W_kg_s": window.W_kg_s,
+        "W_err_kg_s": window.W_err_kg_s,
+        "W_g_s": 1e3 * window.W_kg_s,
+        "W_err_g_s": 1e3 * window.W_err_kg_s,
+        "steady": window.steady,
+        "steady_window_s": [window.t_start_s, window.t_end_s],
+        "steady_trend_t": window.trend_t,
+        "steady_drift_kg_s": window.drift_kg_s,
+        "batch_se_kg_s": window.batch_se_kg_s,
+        "steady_rule": "MSER-truncated start-up, window >= steady_min_window_s, 10 batch "
+                       "means without significant or with < steady_drift_tol drift; "
+                       "W_err = batch-means SE (+ drift/sqrt12 if the trend is significant)",
+        "mass_balance_error": balance.error,
+        "mass_initial_kg": balance.initial_kg,
+        "mass_final_kg": balance.final_kg,
+        "mass_discharged_kg": balance.discharged_kg,
+        "fill_mass_vs_analytic": balance.initial_kg / fill_analytic_kg - 1.0,
+        "alpha_min": float(alpha.min.min()),
+        "alpha_max": float(alpha.max.max()),
+        "phi_max": scene.granular.phi_max,
+        "cells": mesh_report["cells"],
+        "time_steps": run["time_steps"],
+        "sim_time_s": run["sim_time_s"],
+        "wall_time_s": run["wall_time_s"],
+        "run_status": run["status"],
+        "wall_model": WALL_MODEL_NOTE,
+        "drag": scene.granular.drag,
+        "solver": run["solver"],
+        "commit": _commit(),
+    }
+    old = case / RESULTS_JSON
+    merged = json.loads(old.read_text()) if old.exists() else {}
+    merged.update(results)
+    old.write_text(json.dumps(merged, indent=2) + "\n")
+    write_w_csv(case / W_CSV, t, W, discharged)
+    plot_w(case / W_PNG, t, W, window, scene.name)
+    return merged
+
+
+def write_w_csv(path: Path, t: np.ndarray, W: np.ndarray, discharged: np.ndarray) -> None:
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["t_s", "W_kg_s", "discharged_kg"])
+        for row in zip(t, W, discharged):
+            w.writerow([f"{v:.8g}" for v in row])
+
+
+def plot_w(path: Path, t: np.ndarray, W: np.ndarray, window, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(t, 1e3 * W, lw=0.8, color="0.5", label="outlet flux per time step")
+    mass = np.concatenate([[0.0], cumulative(t, W)])
+    tt = np.concatenate([[0.0], t])
+    edges = np.linspace(window.t_start_s, window.t_end_s, len(window.batch_means_kg_s) + 1)
+    means = batch_means(tt, mass, window.t_start_s, window.t_end_s, len(window.batch_means_kg_s))
+    ax.stairs(1e3 * means, edges, color="C0", lw=1.5, label="batch means")
+    ax.axvspan(window.t_start_s, window.t_end_s, color="C0", alpha=0.08,
+               label="steady window" if window.steady else "window (NOT steady)")
+    ax.axhline(1e3 * window.W_kg_s, color="C3", lw=1.2,
+               label=f"W = {1e3 * window.W_kg_s:.1f} ± {1e3 * window.W_err_kg_s:.1f} g/s")
+    ax.axhline(142.33, color="k", ls="--", lw=1, label="measured 142.33 g/s (seed 002, 90°, R = 10 mm)")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("solids mass flow rate W [g/s]")
+    top = max(1e3 * float(np.percentile(W, 99)), 1e3 * window.W_kg_s) * 1.3
+    ax.set_ylim(0, top)
+    ax.set_title(title)
+    ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def summary_line(results: dict) -> str:
+    return (f"W = {results['W_g_s']:.1f} +- {results['W_err_g_s']:.1f} g/s "
+            f"(steady window {results['steady_window_s'][0]:.2f}-"
+            f"{results['steady_window_s'][1]:.2f} s{'' if results['steady'] else ', NOT steady'}); "
+            f"mass balance error {results['mass_balance_error']:.1e}; "
+            f"{results['cells']} cells, {results['time_steps']} steps, "
+            f"wall time {results['wall_time_s']:.0f} s")
+
+
+def _commit() -> str:
+    try:
+        return subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"],
+                              capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"

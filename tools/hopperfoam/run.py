@@ -1,0 +1,171 @@
+"""Run a case: restore 0/, set the fill, run the solver with progress and a steady stop.
+
+The solver runs in the background with its output in log.twoPhaseEulerFoam.
+Every few seconds the monitor reads the log (simulated time, time step) and the
+outlet flux written by the case's function objects; it prints a progress line
+(simulated / end time, ETA) and, once the steady-window rule of
+:mod:`hopperfoam.analysis` is met with the requested precision, asks the solver
+to write and stop (``stopAt writeNow``, picked up through runTimeModifiable).
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from . import foam, series
+from .analysis import steady_window
+from .case import read_scene
+from .geometry import wedge_fraction
+
+RUN_JSON = "run.json"
+
+
+class RunError(RuntimeError):
+    """The solver failed or stopped without a usable result."""
+
+
+@dataclass
+class RunRecord:
+    status: str  # "steady", "endTime" or "failed"
+    reason: str
+    solver: str
+    wall_time_s: float
+    sim_time_s: float
+    time_steps: int
+
+    def write(self, case: Path) -> None:
+        (Path(case) / RUN_JSON).write_text(json.dumps(asdict(self), indent=2) + "\n")
+
+
+def time_dirs(case: Path) -> list[Path]:
+    out = []
+    for d in Path(case).iterdir():
+        try:
+            float(d.name)
+        except ValueError:
+            continue
+        if d.is_dir():
+            out.append(d)
+    return sorted(out, key=lambda d: float(d.name))
+
+
+def prepare(case: Path) -> None:
+    """Fresh 0/ from 0.orig and the initial fill (setFields)."""
+    case = Path(case)
+    if (case / series.SOLVER_LOG).exists() or any(float(d.name) > 0 for d in time_dirs(case)):
+        raise RunError(
+            f"{case} has already been run (log or time directories present): "
+            "run `hopperfoam clean DIR` first, or create a new case"
+        )
+    shutil.rmtree(case / "0", ignore_errors=True)
+    shutil.copytree(case / "0.orig", case / "0")
+    foam.run_step(case, ["setFields"], overwrite=True)
+
+
+def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
+          report_s: float = 15.0, out=sys.stdout) -> RunRecord:
+    case = Path(case)
+    scene = read_scene(case)
+    rc = scene.run
+    exe = foam.require(solver)
+    log = case / series.SOLVER_LOG
+    to_full = 1.0 / wedge_fraction(scene.geometry)
+
+    t_wall0 = time.monotonic()
+    with open(log, "w") as fh:
+        proc = subprocess.Popen([exe], cwd=case, env=foam.foam_env(case),
+                                stdout=fh, stderr=subprocess.STDOUT)
+    status, reason = "endTime", f"reached endTime = {rc.end_time_s:g} s"
+    last_report = last_check = 0.0
+    stop_requested = False
+    try:
+        while proc.poll() is None:
+            time.sleep(poll_s)
+            now = time.monotonic() - t_wall0
+            if now - last_report >= report_s:
+                last_report = now
+                _progress(log, case, rc.end_time_s, now, to_full, out)
+            if rc.stop_when_steady and not stop_requested and now - last_check >= 5 * poll_s:
+                last_check = now
+                w = _steady(case, rc, to_full)
+                if w is not None and w.steady and w.W_err_kg_s < rc.steady_rel_err * abs(w.W_kg_s):
+                    foam.set_entry(case, "system/controlDict", "stopAt", "writeNow")
+                    stop_requested = True
+                    status = "steady"
+                    reason = (f"W steady over {w.t_start_s:.3f}-{w.t_end_s:.3f} s: "
+                              f"{1e3 * w.W_kg_s:.2f} +- {1e3 * w.W_err_kg_s:.2f} g/s")
+                    print(f"[hopperfoam] {reason}: stopping the solver", file=out, flush=True)
+    except KeyboardInterrupt:
+        proc.terminate()
+        proc.wait()
+        raise
+    wall = time.monotonic() - t_wall0
+    summary = series.log_summary(log.read_text(errors="replace"))
+    if proc.returncode != 0:
+        status, reason = "failed", f"{solver} exited with {proc.returncode}"
+    record = RunRecord(status, reason, exe, wall, summary.sim_time_s, summary.time_steps)
+    record.write(case)
+    if status == "failed":
+        raise RunError(f"{reason} at t = {summary.sim_time_s:g} s; last lines of {log}:\n"
+                       f"{foam.tail(log)}")
+    print(f"[hopperfoam] solver done: {reason}; {summary.time_steps} steps, "
+          f"t = {summary.sim_time_s:.4g} s, wall {wall:.0f} s", file=out, flush=True)
+    return record
+
+
+def _steady(case: Path, rc, to_full: float):
+    try:
+        t, flux = series.patch_flux(case, "solidsOutlet")
+    except (FileNotFoundError, ValueError):
+        return None
+    return steady_window(t, flux * to_full, rc.steady_min_window_s,
+                         drift_tol=rc.steady_drift_tol)
+
+
+def _progress(log: Path, case: Path, end_time: float, wall: float, to_full: float, out) -> None:
+    s = series.log_summary(log.read_text(errors="replace"))
+    if s.sim_time_s <= 0:
+        return
+    eta = wall * (end_time - s.sim_time_s) / s.sim_time_s
+    try:
+        _, flux = series.patch_flux(case, "solidsOutlet")
+        w = f"W = {1e3 * flux[-1] * to_full:7.1f} g/s"
+    except (FileNotFoundError, ValueError, IndexError):
+        w = ""
+    print(f"[hopperfoam] t = {s.sim_time_s:.4f} / {end_time:g} s "
+          f"({100 * s.sim_time_s / end_time:5.1f} %)  dt = {s.last_dt_s:.2e} s  {w}  "
+          f"wall {wall:5.0f} s  ETA <= {_hms(eta)}", file=out, flush=True)
+
+
+def _hms(seconds: float) -> str:
+    seconds = int(max(seconds, 0))
+    h, rem = divmod(seconds, 3600)
+    m, s = divmod(rem, 60)
+    return f"{h}h{m:02d}m{s:02d}s" if h else f"{m}m{s:02d}s"
+
+
+def run(case: Path, out=sys.stdout) -> RunRecord:
+    prepare(case)
+    return solve(case, out=out)
+
+
+def clean(case: Path) -> None:
+    """Remove everything a run wrote; keep the mesh, 0.orig and the scene."""
+    case = Path(case)
+    read_scene(case)  # refuse to clean a directory that is not a hopperfoam case
+    for d in time_dirs(case):
+        shutil.rmtree(d)
+    for name in ("postProcessing",):
+        shutil.rmtree(case / name, ignore_errors=True)
+    for f in list(case.glob("log.*")) + [case / RUN_JSON, case / "results.json",
+                                          case / "W_t.csv", case / "W_t.png"]:
+        if f.name in ("log.gmshToFoam", "log.checkMesh"):
+            continue
+        f.unlink(missing_ok=True)
+    foam.set_entry(case, "system/controlDict", "stopAt", "endTime")

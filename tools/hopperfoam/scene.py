@@ -1,0 +1,293 @@
+"""One typed description of a silo-discharge scene.
+
+Every physical quantity carries its unit in its name (``R_m``, ``rho_p_kg_m3``).
+Defaults come from ``shared/reference/README.md`` (seed 002: Table 2 and the
+experimental geometry).  Each dataclass validates itself on construction and
+raises :class:`SceneError` naming the offending parameter and the fix, so an
+invalid scene never reaches the disk.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+
+class SceneError(ValueError):
+    """An impossible or unsupported scene parameter."""
+
+
+def _positive(name: str, value: float) -> None:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise SceneError(f"{name} = {value!r}: must be a positive finite number")
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """Cylindrical silo on a conical hopper, axisymmetric about z.
+
+    z is measured up from the orifice plane.  Below the orifice a short
+    free-fall tube of radius R ends in the ``outlet`` patch (see README).
+    """
+
+    alpha_deg: float = 90.0
+    """Hopper half-angle from the vertical: 90 = flat bottom, 10 = steep cone."""
+    R_m: float = 0.010
+    """Orifice (outlet) radius."""
+    Rs_m: float = 0.0865
+    """Silo (cylinder) inner radius, seed 002."""
+    cylinder_height_m: float = 0.18
+    """Height of the cylindrical part above the top of the hopper."""
+    fill_height_m: float | None = None
+    """Initial bed surface above the orifice plane; default hopper height + 0.15 m."""
+    tube_length_m: float = 0.02
+    """Free-fall tube below the orifice (empty at start), ends in the outlet patch."""
+    wedge_angle_deg: float = 5.0
+    """Opening angle of the axisymmetric wedge mesh."""
+
+    def __post_init__(self) -> None:
+        a = self.alpha_deg
+        if not (isinstance(a, (int, float)) and math.isfinite(a) and 10.0 <= a <= 90.0):
+            raise SceneError(
+                f"alpha_deg = {a!r}: the hopper half-angle must lie in [10, 90] deg "
+                "(90 = flat-bottomed silo)"
+            )
+        for name in ("R_m", "Rs_m", "cylinder_height_m", "tube_length_m", "wedge_angle_deg"):
+            _positive(name, getattr(self, name))
+        if self.R_m >= self.Rs_m:
+            raise SceneError(
+                f"R_m = {self.R_m} >= Rs_m = {self.Rs_m}: the orifice radius must be "
+                "smaller than the silo radius"
+            )
+        if self.wedge_angle_deg > 10.0:
+            raise SceneError(
+                f"wedge_angle_deg = {self.wedge_angle_deg}: an axisymmetric wedge must be "
+                "thin (<= 10 deg, OpenFOAM's wedge condition assumes a small angle)"
+            )
+        if self.fill_height_m is not None:
+            _positive("fill_height_m", self.fill_height_m)
+            if self.fill_height_m <= self.hopper_height_m:
+                raise SceneError(
+                    f"fill_height_m = {self.fill_height_m} m is below the hopper top at "
+                    f"{self.hopper_height_m:.4f} m: fill the cone completely (raise "
+                    "fill_height_m or leave it unset for the default)"
+                )
+            if self.fill_height_m >= self.top_height_m:
+                raise SceneError(
+                    f"fill_height_m = {self.fill_height_m} m reaches the silo top at "
+                    f"{self.top_height_m:.4f} m: lower it or raise cylinder_height_m"
+                )
+        elif self.fill_m >= self.top_height_m:
+            raise SceneError(
+                f"the default fill ({self.fill_m:.4f} m) reaches the silo top at "
+                f"{self.top_height_m:.4f} m: raise cylinder_height_m above 0.15 m"
+            )
+
+    @property
+    def hopper_height_m(self) -> float:
+        """Height of the cone from the orifice to the cylinder (0 for a flat bottom)."""
+        if self.alpha_deg >= 90.0:
+            return 0.0
+        return (self.Rs_m - self.R_m) / math.tan(math.radians(self.alpha_deg))
+
+    @property
+    def top_height_m(self) -> float:
+        return self.hopper_height_m + self.cylinder_height_m
+
+    @property
+    def fill_m(self) -> float:
+        """Initial bed surface height above the orifice plane."""
+        if self.fill_height_m is not None:
+            return self.fill_height_m
+        return self.hopper_height_m + 0.15
+
+
+@dataclass(frozen=True)
+class Material:
+    """Monodisperse glass beads in air (seed 002)."""
+
+    d_p_m: float = 1.0e-3
+    rho_p_kg_m3: float = 2500.0
+    """Soda-lime glass; seed 002 gives no density (an assumption, see README)."""
+    e_n: float = 0.97
+    """Normal coefficient of restitution of particle collisions."""
+    friction_angle_deg: float = 30.0
+    """Internal friction angle (also used by the Johnson-Jackson frictional model)."""
+    air_mu_Pa_s: float = 1.84e-5
+    air_molar_mass_kg_kmol: float = 28.9
+    T_K: float = 300.0
+    p_Pa: float = 1.0e5
+
+    def __post_init__(self) -> None:
+        for name in ("d_p_m", "rho_p_kg_m3", "air_mu_Pa_s", "air_molar_mass_kg_kmol", "T_K", "p_Pa"):
+            _positive(name, getattr(self, name))
+        if not 0.0 < self.e_n <= 1.0:
+            raise SceneError(f"e_n = {self.e_n}: the restitution coefficient must be in (0, 1]")
+        if not 0.0 < self.friction_angle_deg < 90.0:
+            raise SceneError(
+                f"friction_angle_deg = {self.friction_angle_deg}: must be in (0, 90) deg"
+            )
+
+    @property
+    def e_eff(self) -> float:
+        """Chialvo-Sundaresan effective restitution (seed 002, Eq. 8)."""
+        return chialvo_sundaresan_e_eff(self.e_n, self.friction_angle_deg)
+
+
+def chialvo_sundaresan_e_eff(e_n: float, friction_angle_deg: float) -> float:
+    """e_f = e_n - 1.5 mu exp(-3 mu) with mu = tan(friction angle)."""
+    mu = math.tan(math.radians(friction_angle_deg))
+    return e_n - 1.5 * mu * math.exp(-3.0 * mu)
+
+
+@dataclass(frozen=True)
+class Granular:
+    """Kinetic theory of granular flow with Johnson-Jackson friction (seed 002 Table 2)."""
+
+    phi_0: float = 0.60
+    """Initial homogeneous solid fraction of the fill."""
+    phi_min: float = 0.52
+    """Solid fraction above which frictional stress acts (alphaMinFriction)."""
+    phi_max: float = 0.63
+    """Packing limit (alphaMax)."""
+    Fr_Pa: float = 0.06
+    """Johnson-Jackson prefactor; seed 002's Fr = 0.1 phi Pa, taken at phi_0 = 0.6."""
+    Fr_eta: float = 2.0
+    Fr_p: float = 5.0
+    alpha_delta_min: float = 0.03
+    """Floor of (phi_max - phi) in the frictional pressure (keeps it finite)."""
+    specularity: float = 0.1
+    """Johnson-Jackson wall specularity coefficient (seed 002 Table 2)."""
+    e_wall: float = 0.8
+    """Particle-wall restitution (Johnson-Jackson granular-temperature wall)."""
+    wall_slip_fraction: float = 0.1
+    """partialSlip valueFraction that stands in for the Johnson-Jackson slip wall
+    until the project's own condition is built (0 = full slip, 1 = no slip)."""
+    max_nut_m2_s: float = 10.0
+    """Cap of the frictional (Schaeffer) kinematic viscosity."""
+    drag: str = "GidaspowErgunWenYu"
+    """Gas-solid drag model, or 'none' for the paper's decoupled phases."""
+
+    def __post_init__(self) -> None:
+        for name in ("Fr_Pa", "Fr_eta", "Fr_p", "alpha_delta_min", "max_nut_m2_s"):
+            _positive(name, getattr(self, name))
+        if not 0.0 < self.phi_max < 1.0:
+            raise SceneError(f"phi_max = {self.phi_max}: must be in (0, 1)")
+        if not 0.0 < self.phi_min < self.phi_max:
+            raise SceneError(
+                f"phi_min = {self.phi_min}: must be positive and below phi_max = {self.phi_max}"
+            )
+        if not 0.0 < self.phi_0 < self.phi_max:
+            raise SceneError(
+                f"phi_0 = {self.phi_0} >= phi_max = {self.phi_max}: the initial fill must be "
+                "looser than the packing limit (seed 002 uses 0.6)"
+            )
+        for name in ("specularity", "wall_slip_fraction"):
+            v = getattr(self, name)
+            if not 0.0 <= v <= 1.0:
+                raise SceneError(f"{name} = {v}: must be in [0, 1]")
+        if not 0.0 < self.e_wall <= 1.0:
+            raise SceneError(f"e_wall = {self.e_wall}: must be in (0, 1]")
+        if self.drag not in DRAG_MODELS:
+            raise SceneError(
+                f"drag = {self.drag!r}: choose one of {', '.join(sorted(DRAG_MODELS))}"
+            )
+
+
+DRAG_MODELS = {"none", "GidaspowErgunWenYu", "SyamlalOBrien", "WenYu", "Ergun"}
+
+LEVELS: dict[str, float] = {
+    "smoke": 1 / 4,
+    "coarse": 1 / 8,
+    "medium": 1 / 16,
+    "fine": 1 / 32,
+}
+"""Resolution levels: cell size at the orifice in units of R."""
+
+
+@dataclass(frozen=True)
+class Numerics:
+    level: str = "coarse"
+    """Mesh resolution level, one of LEVELS (cell size at the orifice / R)."""
+    growth: float = 1.08
+    """Largest size ratio of neighbouring cells along a graded edge."""
+    max_cell_over_Rs: float = 1 / 8
+    """Largest cell size, in units of the silo radius."""
+    max_co: float = 0.3
+    max_alpha_co: float = 0.3
+    max_dt_s: float = 1.0e-3
+    n_outer: int = 3
+    n_corr: int = 1
+    n_alpha_subcycles: int = 2
+
+    def __post_init__(self) -> None:
+        if self.level not in LEVELS:
+            raise SceneError(
+                f"level = {self.level!r}: choose one of {', '.join(LEVELS)}"
+            )
+        if not 1.0 < self.growth <= 1.3:
+            raise SceneError(f"growth = {self.growth}: must be in (1, 1.3]")
+        for name in ("max_cell_over_Rs", "max_co", "max_alpha_co", "max_dt_s"):
+            _positive(name, getattr(self, name))
+        for name in ("n_outer", "n_corr", "n_alpha_subcycles"):
+            v = getattr(self, name)
+            if not (isinstance(v, int) and v >= 1):
+                raise SceneError(f"{name} = {v!r}: must be an integer >= 1")
+
+    @property
+    def h_over_R(self) -> float:
+        return LEVELS[self.level]
+
+
+@dataclass(frozen=True)
+class RunControl:
+    end_time_s: float = 3.0
+    """Upper bound of simulated time; the run stops earlier once W is steady."""
+    write_interval_s: float = 0.25
+    stop_when_steady: bool = True
+    steady_min_window_s: float = 0.5
+    """Shortest steady window that may stop the run."""
+    steady_rel_err: float = 0.02
+    """Stop once the uncertainty of W is below this fraction of W."""
+    steady_drift_tol: float = 0.01
+    """A trend whose drift across the window is below this fraction of W is negligible."""
+
+    def __post_init__(self) -> None:
+        for name in ("end_time_s", "write_interval_s", "steady_min_window_s", "steady_rel_err",
+                     "steady_drift_tol"):
+            _positive(name, getattr(self, name))
+
+
+@dataclass(frozen=True)
+class Scene:
+    geometry: Geometry = field(default_factory=Geometry)
+    material: Material = field(default_factory=Material)
+    granular: Granular = field(default_factory=Granular)
+    numerics: Numerics = field(default_factory=Numerics)
+    run: RunControl = field(default_factory=RunControl)
+
+    @property
+    def name(self) -> str:
+        g = self.geometry
+        return f"alpha{g.alpha_deg:g}_R{g.R_m * 1e3:g}mm_{self.numerics.level}"
+
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Scene":
+        parts = {}
+        for f in dataclasses.fields(cls):
+            sub_cls = {"geometry": Geometry, "material": Material, "granular": Granular,
+                       "numerics": Numerics, "run": RunControl}[f.name]
+            parts[f.name] = sub_cls(**data.get(f.name, {}))
+        return cls(**parts)
+
+    def with_overrides(self, **groups: dict) -> "Scene":
+        """A copy with some fields replaced, e.g. ``geometry={"alpha_deg": 30}``."""
+        parts = {
+            f.name: dataclasses.replace(getattr(self, f.name), **groups.get(f.name, {}))
+            for f in dataclasses.fields(self)
+        }
+        return Scene(**parts)

@@ -1,0 +1,113 @@
+"""Reading what a run leaves behind: function-object time series and the solver log.
+
+The function objects of cases/silo/system/controlDict write one ``.dat`` file
+per start time under postProcessing/<name>/<startTime>/; a restarted run
+therefore has several, which are joined here (later start times win).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+SOLVER_LOG = "log.twoPhaseEulerFoam"
+
+
+def _start_dirs(case: Path, name: str) -> list[Path]:
+    root = Path(case) / "postProcessing" / name
+    if not root.is_dir():
+        return []
+    return sorted((d for d in root.iterdir() if d.is_dir()), key=lambda d: float(d.name))
+
+
+def read_dat(case: Path, name: str, filename: str) -> np.ndarray:
+    """Numeric columns of postProcessing/<name>/*/<filename>, joined over restarts."""
+    blocks: list[np.ndarray] = []
+    for d in _start_dirs(case, name):
+        f = d / filename
+        if not f.exists() or f.stat().st_size == 0:
+            continue
+        data = np.loadtxt(f, comments="#", ndmin=2)
+        if data.size == 0:
+            continue
+        if blocks:
+            start = float(d.name)
+            blocks = [b[b[:, 0] < start] for b in blocks]
+        blocks.append(data)
+    if not blocks:
+        raise FileNotFoundError(
+            f"no data in {Path(case) / 'postProcessing' / name}: has the solver run?"
+        )
+    return np.concatenate(blocks)
+
+
+def patch_flux(case: Path, name: str) -> tuple[np.ndarray, np.ndarray]:
+    """(t, flux) of a surfaceFieldValue sum, in the case's own (wedge) units."""
+    data = read_dat(case, name, "surfaceFieldValue.dat")
+    return data[:, 0], data[:, 1]
+
+
+def vol_integral(case: Path, name: str) -> tuple[np.ndarray, np.ndarray]:
+    data = read_dat(case, name, "volFieldValue.dat")
+    return data[:, 0], data[:, 1]
+
+
+@dataclass
+class MinMax:
+    t: np.ndarray
+    min: np.ndarray
+    max: np.ndarray
+    max_location: list[str]
+
+
+_MINMAX_ROW = re.compile(r"^(\S+)\s+(\S+)\s+(\S+)\s+(\([^)]*\))\s+(\S+)\s+(\([^)]*\))")
+
+
+def field_min_max(case: Path, field: str, name: str = "alphaRange") -> MinMax:
+    """Per-step min and max of ``field`` from a fieldMinMax function object."""
+    rows = []
+    for d in _start_dirs(case, name):
+        f = d / "fieldMinMax.dat"
+        if not f.exists():
+            continue
+        for line in f.read_text().splitlines():
+            m = _MINMAX_ROW.match(line)
+            if m and m.group(2) == field:
+                rows.append((float(m.group(1)), float(m.group(3)), float(m.group(5)), m.group(6)))
+    if not rows:
+        raise FileNotFoundError(f"no fieldMinMax rows for {field} in {case}")
+    rows.sort(key=lambda r: r[0])
+    return MinMax(
+        t=np.array([r[0] for r in rows]),
+        min=np.array([r[1] for r in rows]),
+        max=np.array([r[2] for r in rows]),
+        max_location=[r[3] for r in rows],
+    )
+
+
+@dataclass
+class LogSummary:
+    time_steps: int
+    sim_time_s: float
+    execution_time_s: float
+    last_dt_s: float
+
+
+_TIME = re.compile(r"^Time = (\S+)$", re.M)
+_DT = re.compile(r"^deltaT = (\S+)$", re.M)
+_EXEC = re.compile(r"ExecutionTime = (\S+) s")
+
+
+def log_summary(text: str) -> LogSummary:
+    times = _TIME.findall(text)
+    dts = _DT.findall(text)
+    execs = _EXEC.findall(text)
+    return LogSummary(
+        time_steps=len(times),
+        sim_time_s=float(times[-1]) if times else 0.0,
+        execution_time_s=float(execs[-1]) if execs else 0.0,
+        last_dt_s=float(dts[-1]) if dts else float("nan"),
+    )
