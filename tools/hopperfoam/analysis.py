@@ -11,7 +11,8 @@ is the mass it discharged divided by its duration.
    and truncate where the MSER statistic (White's Marginal Standard Error
    Rule: sum of squared deviations of the remaining batch means / (count)^2)
    is smallest, searching the first half of the series only.
-2. The window [t_s, t_end] from there on must be at least ``min_window`` long.
+2. The window [t_s, t_end] from there on must be at least ``min_window`` long,
+   else the series is not (yet) steady.
 3. Split it into ``n_batches`` = 10 equal batches: W is the window mean, its
    uncertainty the batch-means standard error, and the window counts as
    steady when the least-squares trend of the batch means is either not
@@ -136,8 +137,14 @@ def steady_window(t: np.ndarray, rate: np.ndarray, min_window_s: float,
     n_short = int((t[-1] - t_begin) / short)
     t_first = float(t[-1]) - n_short * short  # short batches end exactly at t_end
     d = mser_truncation(batch_means(t, mass, t_first, float(t[-1]), n_short))
-    t_s = min(t_first + d * short, float(t[-1]) - min_window_s)
-    return window_stats(t, mass, max(t_s, t_begin), n_batches, drift_tol)
+    t_s = max(t_first + d * short, t_begin)
+    if float(t[-1]) - t_s < min_window_s * (1 - 1e-9):
+        # the transient is not over long enough ago: report the shortest
+        # window, never as steady
+        w = window_stats(t, mass, float(t[-1]) - min_window_s, n_batches, drift_tol)
+        w.steady = False
+        return w
+    return window_stats(t, mass, t_s, n_batches, drift_tol)
 
 
 @dataclass

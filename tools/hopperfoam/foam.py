@@ -73,13 +73,3 @@ def tail(path: Path, lines: int = 25) -> str:
         return "(no log)"
     return "\n".join(text[-lines:])
 
-
-def set_entry(case: Path, dict_path: str, entry: str, value: str) -> None:
-    """``foamDictionary -entry ENTRY -set VALUE FILE`` inside ``case``."""
-    require("foamDictionary")
-    proc = subprocess.run(
-        ["foamDictionary", "-entry", entry, "-set", value, dict_path],
-        cwd=case, env=foam_env(case), capture_output=True, text=True,
-    )
-    if proc.returncode != 0:
-        raise FoamError(f"foamDictionary could not set {entry} in {dict_path}:\n{proc.stdout}{proc.stderr}")

@@ -11,6 +11,7 @@ to write and stop (``stopAt writeNow``, picked up through runTimeModifiable).
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -43,6 +44,25 @@ class RunRecord:
         (Path(case) / RUN_JSON).write_text(json.dumps(asdict(self), indent=2) + "\n")
 
 
+_STOP_AT = re.compile(r"^stopAt\s+\w+;", re.M)
+
+
+def set_stop_at(case: Path, value: str) -> None:
+    """Set controlDict's stopAt (read by the running solver: runTimeModifiable).
+
+    A plain substitution in our own template's line; foamDictionary -set would
+    expand the #include of sceneDict into the file.  Written to a temporary
+    file and renamed, so the solver never reads half a file.
+    """
+    path = Path(case) / "system" / "controlDict"
+    text, n = _STOP_AT.subn(f"stopAt          {value};", path.read_text(), count=1)
+    if n != 1:
+        raise RunError(f"no 'stopAt' entry in {path}")
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+
+
 def time_dirs(case: Path) -> list[Path]:
     out = []
     for d in Path(case).iterdir():
@@ -58,6 +78,7 @@ def time_dirs(case: Path) -> list[Path]:
 def prepare(case: Path) -> None:
     """Fresh 0/ from 0.orig and the initial fill (setFields)."""
     case = Path(case)
+    read_scene(case)  # refuse a directory that is not a hopperfoam case
     if (case / series.SOLVER_LOG).exists() or any(float(d.name) > 0 for d in time_dirs(case)):
         raise RunError(
             f"{case} has already been run (log or time directories present): "
@@ -95,7 +116,7 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
                 last_check = now
                 w = _steady(case, rc, to_full)
                 if w is not None and w.steady and w.W_err_kg_s < rc.steady_rel_err * abs(w.W_kg_s):
-                    foam.set_entry(case, "system/controlDict", "stopAt", "writeNow")
+                    set_stop_at(case, "writeNow")
                     stop_requested = True
                     status = "steady"
                     reason = (f"W steady over {w.t_start_s:.3f}-{w.t_end_s:.3f} s: "
@@ -168,4 +189,4 @@ def clean(case: Path) -> None:
         if f.name in ("log.gmshToFoam", "log.checkMesh"):
             continue
         f.unlink(missing_ok=True)
-    foam.set_entry(case, "system/controlDict", "stopAt", "endTime")
+    set_stop_at(case, "endTime")

@@ -1,0 +1,105 @@
+import math
+
+import numpy as np
+import pytest
+
+from hopperfoam.analysis import (batch_means, cumulative, mass_balance, mser_truncation,
+                                 steady_window, t95)
+
+
+def irregular_times(t_end, dt_mean=1e-3, seed=0):
+    rng = np.random.default_rng(seed)
+    dt = dt_mean * rng.uniform(0.5, 1.5, int(2 * t_end / dt_mean))
+    t = np.cumsum(dt)
+    return t[t <= t_end]
+
+
+def test_cumulative_integrates_step_rates_exactly():
+    t = np.array([0.1, 0.3, 0.35, 1.0])
+    rate = np.array([1.0, 2.0, 4.0, 0.5])
+    # each rate holds over the step ending at its time
+    expected = np.cumsum([0.1 * 1.0, 0.2 * 2.0, 0.05 * 4.0, 0.65 * 0.5])
+    assert np.allclose(cumulative(t, rate), expected)
+
+
+def test_batch_means_of_constant_rate():
+    t = irregular_times(2.0)
+    m = cumulative(t, np.full_like(t, 0.15))
+    means = batch_means(np.r_[0.0, t], np.r_[0.0, m], 0.5, float(t[-1]), 10)
+    assert np.allclose(means, 0.15)
+
+
+def test_mser_cuts_an_initial_transient():
+    means = np.r_[np.linspace(5.0, 1.2, 8), np.ones(40)]
+    d = mser_truncation(means)
+    assert 6 <= d <= 9
+
+
+def test_steady_window_skips_transient_and_recovers_mean():
+    t = irregular_times(3.0)
+    rng = np.random.default_rng(1)
+    W_true = 0.150
+    W = W_true * (1 + 1.5 * np.exp(-t / 0.08) * np.cos(t / 0.03)) + 0.004 * rng.standard_normal(t.size)
+    w = steady_window(t, W, min_window_s=0.5)
+    assert w.steady
+    assert w.t_start_s > 0.2  # the transient (time constant 0.08 s) is cut off
+    assert abs(w.W_kg_s - W_true) < 3 * w.W_err_kg_s + 1e-4
+    assert w.W_err_kg_s < 0.01 * W_true
+
+
+def test_uncertainty_matches_scatter_of_independent_batches():
+    # white noise at per-step level: the batch-means SE must be close to sigma/sqrt(N)
+    t = np.arange(1, 20001) * 1e-4  # 2 s, uniform steps
+    rng = np.random.default_rng(7)
+    errs, devs = [], []
+    for _ in range(40):
+        W = 0.2 + 0.02 * rng.standard_normal(t.size)
+        w = steady_window(t, W, min_window_s=0.5)
+        errs.append(w.W_err_kg_s)
+        devs.append((w.W_kg_s - 0.2) / w.W_err_kg_s)
+    devs = np.array(devs)
+    # normalised deviations ~ Student-t(9): spread of order one
+    assert 0.5 < np.std(devs) < 1.8
+
+
+def test_significant_drift_is_not_steady():
+    t = irregular_times(2.0)
+    W = 0.15 * (1 + 0.2 * t)  # 20 % per second: clearly a trend
+    w = steady_window(t, W, min_window_s=0.5)
+    assert not w.steady
+    assert abs(w.trend_t) > t95(8)
+    assert w.drift_kg_s > 0
+
+
+def test_small_drift_below_tolerance_counts_as_steady_with_drift_in_error():
+    t = irregular_times(2.0)
+    W = 0.15 * (1 - 0.004 * t)  # 0.4 %/s, noise-free: significant but negligible
+    w = steady_window(t, W, min_window_s=1.0, drift_tol=0.01)
+    assert w.steady
+    assert w.W_err_kg_s == pytest.approx(math.hypot(w.batch_se_kg_s, w.drift_kg_s / math.sqrt(12)))
+    assert w.W_err_kg_s > w.batch_se_kg_s
+
+
+def test_too_short_series_gives_none():
+    t = irregular_times(0.3)
+    assert steady_window(t, np.ones_like(t), min_window_s=0.5) is None
+
+
+def test_mass_balance():
+    mb = mass_balance(10.0, 7.0, 3.0)
+    assert mb.error == 0.0
+    assert mass_balance(10.0, 7.0, 2.9).error == pytest.approx(-0.01)
+
+
+def test_transient_too_recent_is_not_steady():
+    # a transient that ends at 0.3 s, series only 0.65 s long: the steady
+    # part (0.35 s) is shorter than the 0.5 s window
+    t = irregular_times(0.65)
+    W = np.where(t < 0.3, 0.3 - 0.5 * t, 0.15)
+    w = steady_window(t, W, min_window_s=0.5)
+    assert not w.steady
+    t = irregular_times(1.5)
+    W = np.where(t < 0.3, 0.3 - 0.5 * t, 0.15)
+    w = steady_window(t, W, min_window_s=0.5)
+    assert w.steady and w.t_start_s >= 0.29
+    assert w.W_kg_s == pytest.approx(0.15, rel=1e-3)

@@ -1,0 +1,60 @@
+import re
+
+import pytest
+
+from hopperfoam import CASE_TEMPLATE
+from hopperfoam.case import drag_table, scene_dict_text, scene_entries
+from hopperfoam.scene import Scene
+
+
+def strip_comments(text):
+    text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
+    return re.sub(r"//.*", "", text)
+
+
+def template_files():
+    return [p for p in CASE_TEMPLATE.rglob("*") if p.is_file() and p.name != "Allrun"]
+
+
+def test_every_template_variable_is_defined_by_the_scene():
+    defined = {name for name, _, _ in scene_entries(Scene())}
+    # OpenFOAM's own macros used in the template (none besides FOAM_CASE)
+    used = set()
+    for path in template_files():
+        text = strip_comments(path.read_text())
+        names = set(re.findall(r"\$([A-Za-z_][A-Za-z0-9_]*)", text))
+        local = {n for n in names if re.search(rf"^\s*{n}\s*$|^\s*{n}\s", text, re.M)}
+        used |= names - local
+    used -= {"FOAM_CASE"}
+    assert used, "the template should take its values from sceneDict"
+    assert used <= defined, f"undefined in sceneDict: {sorted(used - defined)}"
+
+
+def test_every_scene_entry_is_used_by_the_template():
+    text = "".join(p.read_text() for p in template_files())
+    unused = [n for n, _, _ in scene_entries(Scene()) if f"${n}" not in text]
+    assert not unused, f"sceneDict entries no dictionary reads: {unused}"
+
+
+def test_every_template_dictionary_includes_scene_dict():
+    for path in template_files():
+        assert '#include "$FOAM_CASE/constant/sceneDict"' in path.read_text(), path
+
+
+def test_scene_dict_has_computed_restitution_and_units():
+    text = scene_dict_text(Scene())
+    assert re.search(r"^e_eff\s+0\.816782;", text, re.M)
+    assert "Chialvo-Sundaresan" in text
+    for line in text.splitlines()[2:]:
+        assert "//" in line, f"entry without a comment/unit: {line}"
+
+
+def test_drag_none_is_an_empty_table():
+    assert drag_table("none") == "()"
+    assert "GidaspowErgunWenYu" in drag_table("GidaspowErgunWenYu")
+
+
+def test_fill_height_follows_geometry():
+    s = Scene().with_overrides(geometry={"alpha_deg": 60})
+    entries = {n: v for n, v, _ in scene_entries(s)}
+    assert float(entries["fillHeight"]) == pytest.approx(s.geometry.hopper_height_m + 0.15, rel=1e-5)

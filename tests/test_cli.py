@@ -1,0 +1,41 @@
+import pytest
+
+from hopperfoam.cli import main
+
+
+def test_help_explains_every_subcommand(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["--help"])
+    assert exc.value.code == 0
+    out = capsys.readouterr().out
+    for cmd in ("mesh", "case", "run", "analyze", "all", "clean"):
+        assert cmd in out
+
+
+@pytest.mark.parametrize("cmd", ["mesh", "case", "all"])
+def test_subcommand_help_lists_scene_options(cmd, capsys):
+    with pytest.raises(SystemExit):
+        main([cmd, "--help"])
+    out = capsys.readouterr().out
+    for opt in ("--alpha", "--level", "--R", "--set", "--out"):
+        assert opt in out
+
+
+@pytest.mark.parametrize("args,param", [
+    (["--alpha", "5"], "alpha_deg"),
+    (["--alpha", "95"], "alpha_deg"),
+    (["--R", "0.2"], "R_m"),
+    (["--set", "granular.phi_0=0.7"], "phi_0"),
+    (["--set", "geometry.fill_height_m=-1"], "fill_height_m"),
+    (["--set", "granular.nonsense=1"], "nonsense"),
+])
+def test_invalid_scene_gives_clear_error_and_writes_nothing(tmp_path, capsys, args, param):
+    out = tmp_path / "case"
+    assert main(["case", *args, "--out", str(out)]) == 2
+    assert param in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_run_on_a_non_case_directory_fails_clearly(tmp_path, capsys):
+    assert main(["run", str(tmp_path)]) == 2
+    assert "not a hopperfoam case" in capsys.readouterr().err

@@ -1,0 +1,70 @@
+import json
+
+import pytest
+
+from conftest import needs_openfoam
+from hopperfoam import mesh
+from hopperfoam.mesh import PATCH_TYPES, parse_check_mesh
+
+pytestmark = needs_openfoam
+
+
+@pytest.fixture(scope="module")
+def smoke_mesh(tmp_path_factory, smoke_scene):
+    case = tmp_path_factory.mktemp("mesh") / "smoke"
+    return case, mesh.build(smoke_scene, case)
+
+
+def test_check_mesh_passes(smoke_mesh):
+    case, rep = smoke_mesh
+    assert rep.mesh_ok and rep.failed_checks == 0
+    assert rep.max_non_orthogonality_deg < 1.0  # flat silo: rectangular blocks
+    assert "Mesh OK." in (case / "log.checkMesh").read_text()
+
+
+def test_volume_matches_analytic_wedge(smoke_mesh):
+    _, rep = smoke_mesh
+    assert abs(rep.volume_error) < 0.01
+    # planar wedge faces: the agreement is much better than 1 %
+    assert abs(rep.volume_error) < 1e-4
+
+
+def test_patch_names_and_types(smoke_mesh):
+    from PyFoam.RunDictionary.ParsedParameterFile import ParsedBoundaryDict
+
+    case, _ = smoke_mesh
+    boundary = ParsedBoundaryDict(str(case / "constant/polyMesh/boundary"))
+    types = {name: boundary[name]["type"] for name in boundary.content}
+    assert types == PATCH_TYPES
+
+
+def test_mesh_json_written(smoke_mesh):
+    case, rep = smoke_mesh
+    data = json.loads((case / "mesh.json").read_text())
+    assert data["cells"] == rep.cells > 0
+
+
+def test_msh_is_version_2_ascii(smoke_mesh):
+    case, _ = smoke_mesh
+    head = (case / "silo.msh").read_text().splitlines()[:2]
+    assert head[0] == "$MeshFormat" and head[1].startswith("2.2 0 ")
+
+
+def test_finer_level_halves_orifice_cells(tmp_path, smoke_scene):
+    coarse = smoke_scene.with_overrides(numerics={"level": "coarse"})
+    rep = mesh.build(coarse, tmp_path / "coarse")
+    assert rep.h0_m == pytest.approx(coarse.geometry.R_m / 8)
+    assert rep.mesh_ok and abs(rep.volume_error) < 0.01
+
+
+def test_parse_check_mesh_failed_checks():
+    text = ("    cells:            10\n    points: 20\n    faces: 30\n"
+            "    Min volume = 1e-9. Max volume = 1e-8.  Total volume = 9.9e-05.  Cell volumes OK.\n"
+            "    Mesh non-orthogonality Max: 71.5 average: 10\n"
+            " ***Max skewness = 4.3, 15 highly skew faces detected\n"
+            "Failed 1 mesh checks.\n")
+    rep = parse_check_mesh(text, analytic_volume_m3=1e-4, h0_m=1e-3)
+    assert not rep.mesh_ok and rep.failed_checks == 1
+    assert rep.max_skewness == 4.3 and rep.max_non_orthogonality_deg == 71.5
+    assert rep.volume_error == pytest.approx(-0.01)
+    assert rep.cells == 10

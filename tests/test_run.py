@@ -1,0 +1,80 @@
+"""Smoke run of the real solver: flat silo, smoke mesh, short physical time."""
+
+import json
+import math
+
+import pytest
+
+from conftest import needs_openfoam
+from hopperfoam import case, report, run
+from hopperfoam.run import RunError, set_stop_at
+
+pytestmark = [needs_openfoam, pytest.mark.solver]
+
+
+@pytest.fixture(scope="module")
+def smoke_run(tmp_path_factory, smoke_scene):
+    scene = smoke_scene.with_overrides(
+        run={"end_time_s": 0.3, "write_interval_s": 0.1, "stop_when_steady": False,
+             "steady_min_window_s": 0.1})
+    path = tmp_path_factory.mktemp("run") / "flat_smoke"
+    case.write(scene, path)
+    record = run.run(path)
+    return path, record, report.analyze(path)
+
+
+def test_run_reaches_end_time(smoke_run):
+    path, record, _ = smoke_run
+    assert record.status == "endTime"
+    assert record.sim_time_s == pytest.approx(0.3, abs=1e-6)
+    assert record.time_steps > 50
+    assert (path / "0.3").is_dir()
+
+
+def test_flow_rate_finite_and_positive(smoke_run):
+    _, _, res = smoke_run
+    assert math.isfinite(res["W_kg_s"]) and res["W_kg_s"] > 0
+    assert math.isfinite(res["W_err_kg_s"]) and res["W_err_kg_s"] >= 0
+    # a silo with R = 10 mm discharges O(100 g/s), not mg/s or kg/s
+    assert 0.03 < res["W_kg_s"] < 0.6
+
+
+def test_solid_fraction_bounded(smoke_run):
+    _, _, res = smoke_run
+    assert res["alpha_min"] >= -1e-9
+    assert res["alpha_max"] <= res["phi_max"] + 1e-9
+
+
+def test_mass_balance(smoke_run):
+    _, _, res = smoke_run
+    assert abs(res["mass_balance_error"]) < 1e-3
+    assert res["mass_discharged_kg"] > 0
+    # the meshed fill matches the analytic fill mass (setFields by cell centres)
+    assert abs(res["fill_mass_vs_analytic"]) < 0.02
+
+
+def test_results_and_plots_written(smoke_run):
+    path, _, res = smoke_run
+    data = json.loads((path / "results.json").read_text())
+    for key in ("W_kg_s", "W_err_kg_s", "steady_window_s", "mass_balance_error", "cells",
+                "time_steps", "wall_time_s"):
+        assert key in data
+    assert (path / "W_t.csv").read_text().startswith("t_s,W_kg_s,discharged_kg")
+    assert (path / "W_t.png").stat().st_size > 10_000
+
+
+def test_second_run_refused(smoke_run):
+    path, _, _ = smoke_run
+    with pytest.raises(RunError, match="already been run"):
+        run.prepare(path)
+
+
+def test_stop_at_edit_keeps_the_include(tmp_path, smoke_run):
+    path, _, _ = smoke_run
+    (tmp_path / "system").mkdir()
+    dict_path = tmp_path / "system" / "controlDict"
+    dict_path.write_text((path / "system" / "controlDict").read_text())
+    set_stop_at(tmp_path, "writeNow")
+    text = dict_path.read_text()
+    assert "stopAt          writeNow;" in text
+    assert '#include "$FOAM_CASE/constant/sceneDict"' in text

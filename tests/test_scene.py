@@ -1,0 +1,99 @@
+import math
+
+import pytest
+
+from hopperfoam.scene import (Geometry, Granular, Material, Numerics, RunControl, Scene,
+                              SceneError, chialvo_sundaresan_e_eff)
+
+
+@pytest.mark.parametrize("alpha", [9.99, 90.01, -5, float("nan")])
+def test_alpha_out_of_range_names_the_parameter(alpha):
+    with pytest.raises(SceneError, match="alpha_deg"):
+        Geometry(alpha_deg=alpha)
+
+
+@pytest.mark.parametrize("alpha", [10, 45.5, 90])
+def test_alpha_in_range_accepted(alpha):
+    assert Geometry(alpha_deg=alpha).alpha_deg == alpha
+
+
+def test_orifice_not_smaller_than_silo():
+    with pytest.raises(SceneError, match="R_m"):
+        Geometry(R_m=0.1, Rs_m=0.0865)
+    with pytest.raises(SceneError, match="R_m"):
+        Geometry(R_m=0.0865, Rs_m=0.0865)
+
+
+def test_fill_below_hopper_top_rejected():
+    g = Geometry(alpha_deg=30)
+    with pytest.raises(SceneError, match="fill_height_m.*hopper top"):
+        Geometry(alpha_deg=30, fill_height_m=0.5 * g.hopper_height_m)
+
+
+def test_fill_above_silo_top_rejected():
+    with pytest.raises(SceneError, match="fill_height_m"):
+        Geometry(fill_height_m=0.5, cylinder_height_m=0.2)
+
+
+@pytest.mark.parametrize("name", ["R_m", "Rs_m", "cylinder_height_m", "tube_length_m",
+                                  "wedge_angle_deg", "fill_height_m"])
+@pytest.mark.parametrize("value", [0.0, -0.01])
+def test_non_positive_sizes_rejected(name, value):
+    with pytest.raises(SceneError, match=name):
+        Geometry(**{name: value})
+
+
+@pytest.mark.parametrize("name", ["d_p_m", "rho_p_kg_m3"])
+def test_non_positive_material_rejected(name):
+    with pytest.raises(SceneError, match=name):
+        Material(**{name: 0.0})
+
+
+def test_phi0_at_or_above_packing_rejected():
+    with pytest.raises(SceneError, match="phi_0"):
+        Granular(phi_0=0.63, phi_max=0.63)
+    with pytest.raises(SceneError, match="phi_0"):
+        Granular(phi_0=0.65)
+
+
+def test_phi_min_above_phi_max_rejected():
+    with pytest.raises(SceneError, match="phi_min"):
+        Granular(phi_min=0.64)
+
+
+def test_unknown_drag_and_level_rejected():
+    with pytest.raises(SceneError, match="drag"):
+        Granular(drag="Stokes")
+    with pytest.raises(SceneError, match="level"):
+        Numerics(level="ultra")
+    with pytest.raises(SceneError, match="end_time_s"):
+        RunControl(end_time_s=0)
+
+
+def test_hopper_height():
+    assert Geometry(alpha_deg=90).hopper_height_m == 0.0
+    g = Geometry(alpha_deg=10)
+    # seed geometry: about 43 cm tall at 10 deg
+    assert g.hopper_height_m == pytest.approx((0.0865 - 0.010) / math.tan(math.radians(10)))
+    assert 0.42 < g.hopper_height_m < 0.44
+    assert g.fill_m == pytest.approx(g.hopper_height_m + 0.15)
+
+
+def test_chialvo_sundaresan_value_of_seed_002():
+    # reference README: 0.97 - 1.5 tan30 exp(-3 tan30) = 0.817
+    assert chialvo_sundaresan_e_eff(0.97, 30.0) == pytest.approx(0.8168, abs=1e-4)
+    assert Material().e_eff == pytest.approx(0.816782, abs=1e-6)
+    # frictionless particles: no reduction
+    assert chialvo_sundaresan_e_eff(0.9, 1e-9) == pytest.approx(0.9)
+
+
+def test_scene_round_trip_and_overrides():
+    s = Scene().with_overrides(geometry={"alpha_deg": 40}, granular={"drag": "none"})
+    assert s.geometry.alpha_deg == 40 and s.granular.drag == "none"
+    assert Scene.from_dict(s.to_dict()) == s
+    assert s.name == "alpha40_R10mm_coarse"
+
+
+def test_invalid_override_raises():
+    with pytest.raises(SceneError, match="alpha_deg"):
+        Scene().with_overrides(geometry={"alpha_deg": 5})
