@@ -142,7 +142,7 @@ def plot_w(path: Path, t: np.ndarray, W: np.ndarray, window, title: str) -> None
     top = max(1e3 * float(np.percentile(W, 99)), 1e3 * window.W_kg_s) * 1.3
     ax.set_ylim(0, top)
     ax.set_title(title)
-    ax.legend(fontsize=8, loc="lower right")
+    ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
