@@ -17,3 +17,20 @@ needs_openfoam = pytest.mark.skipif(not have_openfoam(), reason="OpenFOAM not in
 @pytest.fixture(scope="session")
 def smoke_scene() -> Scene:
     return Scene().with_overrides(numerics={"level": "smoke"})
+
+
+@pytest.fixture(scope="session")
+def smoke_run(tmp_path_factory, smoke_scene):
+    """The flat silo on the smoke mesh, 0.3 s of discharge, with the project's
+    build and Johnson-Jackson walls: (case path, RunRecord, results dict)."""
+    if not have_openfoam():
+        pytest.skip("OpenFOAM not installed (run ./Alltest)")
+    from hopperfoam import case, report, run
+
+    scene = smoke_scene.with_overrides(
+        run={"end_time_s": 0.3, "write_interval_s": 0.1, "stop_when_steady": False,
+             "steady_min_window_s": 0.1})
+    path = tmp_path_factory.mktemp("run") / "flat_smoke"
+    case.write(scene, path)
+    record = run.run(path)
+    return path, record, report.analyze(path)

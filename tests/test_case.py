@@ -12,15 +12,24 @@ def strip_comments(text):
     return re.sub(r"//.*", "", text)
 
 
+WALL_MODELS_DIR = CASE_TEMPLATE / "constant" / "wallModels"
+
+
 def template_files():
-    return [p for p in CASE_TEMPLATE.rglob("*") if p.is_file() and p.name != "Allrun"]
+    """The dictionaries of the template (not Allrun, not the wall-model fragments)."""
+    return [p for p in CASE_TEMPLATE.rglob("*")
+            if p.is_file() and p.name != "Allrun" and p.parent != WALL_MODELS_DIR]
+
+
+def wall_model_files():
+    return sorted(WALL_MODELS_DIR.iterdir())
 
 
 def test_every_template_variable_is_defined_by_the_scene():
-    defined = {name for name, _, _ in scene_entries(Scene())}
+    defined = {name for name, _, _ in scene_entries(Scene())} | {"particleWallU", "particleWallTheta"}
     # OpenFOAM's own macros used in the template (none besides FOAM_CASE)
     used = set()
-    for path in template_files():
+    for path in template_files() + wall_model_files():
         text = strip_comments(path.read_text())
         names = set(re.findall(r"\$([A-Za-z_][A-Za-z0-9_]*)", text))
         local = {n for n in names if re.search(rf"^\s*{n}\s*$|^\s*{n}\s", text, re.M)}
@@ -31,7 +40,7 @@ def test_every_template_variable_is_defined_by_the_scene():
 
 
 def test_every_scene_entry_is_used_by_the_template():
-    text = "".join(p.read_text() for p in template_files())
+    text = "".join(p.read_text() for p in template_files() + wall_model_files())
     unused = [n for n, _, _ in scene_entries(Scene()) if f"${n}" not in text]
     assert not unused, f"sceneDict entries no dictionary reads: {unused}"
 
@@ -46,7 +55,8 @@ def test_scene_dict_has_computed_restitution_and_units():
     assert re.search(r"^e_eff\s+0\.816782;", text, re.M)
     assert "Chialvo-Sundaresan" in text
     for line in text.splitlines()[2:]:
-        assert "//" in line, f"entry without a comment/unit: {line}"
+        if line.strip() and not line.startswith(("#include", "//")):
+            assert "//" in line, f"entry without a comment/unit: {line}"
 
 
 def test_drag_none_is_an_empty_table():
@@ -58,3 +68,19 @@ def test_fill_height_follows_geometry():
     s = Scene().with_overrides(geometry={"alpha_deg": 60})
     entries = {n: v for n, v, _ in scene_entries(s)}
     assert float(entries["fillHeight"]) == pytest.approx(s.geometry.hopper_height_m + 0.15, rel=1e-5)
+
+
+def test_each_wall_model_defines_both_conditions():
+    from hopperfoam.scene import WALL_MODELS
+
+    assert sorted(p.name for p in wall_model_files()) == sorted(WALL_MODELS)
+    for path in wall_model_files():
+        text = strip_comments(path.read_text())
+        for name in ("particleWallU", "particleWallTheta"):
+            assert re.search(rf"^{name}\s*$", text, re.M), f"{path.name} lacks {name}"
+
+
+def test_scene_dict_includes_the_chosen_wall_model():
+    for model in ("JohnsonJackson", "partialSlip"):
+        text = scene_dict_text(Scene().with_overrides(granular={"wall_model": model}))
+        assert f'#include "$FOAM_CASE/constant/wallModels/{model}"' in text

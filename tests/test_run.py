@@ -6,26 +6,16 @@ import math
 import pytest
 
 from conftest import needs_openfoam
-from hopperfoam import case, report, run
+from hopperfoam import run
 from hopperfoam.run import RunError, set_stop_at
 
 pytestmark = [needs_openfoam, pytest.mark.solver]
 
 
-@pytest.fixture(scope="module")
-def smoke_run(tmp_path_factory, smoke_scene):
-    scene = smoke_scene.with_overrides(
-        run={"end_time_s": 0.3, "write_interval_s": 0.1, "stop_when_steady": False,
-             "steady_min_window_s": 0.1})
-    path = tmp_path_factory.mktemp("run") / "flat_smoke"
-    case.write(scene, path)
-    record = run.run(path)
-    return path, record, report.analyze(path)
-
-
 def test_run_reaches_end_time(smoke_run):
     path, record, _ = smoke_run
     assert record.status == "endTime"
+    assert record.build == "native"
     assert record.sim_time_s == pytest.approx(0.3, abs=1e-6)
     assert record.time_steps > 50
     assert (path / "0.3").is_dir()

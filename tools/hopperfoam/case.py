@@ -42,8 +42,10 @@ def scene_entries(scene: Scene) -> list[tuple[str, str, str]]:
         ("Fr_p", f"{gran.Fr_p:g}", "exponent of (phi_max - phi)"),
         ("alphaDeltaMin", f"{gran.alpha_delta_min:g}", "floor of phi_max - phi"),
         ("maxNut", f"{gran.max_nut_m2_s:g}", "cap of the particle viscosity, m^2/s"),
+        ("specularity", f"{gran.specularity:g}", "Johnson-Jackson specularity coefficient"),
+        ("eWall", f"{gran.e_wall:g}", "particle-wall restitution coefficient"),
         ("wallSlipFraction", f"{gran.wall_slip_fraction:g}",
-         "partialSlip valueFraction on hopper and silo walls (0 slip .. 1 no-slip)"),
+         "partialSlip valueFraction (wall model partialSlip only)"),
         ("dragModels", drag_table(gran.drag), "gas-solid drag ('none' = empty)"),
         ("phi0", f"{gran.phi_0:g}", "initial solid fraction of the fill"),
         ("phiAir0", f"{1.0 - gran.phi_0:g}", "initial air fraction of the fill"),
@@ -51,6 +53,7 @@ def scene_entries(scene: Scene) -> list[tuple[str, str, str]]:
         ("maxCo", f"{num.max_co:g}", "Courant limit"),
         ("maxAlphaCo", f"{num.max_alpha_co:g}", "phase-fraction Courant limit"),
         ("maxDeltaT", f"{num.max_dt_s:g}", "largest time step, s"),
+        ("initialDeltaT", f"{num.initial_dt_s:g}", "first time step, s"),
         ("nOuter", f"{num.n_outer:d}", "PIMPLE outer correctors"),
         ("nCorr", f"{num.n_corr:d}", "PIMPLE pressure correctors"),
         ("nAlphaSubCycles", f"{num.n_alpha_subcycles:d}", "alpha sub-cycles"),
@@ -74,6 +77,9 @@ def scene_dict_text(scene: Scene) -> str:
     width = max(len(n) for n, _, _ in scene_entries(scene))
     for name, value, comment in scene_entries(scene):
         lines.append(f"{name:<{width}}  {value};  // {comment}")
+    lines.append(f"\n// particle wall conditions ({scene.granular.wall_model}): "
+                 "particleWallU, particleWallTheta")
+    lines.append(f'#include "$FOAM_CASE/constant/wallModels/{scene.granular.wall_model}"')
     return "\n".join(lines) + "\n"
 
 

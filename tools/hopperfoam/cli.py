@@ -13,6 +13,7 @@ from pathlib import Path
 from . import case as case_mod
 from . import mesh as mesh_mod
 from . import report, run as run_mod
+from . import foam
 from .foam import FoamError
 from .run import RunError
 from .scene import LEVELS, Scene, SceneError
@@ -96,6 +97,11 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("clean", help="remove run output, keep mesh and scene")
     p.add_argument("case", type=Path)
 
+    p = sub.add_parser("env", help="print the shell exports under which twoPhaseEulerFoam is "
+                       "the project's corrected build: eval \"$(hopperfoam env)\"")
+    p.add_argument("--build", choices=foam.BUILDS, default="native",
+                   help="native (default): the corrected build; stock: Debian's binaries")
+
     p = sub.add_parser("all", help="case + run + analyze in one go")
     _scene_args(p)
     _out_args(p)
@@ -136,6 +142,8 @@ def _dispatch(args: argparse.Namespace) -> int:
         _analyze(args.case, None)
     elif args.command == "clean":
         run_mod.clean(args.case)
+    elif args.command == "env":
+        print(foam.shell_exports(args.build), end="")
     return 0
 
 

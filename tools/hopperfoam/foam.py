@@ -1,32 +1,77 @@
-"""Running OpenFOAM commands: the environment Debian's package needs, logs per step.
+"""Running OpenFOAM commands: the project's corrected build, the environment, logs.
 
 Debian's OpenFOAM v1912 ships binaries in /usr/bin and its etc/ tree in
 /usr/share/openfoam, but no RunFunctions: this module is the small
 replacement (``run_step`` ~ ``runApplication``: one ``log.<name>`` per step,
 refuse to overwrite an existing log, fail loudly with the log's tail).
+
+Which build runs: ``native`` (default), the project's own rebuild of
+twoPhaseEulerFoam and its solver libraries without the ``__restrict__``
+defect (tools/build-native, cached), plus the project's libraries (the
+Johnson-Jackson wall conditions); or ``stock``, Debian's binaries as
+shipped (only for demonstrating the defect), chosen by HOPPERFOAM_BUILD.
+All other utilities (gmshToFoam, checkMesh, setFields, ...) are Debian's.
 """
 
 from __future__ import annotations
 
+import functools
 import os
 import shutil
 import subprocess
 from pathlib import Path
+
+from . import REPO
 
 FOAM_ENV = {
     "WM_PROJECT_DIR": "/usr/share/openfoam",
     "WM_PROJECT": "OpenFOAM",
     "WM_PROJECT_VERSION": "v1912",
 }
+BUILDS = ("native", "stock")
 
 
 class FoamError(RuntimeError):
     """An OpenFOAM step failed or OpenFOAM is not installed."""
 
 
-def foam_env(cwd: Path | None = None) -> dict[str, str]:
+@functools.lru_cache(maxsize=None)
+def native_prefix() -> Path:
+    """The cached corrected build (tools/build-native builds it once, then
+    only prints where it is)."""
+    script = REPO / "tools" / "build-native"
+    proc = subprocess.run([str(script)], capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise FoamError(
+            f"the project's corrected OpenFOAM build is missing and could not be built:\n"
+            f"{proc.stderr.strip()}\nrun tools/bootstrap (it builds it, ~20 min once)"
+        )
+    return Path(proc.stdout.strip().splitlines()[-1])
+
+
+def build_name() -> str:
+    build = os.environ.get("HOPPERFOAM_BUILD", "native")
+    if build not in BUILDS:
+        raise FoamError(f"HOPPERFOAM_BUILD={build!r}: use one of {', '.join(BUILDS)}")
+    return build
+
+
+def build_paths(build: str | None = None) -> tuple[list[Path], list[Path]]:
+    """(PATH entries, LD_LIBRARY_PATH entries) to put first for a build."""
+    build = build or build_name()
+    prefix = native_prefix()
+    if build == "stock":
+        return [], [prefix / "lib-project"]
+    return [prefix / "bin"], [prefix / "lib", prefix / "lib-project"]
+
+
+def foam_env(cwd: Path | None = None, build: str | None = None) -> dict[str, str]:
     env = dict(os.environ)
     env.update(FOAM_ENV)
+    bins, libs = build_paths(build)
+    env["PATH"] = os.pathsep.join([*map(str, bins), env.get("PATH", "")])
+    env["LD_LIBRARY_PATH"] = os.pathsep.join(
+        [*map(str, libs), *filter(None, [env.get("LD_LIBRARY_PATH")])])
     if cwd is not None:
         env["PWD"] = str(Path(cwd).resolve())
     # Debian's build traps floating-point exceptions only when asked: ask, so a
@@ -35,8 +80,20 @@ def foam_env(cwd: Path | None = None) -> dict[str, str]:
     return env
 
 
-def require(executable: str) -> str:
-    path = shutil.which(executable)
+def shell_exports(build: str | None = None) -> str:
+    """Exports under which the OpenFOAM commands are the project's build."""
+    bins, libs = build_paths(build)
+    lines = [f"export {k}={v}" for k, v in FOAM_ENV.items()]
+    if bins:
+        lines.append(f'export PATH={":".join(map(str, bins))}:"$PATH"')
+    lines.append(f'export LD_LIBRARY_PATH={":".join(map(str, libs))}'
+                 '${LD_LIBRARY_PATH:+:"$LD_LIBRARY_PATH"}')
+    lines.append("export FOAM_SIGFPE=true")
+    return "\n".join(lines) + "\n"
+
+
+def require(executable: str, env: dict[str, str] | None = None) -> str:
+    path = shutil.which(executable, path=(env or foam_env()).get("PATH"))
     if path is None:
         raise FoamError(
             f"'{executable}' not found on PATH: install OpenFOAM with ./Allrun "
@@ -57,9 +114,10 @@ def run_step(case: Path, args: list[str], name: str | None = None,
     log = log_path(case, name)
     if log.exists() and not overwrite:
         raise FoamError(f"{log} exists: {name} has already run in {case} (clean the case first)")
-    require(args[0])
+    env = foam_env(case)
+    require(args[0], env)
     with open(log, "w") as fh:
-        proc = subprocess.run(args, cwd=case, env=foam_env(case), stdout=fh,
+        proc = subprocess.run(args, cwd=case, env=env, stdout=fh,
                               stderr=subprocess.STDOUT)
     if proc.returncode != 0:
         raise FoamError(f"{name} failed (exit {proc.returncode}) in {case}:\n{tail(log)}")

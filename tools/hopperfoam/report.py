@@ -100,6 +100,7 @@ def analyze(case: Path) -> dict:
         "wall_model": WALL_MODEL_NOTE,
         "drag": scene.granular.drag,
         "solver": run["solver"],
+        "build": run.get("build", "unknown"),
         "commit": _commit(),
     }
     old = case / RESULTS_JSON

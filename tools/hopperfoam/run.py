@@ -36,6 +36,7 @@ class RunRecord:
     status: str  # "steady", "endTime" or "failed"
     reason: str
     solver: str
+    build: str  # "native" (the project's corrected build) or "stock"
     wall_time_s: float
     sim_time_s: float
     time_steps: int
@@ -94,13 +95,14 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     case = Path(case)
     scene = read_scene(case)
     rc = scene.run
-    exe = foam.require(solver)
+    env = foam.foam_env(case)
+    exe = foam.require(solver, env)
     log = case / series.SOLVER_LOG
     to_full = 1.0 / wedge_fraction(scene.geometry)
 
     t_wall0 = time.monotonic()
     with open(log, "w") as fh:
-        proc = subprocess.Popen([exe], cwd=case, env=foam.foam_env(case),
+        proc = subprocess.Popen([exe], cwd=case, env=env,
                                 stdout=fh, stderr=subprocess.STDOUT)
     status, reason = "endTime", f"reached endTime = {rc.end_time_s:g} s"
     last_report = last_check = 0.0
@@ -130,7 +132,8 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     summary = series.log_summary(log.read_text(errors="replace"))
     if proc.returncode != 0:
         status, reason = "failed", f"{solver} exited with {proc.returncode}"
-    record = RunRecord(status, reason, exe, wall, summary.sim_time_s, summary.time_steps)
+    record = RunRecord(status, reason, exe, foam.build_name(), wall, summary.sim_time_s,
+                       summary.time_steps)
     record.write(case)
     if status == "failed":
         raise RunError(f"{reason} at t = {summary.sim_time_s:g} s; last lines of {log}:\n"

@@ -161,9 +161,12 @@ class Granular:
     """Johnson-Jackson wall specularity coefficient (seed 002 Table 2)."""
     e_wall: float = 0.8
     """Particle-wall restitution (Johnson-Jackson granular-temperature wall)."""
+    wall_model: str = "JohnsonJackson"
+    """Particle wall conditions: 'JohnsonJackson' (the project's own, with
+    specularity and e_wall) or 'partialSlip' (fixed wall_slip_fraction,
+    zero-gradient Theta); see cases/silo/constant/wallModels."""
     wall_slip_fraction: float = 0.1
-    """partialSlip valueFraction that stands in for the Johnson-Jackson slip wall
-    until the project's own condition is built (0 = full slip, 1 = no slip)."""
+    """partialSlip valueFraction (0 = full slip, 1 = no slip), wall_model partialSlip only."""
     max_nut_m2_s: float = 10.0
     """Cap of the frictional (Schaeffer) kinematic viscosity."""
     drag: str = "GidaspowErgunWenYu"
@@ -189,12 +192,22 @@ class Granular:
                 raise SceneError(f"{name} = {v}: must be in [0, 1]")
         if not 0.0 < self.e_wall <= 1.0:
             raise SceneError(f"e_wall = {self.e_wall}: must be in (0, 1]")
+        if self.wall_model not in WALL_MODELS:
+            raise SceneError(
+                f"wall_model = {self.wall_model!r}: choose one of {', '.join(WALL_MODELS)}"
+            )
+        if self.wall_model == "JohnsonJackson" and self.e_wall >= 1.0:
+            raise SceneError(
+                f"e_wall = {self.e_wall}: the Johnson-Jackson wall with the algebraic "
+                "granular temperature needs e_wall < 1 (no wall dissipation, no balance)"
+            )
         if self.drag not in DRAG_MODELS:
             raise SceneError(
                 f"drag = {self.drag!r}: choose one of {', '.join(sorted(DRAG_MODELS))}"
             )
 
 
+WALL_MODELS = ("JohnsonJackson", "partialSlip")
 DRAG_MODELS = {"none", "GidaspowErgunWenYu", "SyamlalOBrien", "WenYu", "Ergun"}
 
 LEVELS: dict[str, float] = {
@@ -217,6 +230,8 @@ class Numerics:
     max_co: float = 0.3
     max_alpha_co: float = 0.3
     max_dt_s: float = 1.0e-3
+    initial_dt_s: float = 1.0e-5
+    """First time step (then adjusted to the Courant limits)."""
     n_outer: int = 3
     n_corr: int = 1
     n_alpha_subcycles: int = 2
@@ -228,7 +243,7 @@ class Numerics:
             )
         if not 1.0 < self.growth <= 1.3:
             raise SceneError(f"growth = {self.growth}: must be in (1, 1.3]")
-        for name in ("max_cell_over_Rs", "max_co", "max_alpha_co", "max_dt_s"):
+        for name in ("max_cell_over_Rs", "max_co", "max_alpha_co", "max_dt_s", "initial_dt_s"):
             _positive(name, getattr(self, name))
         for name in ("n_outer", "n_corr", "n_alpha_subcycles"):
             v = getattr(self, name)

@@ -16,6 +16,20 @@ import numpy as np
 SOLVER_LOG = "log.twoPhaseEulerFoam"
 
 
+def read_field(case: Path, time: str, name: str) -> np.ndarray:
+    """Cell values of a volume field written at ``time`` (PyFoam's parser):
+    shape (cells,) for scalars, (cells, 3) for vectors."""
+    from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
+
+    path = Path(case) / time / name
+    if not path.exists():
+        raise FileNotFoundError(f"{path} not found")
+    internal = ParsedParameterFile(str(path))["internalField"]
+    if internal.isUniform():
+        raise ValueError(f"{path}: internalField is uniform; expected one value per cell")
+    return np.asarray(internal.val, dtype=float)
+
+
 def _start_dirs(case: Path, name: str) -> list[Path]:
     root = Path(case) / "postProcessing" / name
     if not root.is_dir():

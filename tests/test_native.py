@@ -1,0 +1,179 @@
+"""The project's corrected OpenFOAM build (tools/build-native, tools/native/).
+
+Two regression tests for the __restrict__ aliasing defect, each run on the
+project's build (must pass) and on the stock build (must show the defect:
+these are marked ``stock`` and prove the tests can fail), and the
+Johnson-Jackson wall conditions checked face by face against the formulas.
+"""
+
+import math
+import os
+import shutil
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+from conftest import needs_openfoam
+from hopperfoam import REPO, case, foam, run
+from hopperfoam.series import read_field
+
+pytestmark = [needs_openfoam, pytest.mark.solver]
+
+
+def test_second_build_call_builds_nothing():
+    prefix = foam.native_prefix()
+    t0 = time.monotonic()
+    out = subprocess.run([str(REPO / "tools" / "build-native")], capture_output=True,
+                         text=True, check=True).stdout.strip()
+    assert time.monotonic() - t0 < 5.0
+    assert out == str(prefix)
+    for rel in ("bin/twoPhaseEulerFoam", "lib/libphaseCompressibleTurbulenceModels.so",
+                "lib/libcompressibleTwoPhaseSystem.so",
+                "lib/libcompressibleEulerianInterfacialModels.so",
+                "lib-project/libhopperfoamGranularWalls.so"):
+        assert (prefix / rel).is_file(), rel
+
+
+def test_env_makes_the_corrected_solver_the_one_on_path():
+    exports = subprocess.run([str(REPO / ".venv/bin/hopperfoam"), "env"], capture_output=True,
+                             text=True, check=True).stdout
+    script = exports + "command -v twoPhaseEulerFoam; ldd \"$(command -v twoPhaseEulerFoam)\""
+    out = subprocess.run(["bash", "-c", script], capture_output=True, text=True, check=True).stdout
+    prefix = str(foam.native_prefix())
+    lines = out.splitlines()
+    assert lines[0] == f"{prefix}/bin/twoPhaseEulerFoam"
+    for lib in ("libphaseCompressibleTurbulenceModels.so", "libcompressibleTwoPhaseSystem.so"):
+        resolved = [ln for ln in lines if lib in ln]
+        assert resolved and f"{prefix}/lib/{lib}" in resolved[0], resolved
+
+
+# --- field operators in place (tmp storage reuse) ----------------------------
+
+def _field_operators(mesh_case, variant):
+    exe = foam.native_prefix() / "bin" / f"hopperfoamFieldOperatorsTest{variant}"
+    return subprocess.run([str(exe)], cwd=mesh_case, env=foam.foam_env(mesh_case),
+                          capture_output=True, text=True)
+
+
+@pytest.fixture(scope="module")
+def mesh_case(tmp_path_factory, smoke_scene):
+    from hopperfoam import mesh
+
+    path = tmp_path_factory.mktemp("ops") / "mesh"
+    mesh.build(smoke_scene, path)
+    return path
+
+
+def test_field_operators_correct_in_project_build(mesh_case):
+    proc = _field_operators(mesh_case, "")
+    assert proc.returncode == 0, proc.stdout[-2000:]
+    assert "ALL CORRECT" in proc.stdout
+    assert proc.stdout.count("max error 0 in 0 of") == 6
+
+
+@pytest.mark.stock
+def test_field_operators_wrong_with_stock_flags(mesh_case):
+    """The same test compiled with Debian's flags (restrict kept) must fail."""
+    proc = _field_operators(mesh_case, "-stock")
+    assert proc.returncode == 1
+    assert "WRONG RESULTS" in proc.stdout + proc.stderr
+    assert "tensor & tmp<vector>: max error 0 in" not in proc.stdout
+
+
+# --- rotated flat silo: identical physics, one step --------------------------
+
+ANGLE = math.radians(30.0)
+ROT = np.array([[math.cos(ANGLE), 0.0, math.sin(ANGLE)],
+                [0.0, 1.0, 0.0],
+                [-math.sin(ANGLE), 0.0, math.cos(ANGLE)]])  # about y: z -> (sin, 0, cos)
+
+
+def _one_step_pair(tmp_path, smoke_scene):
+    """The flat silo and the same silo rotated by 30 deg (mesh and gravity),
+    both with the fill set, ready for one 1e-7 s step."""
+    scene = smoke_scene.with_overrides(
+        numerics={"initial_dt_s": 1e-7, "max_dt_s": 1e-7},
+        run={"end_time_s": 1e-7, "write_interval_s": 1e-7, "stop_when_steady": False})
+    flat, rotated = tmp_path / "flat", tmp_path / "rotated"
+    case.write(scene, flat)
+    run.prepare(flat)
+    shutil.copytree(flat, rotated)
+    b = ROT @ np.array([0.0, 0.0, 1.0])
+    foam.run_step(rotated, ["transformPoints", "-rotate",
+                            f"((0 0 1) ({b[0]:.17g} {b[1]:.17g} {b[2]:.17g}))"])
+    g = ROT @ np.array([0.0, 0.0, -9.81])
+    text = (rotated / "constant" / "g").read_text()
+    (rotated / "constant" / "g").write_text(
+        text.replace("(0 0 $g_z)", f"({g[0]:.17g} {g[1]:.17g} {g[2]:.17g})"))
+    return flat, rotated
+
+
+def _rotated_back_difference(flat, rotated):
+    for path in (flat, rotated):
+        run.solve(path, poll_s=0.5, report_s=1e9)
+    U_flat = read_field(flat, "1e-07", "U.particles")
+    U_rot = read_field(rotated, "1e-07", "U.particles") @ ROT  # = (ROT^T U)^T
+    diff = np.linalg.norm(U_rot - U_flat, axis=1)
+    return diff, float(np.abs(U_flat).max())
+
+
+def test_rotated_flat_silo_matches_unrotated(tmp_path, smoke_scene):
+    flat, rotated = _one_step_pair(tmp_path, smoke_scene)
+    diff, scale = _rotated_back_difference(flat, rotated)
+    assert scale > 1e-7  # the step did move the particles
+    assert diff.max() < 1e-6 * scale + 1e-9, (diff.max(), scale)
+
+
+@pytest.mark.stock
+def test_rotated_flat_silo_is_wrong_with_stock_solver(tmp_path, smoke_scene, monkeypatch):
+    """Debian's binary: odd cells get velocities orders of magnitude off."""
+    monkeypatch.setenv("HOPPERFOAM_BUILD", "stock")
+    flat, rotated = _one_step_pair(tmp_path, smoke_scene)
+    run.solve(flat, poll_s=0.5, report_s=1e9)  # axis-aligned: runs
+    try:
+        run.solve(rotated, poll_s=0.5, report_s=1e9)
+    except run.RunError:
+        # the wrong velocities wreck the first step (seen: a negative
+        # particle temperature in the energy solve): no result was written
+        assert not (rotated / "1e-07").exists()
+        return
+    U_flat = read_field(flat, "1e-07", "U.particles")
+    diff = np.linalg.norm(read_field(rotated, "1e-07", "U.particles") @ ROT - U_flat, axis=1)
+    odd, even = diff[1::2], diff[0::2]
+    assert odd.max() > 1e3 * max(float(np.abs(U_flat).max()), 1e-9)
+    assert odd.max() > 1e3 * even.max()
+
+
+# --- Johnson-Jackson wall conditions against the formulas --------------------
+
+def test_wall_conditions_match_johnson_jackson(smoke_run):
+    path, _, _ = smoke_run
+    exe = foam.native_prefix() / "bin" / "hopperfoamWallCoeffsTest"
+    proc = subprocess.run([str(exe)], cwd=path, env=foam.foam_env(path), capture_output=True,
+                          text=True)
+    assert proc.returncode == 0, proc.stdout[-2000:]
+    rows = [ln.split()[1:] for ln in proc.stdout.splitlines() if ln.startswith("WALL ")]
+    assert "PATCHES 2" in proc.stdout and len(rows) > 20
+    scene = case.read_scene(path)
+    spec, e_w = scene.granular.specularity, scene.granular.e_wall
+    alpha_max = scene.granular.phi_max
+    data = np.array([[float(v) for v in r[1:]] for r in rows])
+    alpha, g0, theta_w, nut, _nu_fric, delta, f = data[:, :7].T
+    U_old, U_c, n, U_new = (data[:, 7 + 3 * k: 10 + 3 * k] for k in range(4))
+
+    # granular temperature: conduction-free JJ wall balance
+    theta_formula = (2.0 / 3.0) * spec * np.sum(U_old**2, axis=1) / (1.0 - e_w**2)
+    assert np.allclose(theta_w, theta_formula, rtol=1e-6, atol=1e-14)
+    assert theta_w.max() > 0
+
+    # slip: f = c / (c + deltaCoeffs), c = pi sqrt3 phi' alpha g0 sqrt(Theta_w)/(6 alpha_max nu)
+    c = math.pi * math.sqrt(3) / 6 * spec * alpha * g0 * np.sqrt(theta_w) / (alpha_max * nut)
+    assert np.allclose(f, c / (c + delta), rtol=1e-6, atol=1e-12)
+    assert 0 < f.max() < 1
+
+    # the wall velocity is (1 - f) times the tangential cell velocity: the
+    # reference value is zero, not uninitialised memory
+    tangential = U_c - np.sum(U_c * n, axis=1)[:, None] * n
+    assert np.allclose(U_new, (1 - f)[:, None] * tangential, rtol=1e-6, atol=1e-12)
