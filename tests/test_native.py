@@ -7,8 +7,6 @@ Johnson-Jackson wall conditions checked face by face against the formulas.
 """
 
 import math
-import os
-import shutil
 import subprocess
 import time
 
@@ -17,6 +15,7 @@ import pytest
 
 from conftest import needs_openfoam
 from hopperfoam import REPO, case, foam, run
+from hopperfoam.checks import rotated_copy, rotation_about_y
 from hopperfoam.series import read_field
 
 pytestmark = [needs_openfoam, pytest.mark.solver]
@@ -84,10 +83,7 @@ def test_field_operators_wrong_with_stock_flags(mesh_case):
 
 # --- rotated flat silo: identical physics, one step --------------------------
 
-ANGLE = math.radians(30.0)
-ROT = np.array([[math.cos(ANGLE), 0.0, math.sin(ANGLE)],
-                [0.0, 1.0, 0.0],
-                [-math.sin(ANGLE), 0.0, math.cos(ANGLE)]])  # about y: z -> (sin, 0, cos)
+ROT = rotation_about_y(30.0)
 
 
 def _one_step_pair(tmp_path, smoke_scene):
@@ -99,14 +95,7 @@ def _one_step_pair(tmp_path, smoke_scene):
     flat, rotated = tmp_path / "flat", tmp_path / "rotated"
     case.write(scene, flat)
     run.prepare(flat)
-    shutil.copytree(flat, rotated)
-    b = ROT @ np.array([0.0, 0.0, 1.0])
-    foam.run_step(rotated, ["transformPoints", "-rotate",
-                            f"((0 0 1) ({b[0]:.17g} {b[1]:.17g} {b[2]:.17g}))"])
-    g = ROT @ np.array([0.0, 0.0, -9.81])
-    text = (rotated / "constant" / "g").read_text()
-    (rotated / "constant" / "g").write_text(
-        text.replace("(0 0 $g_z)", f"({g[0]:.17g} {g[1]:.17g} {g[2]:.17g})"))
+    rotated_copy(flat, rotated, 30.0)
     return flat, rotated
 
 
@@ -114,7 +103,7 @@ def _rotated_back_difference(flat, rotated):
     for path in (flat, rotated):
         run.solve(path, poll_s=0.5, report_s=1e9)
     U_flat = read_field(flat, "1e-07", "U.particles")
-    U_rot = read_field(rotated, "1e-07", "U.particles") @ ROT  # = (ROT^T U)^T
+    U_rot = read_field(rotated, "1e-07", "U.particles") @ ROT  # rotated back: (ROT^T U)^T
     diff = np.linalg.norm(U_rot - U_flat, axis=1)
     return diff, float(np.abs(U_flat).max())
 

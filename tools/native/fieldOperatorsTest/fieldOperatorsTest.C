@@ -54,33 +54,34 @@ tmp<GeometricField<Type, fvPatchField, volMesh>> randomField
 }
 
 
-template<class Type>
-scalar maxError
-(
-    const GeometricField<Type, fvPatchField, volMesh>& result,
-    const Field<Type>& reference
-)
+//- A tmp copy, whose storage an operator may reuse for its result
+template<class Fld>
+tmp<Fld> tmpOf(const Fld& fld)
 {
-    scalar err = 0;
-    forAll(reference, i)
-    {
-        err = max(err, mag(result[i] - reference[i]));
-    }
-    return err;
+    return tmp<Fld>(new Fld(fld.name(), fld));
 }
 
 
-template<class Type>
-bool report(const word& op, const GeometricField<Type, fvPatchField, volMesh>& r, const Field<Type>& ref)
+//- Compare an operator's result with a per-cell reference; print the errors
+template<class Type, class Reference>
+bool check
+(
+    const word& op,
+    const tmp<GeometricField<Type, fvPatchField, volMesh>>& tresult,
+    const Reference& reference
+)
 {
-    const scalar err = maxError(r, ref);
+    const auto& result = tresult();
+    scalar err = 0;
     label nBad = 0;
-    forAll(ref, i)
+    forAll(result, i)
     {
-        if (mag(r[i] - ref[i]) > 1e-12) ++nBad;
+        const scalar e = mag(result[i] - reference(i));
+        err = max(err, e);
+        if (e > 1e-12) ++nBad;
     }
     Info<< "    " << op << ": max error " << err << " in " << nBad
-        << " of " << ref.size() << " cells" << nl;
+        << " of " << result.size() << " cells" << nl;
     return err < 1e-12;
 }
 
@@ -102,44 +103,19 @@ int main(int argc, char *argv[])
         << mesh.nCells() << " cells:" << nl;
     bool ok = true;
 
-    {
-        vectorField ref(mesh.nCells());
-        forAll(ref, i) ref[i] = T[i] & b[i];
-        tmp<volVectorField> tb(new volVectorField("b", b));
-        ok = report("tensor & tmp<vector>", volVectorField(T & tb), ref) && ok;
-    }
-    {
-        vectorField ref(mesh.nCells());
-        forAll(ref, i) ref[i] = S[i] & b[i];
-        tmp<volVectorField> tb(new volVectorField("b", b));
-        ok = report("symmTensor & tmp<vector>", volVectorField(S & tb), ref) && ok;
-    }
-    {
-        vectorField ref(mesh.nCells());
-        forAll(ref, i) ref[i] = b[i] & T[i];
-        tmp<volVectorField> tb(new volVectorField("b", b));
-        ok = report("tmp<vector> & tensor", volVectorField(tb & T), ref) && ok;
-    }
-    {
-        tensorField ref(mesh.nCells());
-        forAll(ref, i) ref[i] = T[i] & T2[i];
-        tmp<volTensorField> tT(new volTensorField("T", T));
-        ok = report("tmp<tensor> & tensor", volTensorField(tT & T2), ref) && ok;
-    }
-    {
-        tensorField ref(mesh.nCells());
-        forAll(ref, i) ref[i] = T[i] & S[i];
-        tmp<volTensorField> tT(new volTensorField("T", T));
-        ok = report("tmp<tensor> & symmTensor", volTensorField(tT & S), ref) && ok;
-    }
-    {
-        // fvc::reconstruct's exact expression shape: inv(tmp<tensor>) & tmp<vector>
-        vectorField ref(mesh.nCells());
-        forAll(ref, i) ref[i] = inv(T[i]) & b[i];
-        tmp<volTensorField> tT(new volTensorField("T", T));
-        tmp<volVectorField> tb(new volVectorField("b", b));
-        ok = report("inv(tmp<tensor>) & tmp<vector>", volVectorField(inv(tT) & tb), ref) && ok;
-    }
+    ok = check("tensor & tmp<vector>", T & tmpOf(b),
+               [&](label i){ return T[i] & b[i]; }) && ok;
+    ok = check("symmTensor & tmp<vector>", S & tmpOf(b),
+               [&](label i){ return S[i] & b[i]; }) && ok;
+    ok = check("tmp<vector> & tensor", tmpOf(b) & T,
+               [&](label i){ return b[i] & T[i]; }) && ok;
+    ok = check("tmp<tensor> & tensor", tmpOf(T) & T2,
+               [&](label i){ return T[i] & T2[i]; }) && ok;
+    ok = check("tmp<tensor> & symmTensor", tmpOf(T) & S,
+               [&](label i){ return T[i] & S[i]; }) && ok;
+    // fvc::reconstruct's expression shape: inv(tmp<tensor>) & tmp<vector>
+    ok = check("inv(tmp<tensor>) & tmp<vector>", inv(tmpOf(T)) & tmpOf(b),
+               [&](label i){ return inv(T[i]) & b[i]; }) && ok;
 
     if (!ok)
     {
