@@ -18,18 +18,12 @@ from . import REPO, series
 from .analysis import batch_means, cumulative, mass_balance, steady_window
 from .case import read_scene
 from .geometry import fill_volume_m3, wedge_fraction
+from .scene import WALL_MODELS
 from .run import RUN_JSON, RunError
 
 RESULTS_JSON = "results.json"
 W_CSV = "W_t.csv"
 W_PNG = "W_t.png"
-
-WALL_MODEL_NOTE = (
-    "U.particles walls: partialSlip (valueFraction = wall_slip_fraction) stands in "
-    "for the Johnson-Jackson slip wall; Theta walls: zeroGradient (stock v1912 "
-    "JohnsonJacksonParticleSlip/Theta are unusable here, see README)"
-)
-
 
 def analyze(case: Path) -> dict:
     case = Path(case)
@@ -64,6 +58,7 @@ def analyze(case: Path) -> dict:
                            float(discharged[-1] - discharged[0]))
     fill_analytic_kg = scene.granular.phi_0 * rho * fill_volume_m3(scene.geometry)
     alpha = series.field_min_max(case, "alpha.particles")
+    speed = series.field_min_max(case, "mag(U.particles)")
     mesh_report = json.loads((case / "mesh.json").read_text())
 
     results = {
@@ -92,12 +87,15 @@ def analyze(case: Path) -> dict:
         "alpha_min": float(alpha.min.min()),
         "alpha_max": float(alpha.max.max()),
         "phi_max": scene.granular.phi_max,
+        "U_particles_max_m_s": float(speed.max.max()),
+        "U_particles_max_at": speed.max_location[int(np.argmax(speed.max))],
         "cells": mesh_report["cells"],
         "time_steps": run["time_steps"],
         "sim_time_s": run["sim_time_s"],
         "wall_time_s": run["wall_time_s"],
         "run_status": run["status"],
-        "wall_model": WALL_MODEL_NOTE,
+        "wall_model": scene.granular.wall_model,
+        "wall_model_description": WALL_MODELS[scene.granular.wall_model],
         "drag": scene.granular.drag,
         "solver": run["solver"],
         "build": run.get("build", "unknown"),

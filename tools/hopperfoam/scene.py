@@ -207,7 +207,13 @@ class Granular:
             )
 
 
-WALL_MODELS = ("JohnsonJackson", "partialSlip")
+WALL_MODELS = {
+    "JohnsonJackson": "Johnson-Jackson (1987) slip and granular-temperature walls, the "
+                      "project's own (tools/native/granularWalls)",
+    "partialSlip": "partialSlip with a fixed valueFraction, zero-gradient Theta "
+                   "(stand-in, no Johnson-Jackson physics)",
+}
+"""Particle wall models (cases/silo/constant/wallModels/<name>) and what they are."""
 DRAG_MODELS = {"none", "GidaspowErgunWenYu", "SyamlalOBrien", "WenYu", "Ergun"}
 
 LEVELS: dict[str, float] = {
