@@ -17,7 +17,7 @@ def test_subcommand_help_lists_scene_options(cmd, capsys):
     with pytest.raises(SystemExit):
         main([cmd, "--help"])
     out = capsys.readouterr().out
-    for opt in ("--alpha", "--level", "--R", "--set", "--out"):
+    for opt in ("--alpha", "--level", "--mesher", "--R", "--set", "--out"):
         assert opt in out
 
 

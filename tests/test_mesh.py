@@ -68,3 +68,21 @@ def test_parse_check_mesh_failed_checks():
     assert rep.max_skewness == 4.3 and rep.max_non_orthogonality_deg == 71.5
     assert rep.volume_error == pytest.approx(-0.01)
     assert rep.cells == 10
+
+
+@pytest.mark.parametrize("alpha", [10, 20, 30, 40, 50, 60, 70, 80, 90])
+def test_quad_mesher_passes_check_mesh_at_every_angle(tmp_path, smoke_scene, alpha):
+    scene = smoke_scene.with_overrides(geometry={"alpha_deg": alpha},
+                                       numerics={"mesher": "quads"})
+    rep = mesh.build(scene, tmp_path / "m")
+    assert rep.mesh_ok and rep.failed_checks == 0
+    assert abs(rep.volume_error) < 0.01
+    # limits the quad mesher keeps (measured 20-41 deg, skewness <= 1.0 at smoke..medium)
+    assert rep.max_non_orthogonality_deg < 50
+    assert rep.max_skewness < 2
+
+
+def test_block_mesher_on_a_steep_cone_fails_with_a_hint(tmp_path, smoke_scene):
+    scene = smoke_scene.with_overrides(geometry={"alpha_deg": 30})
+    with pytest.raises(Exception, match="mesher=quads"):
+        mesh.build(scene, tmp_path / "m")

@@ -68,3 +68,22 @@ def test_stop_at_edit_keeps_the_include(tmp_path, smoke_run):
     text = dict_path.read_text()
     assert "stopAt          writeNow;" in text
     assert '#include "$FOAM_CASE/constant/sceneDict"' in text
+
+
+def test_steep_cone_smoke_run(tmp_path, smoke_scene):
+    """A true 30 deg cone (sloped faces: needs the corrected build) runs and
+    conserves mass."""
+    from hopperfoam import case, report
+
+    scene = smoke_scene.with_overrides(
+        geometry={"alpha_deg": 30}, numerics={"mesher": "quads"},
+        run={"end_time_s": 0.2, "write_interval_s": 0.1, "stop_when_steady": False,
+             "steady_min_window_s": 0.1})
+    path = tmp_path / "cone30"
+    case.write(scene, path)
+    record = run.run(path)
+    res = report.analyze(path)
+    assert record.status == "endTime" and record.build == "native"
+    assert math.isfinite(res["W_kg_s"]) and 0.03 < res["W_kg_s"] < 0.6
+    assert -1e-9 <= res["alpha_min"] and res["alpha_max"] <= res["phi_max"] + 1e-9
+    assert abs(res["mass_balance_error"]) < 1e-3

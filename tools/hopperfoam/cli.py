@@ -16,7 +16,7 @@ from . import report, run as run_mod
 from . import foam
 from .foam import FoamError
 from .run import RunError
-from .scene import LEVELS, Scene, SceneError
+from .scene import LEVELS, MESHERS, Scene, SceneError
 
 EPILOG = """examples:
   hopperfoam case --alpha 90 --level coarse --out runs/flat
@@ -32,6 +32,9 @@ def _scene_args(p: argparse.ArgumentParser) -> None:
     g.add_argument("--level", choices=list(LEVELS), default="coarse",
                    help="mesh resolution: cell size at the orifice = "
                         + ", ".join(f"{k} R*{v:g}" for k, v in LEVELS.items()) + " (default coarse)")
+    g.add_argument("--mesher", choices=list(MESHERS), default=None,
+                   help="profile mesh: blocks (transfinite, orthogonal at 90 deg; the default) "
+                        "or quads (unstructured quad-dominant, any angle 10..90)")
     g.add_argument("--R", type=float, default=None, metavar="M",
                    help="orifice radius in m (default 0.010)")
     g.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
@@ -51,6 +54,8 @@ def scene_from_args(args: argparse.Namespace) -> Scene:
                                   "numerics": {"level": args.level}}
     if args.R is not None:
         overrides["geometry"]["R_m"] = args.R
+    if args.mesher is not None:
+        overrides["numerics"]["mesher"] = args.mesher
     base = Scene()
     for item in args.set:
         key, sep, value = item.partition("=")

@@ -216,6 +216,8 @@ WALL_MODELS = {
 """Particle wall models (cases/silo/constant/wallModels/<name>) and what they are."""
 DRAG_MODELS = {"none", "GidaspowErgunWenYu", "SyamlalOBrien", "WenYu", "Ergun"}
 
+MESHERS = ("blocks", "quads")
+
 LEVELS: dict[str, float] = {
     "smoke": 1 / 4,
     "coarse": 1 / 8,
@@ -229,6 +231,9 @@ LEVELS: dict[str, float] = {
 class Numerics:
     level: str = "coarse"
     """Mesh resolution level, one of LEVELS (cell size at the orifice / R)."""
+    mesher: str = "blocks"
+    """Profile mesh: 'blocks' (three transfinite quad blocks, orthogonal at 90 deg,
+    fails checkMesh on steep cones) or 'quads' (unstructured quad-dominant, any angle)."""
     growth: float = 1.08
     """Largest size ratio of neighbouring cells along a graded edge."""
     max_cell_over_Rs: float = 1 / 8
@@ -247,6 +252,8 @@ class Numerics:
             raise SceneError(
                 f"level = {self.level!r}: choose one of {', '.join(LEVELS)}"
             )
+        if self.mesher not in MESHERS:
+            raise SceneError(f"mesher = {self.mesher!r}: choose one of {', '.join(MESHERS)}")
         if not 1.0 < self.growth <= 1.3:
             raise SceneError(f"growth = {self.growth}: must be in (1, 1.3]")
         for name in ("max_cell_over_Rs", "max_co", "max_alpha_co", "max_dt_s", "initial_dt_s"):
