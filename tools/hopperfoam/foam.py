@@ -40,11 +40,12 @@ def native_prefix() -> Path:
     """The cached corrected build (tools/build-native builds it once, then
     only prints where it is)."""
     script = REPO / "tools" / "build-native"
-    proc = subprocess.run([str(script)], capture_output=True, text=True)
+    # stderr passes through: a first build (~10 min) shows its progress
+    proc = subprocess.run([str(script)], stdout=subprocess.PIPE, text=True)
     if proc.returncode != 0:
         raise FoamError(
-            f"the project's corrected OpenFOAM build is missing and could not be built:\n"
-            f"{proc.stderr.strip()}\nrun tools/bootstrap (it builds it, ~20 min once)"
+            "the project's corrected OpenFOAM build is missing and could not be built "
+            "(messages above); run tools/bootstrap, which builds it once (~10 min)"
         )
     return Path(proc.stdout.strip().splitlines()[-1])
 
