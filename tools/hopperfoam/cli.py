@@ -13,6 +13,7 @@ from pathlib import Path
 from . import case as case_mod
 from . import mesh as mesh_mod
 from . import report, run as run_mod
+from . import sweep as sweep_mod
 from . import foam
 from .foam import FoamError
 from .run import RunError
@@ -102,6 +103,20 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("clean", help="remove run output, keep mesh and scene")
     p.add_argument("case", type=Path)
 
+    p = sub.add_parser("sweep", help="one case per hopper angle (concurrently), then "
+                       "W(alpha)/W90 against Brown-Richards -> CSV + PNG")
+    p.add_argument("--alpha", type=float, nargs="+", default=list(sweep_mod.ANGLES_DEG),
+                   metavar="DEG", help="angles (default: 90 80 ... 10)")
+    p.add_argument("--level", choices=list(LEVELS), default="coarse")
+    p.add_argument("--mesher", choices=list(MESHERS), default="quads",
+                   help="profile mesh for every angle (default quads: one method at all angles)")
+    p.add_argument("-j", "--jobs", type=int, default=1, help="cases at once (one core each)")
+    p.add_argument("--work", type=Path, default=Path("runs/sweep"), help="where the cases go")
+    p.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
+                   help="scene override passed to every case")
+    p.add_argument("--csv", type=Path, default=Path("validation/W_alpha.csv"))
+    p.add_argument("--png", type=Path, default=Path("validation/W_alpha.png"))
+
     p = sub.add_parser("env", help="print the shell exports under which twoPhaseEulerFoam is "
                        "the project's corrected build: eval \"$(hopperfoam env)\"")
     p.add_argument("--build", choices=foam.BUILDS, default="native",
@@ -147,6 +162,19 @@ def _dispatch(args: argparse.Namespace) -> int:
         _analyze(args.case, None)
     elif args.command == "clean":
         run_mod.clean(args.case)
+    elif args.command == "sweep":
+        extra = ["--mesher", args.mesher] + [a for item in args.set for a in ("--set", item)]
+        cases = sweep_mod.run(args.alpha, args.level, args.work, args.jobs, extra)
+        rows = sweep_mod.table(cases)
+        args.csv.parent.mkdir(parents=True, exist_ok=True)
+        sweep_mod.write_csv(rows, args.csv)
+        sweep_mod.plot(rows, args.png, f"W(alpha)/W90, {args.level}, {args.mesher}")
+        for r in rows:
+            print(f"  alpha {r['alpha_deg']:4g}: {r['status']:6s} W = {r['W_g_s']:7.1f} +- "
+                  f"{r['W_err_g_s']:4.1f} g/s  W/W90 = {r['W_over_W90']:.3f}  "
+                  f"Brown-Richards {r['brown_richards_ratio']:.3f}  wall {r['case_wall_time_s']:.0f} s")
+        print(f"wrote {args.csv}, {args.png}")
+        return 0 if all(r["status"] == "done" for r in rows) else 1
     elif args.command == "env":
         print(foam.shell_exports(args.build), end="")
     return 0

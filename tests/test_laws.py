@@ -1,0 +1,26 @@
+import numpy as np
+import pytest
+
+from hopperfoam.laws import beverloo_kg_s, brown_richards_ratio
+
+
+def test_brown_richards_table_of_the_reference():
+    # shared/reference/README.md
+    table = {10: 1.807, 20: 1.302, 30: 1.098, 40: 0.995, 50: 0.944, 60: 0.926,
+             70: 0.935, 80: 0.964, 90: 1.0}
+    got = brown_richards_ratio(list(table))
+    assert np.allclose(got, list(table.values()), atol=6e-4)
+
+
+def test_brown_richards_minimum_near_61_deg():
+    a = np.linspace(40, 89, 4901)
+    r = brown_richards_ratio(a)
+    assert a[np.argmin(r)] == pytest.approx(61.4, abs=0.1)
+    assert r.min() == pytest.approx(0.926, abs=1e-3)
+
+
+def test_beverloo_order_of_magnitude_for_the_reference_silo():
+    # D = 20 mm, d = 1 mm, rho_B = 0.62 * 2500: about 0.16 kg/s
+    W = beverloo_kg_s(0.020, 0.001, 0.62 * 2500)
+    assert 0.12 < W < 0.20
+    assert beverloo_kg_s(0.001, 0.001, 1500) == 0.0

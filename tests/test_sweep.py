@@ -1,0 +1,36 @@
+import csv
+import io
+import math
+
+import pytest
+
+from conftest import needs_openfoam
+from hopperfoam import sweep
+
+pytestmark = [needs_openfoam, pytest.mark.solver]
+
+SHORT = ["--set", "run.end_time_s=0.2", "--set", "run.write_interval_s=0.1",
+         "--set", "run.stop_when_steady=false", "--set", "run.steady_min_window_s=0.1"]
+
+
+def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
+    # the block mesher cannot mesh a 30 deg cone (checkMesh fails): a broken case
+    out = io.StringIO()
+    cases = sweep.run([30, 90], "smoke", tmp_path / "work", jobs=2,
+                      extra_args=["--mesher", "blocks", *SHORT], report_s=1e9, out=out)
+    by = {c.alpha_deg: c for c in cases}
+    assert by[90].status == "done" and by[90].results["W_kg_s"] > 0
+    assert by[30].status == "failed"
+    assert "checkMesh failed" in by[30].reason
+    assert "alpha = 30: failed" in out.getvalue()
+    assert "1/2 angles done" in out.getvalue()
+
+    rows = sweep.table(cases)
+    path = tmp_path / "W_alpha.csv"
+    sweep.write_csv(rows, path)
+    got = {float(r["alpha_deg"]): r for r in csv.DictReader(open(path))}
+    assert got[90.0]["status"] == "done" and float(got[90.0]["W_over_W90"]) == 1.0
+    assert got[30.0]["status"] == "failed" and math.isnan(float(got[30.0]["W_g_s"]))
+    assert float(got[30.0]["brown_richards_ratio"]) == pytest.approx(1.098, abs=1e-3)
+    sweep.plot(rows, tmp_path / "W_alpha.png", "test")
+    assert (tmp_path / "W_alpha.png").stat().st_size > 10_000

@@ -1,0 +1,170 @@
+"""A sweep over hopper angles: one `hopperfoam all` per angle, concurrently,
+with a status line per case, past failures; then W(alpha)/W90 against
+Brown-Richards as CSV and PNG.
+
+Each case runs in its own process (its output in <work>/<case>.log) so a
+crash of one angle cannot take the others down; the driver reads each case's
+results.json when it is done.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import REPO
+from .laws import brown_richards_ratio
+from .report import RESULTS_JSON
+
+ANGLES_DEG = (90, 80, 70, 60, 50, 40, 30, 20, 10)
+
+
+@dataclass
+class Case:
+    alpha_deg: float
+    path: Path
+    log: Path
+    proc: subprocess.Popen | None = None
+    status: str = "queued"  # queued, running, done, failed
+    reason: str = ""
+    t_start: float = 0.0
+    wall_s: float = 0.0
+    results: dict = field(default_factory=dict)
+
+
+def case_name(alpha_deg: float, level: str) -> str:
+    return f"alpha{alpha_deg:g}_{level}"
+
+
+def run(alphas: list[float], level: str, work: Path, jobs: int = 1, extra_args: list[str] = (),
+        report_s: float = 30.0, out=sys.stdout) -> list[Case]:
+    """Run one case per angle (at most ``jobs`` at once); never raises for a failed case."""
+    work = Path(work)
+    work.mkdir(parents=True, exist_ok=True)
+    exe = str(Path(sys.executable).with_name("hopperfoam"))
+    cases = [Case(a, work / case_name(a, level), work / f"{case_name(a, level)}.log") for a in alphas]
+    queue = list(cases)
+    running: list[Case] = []
+    t0 = time.monotonic()
+    last_report = -math.inf
+    while queue or running:
+        while queue and len(running) < jobs:
+            c = queue.pop(0)
+            cmd = [exe, "all", "--alpha", f"{c.alpha_deg:g}", "--level", level,
+                   "--out", str(c.path), "--force", *extra_args]
+            c.log.write_text(" ".join(cmd) + "\n")
+            c.proc = subprocess.Popen(cmd, stdout=open(c.log, "a"), stderr=subprocess.STDOUT,
+                                      cwd=REPO)
+            c.status, c.t_start = "running", time.monotonic()
+            running.append(c)
+        time.sleep(1.0)
+        for c in list(running):
+            if c.proc.poll() is None:
+                continue
+            running.remove(c)
+            c.wall_s = time.monotonic() - c.t_start
+            _finish(c)
+            print(f"[sweep] alpha = {c.alpha_deg:g}: {c.status}"
+                  f"{'' if c.status == 'done' else ' - ' + c.reason}", file=out, flush=True)
+        if time.monotonic() - last_report >= report_s and running:
+            last_report = time.monotonic()
+            for c in running:
+                print(f"[sweep] alpha = {c.alpha_deg:g}: {_last_progress(c.log)}", file=out, flush=True)
+    done = sum(c.status == "done" for c in cases)
+    print(f"[sweep] {done}/{len(cases)} angles done in {time.monotonic() - t0:.0f} s", file=out,
+          flush=True)
+    return cases
+
+
+def _finish(c: Case) -> None:
+    res = c.path / RESULTS_JSON
+    if c.proc.returncode == 0 and res.exists():
+        c.status, c.results = "done", json.loads(res.read_text())
+        return
+    c.status = "failed"
+    lines = [ln for ln in c.log.read_text(errors="replace").splitlines() if ln.strip()]
+    errors = [ln for ln in lines if "error" in ln.lower()]
+    c.reason = (errors or lines or ["no output"])[-1][:300] + f" (see {c.log})"
+
+
+def _last_progress(log: Path) -> str:
+    for line in reversed(log.read_text(errors="replace").splitlines()):
+        if line.startswith("[hopperfoam] t ="):
+            return line.removeprefix("[hopperfoam] ")
+    return "meshing / starting"
+
+
+FIELDS = ["alpha_deg", "status", "W_g_s", "W_err_g_s", "W_over_W90", "W_over_W90_err",
+          "brown_richards_ratio", "level", "mesher", "cells", "time_steps", "wall_time_s",
+          "case_wall_time_s", "commit", "reason"]
+
+
+def table(cases: list[Case]) -> list[dict]:
+    """Rows of W(alpha) with W/W90 (W90 from the same sweep) and Brown-Richards."""
+    flat = next((c for c in cases if c.alpha_deg == 90 and c.status == "done"), None)
+    W90 = flat.results["W_g_s"] if flat else math.nan
+    W90_err = flat.results["W_err_g_s"] if flat else math.nan
+    rows = []
+    for c in sorted(cases, key=lambda c: c.alpha_deg):
+        r = c.results
+        W = r.get("W_g_s", math.nan)
+        W_err = r.get("W_err_g_s", math.nan)
+        ratio = W / W90
+        rows.append({
+            "alpha_deg": c.alpha_deg, "status": c.status, "W_g_s": W, "W_err_g_s": W_err,
+            "W_over_W90": ratio,
+            "W_over_W90_err": abs(ratio) * math.hypot(W_err / W, W90_err / W90) if c is not flat else 0.0,
+            "brown_richards_ratio": float(brown_richards_ratio(c.alpha_deg)),
+            "level": r.get("level", ""), "mesher": _mesher(c), "cells": r.get("cells", ""),
+            "time_steps": r.get("time_steps", ""), "wall_time_s": r.get("wall_time_s", math.nan),
+            "case_wall_time_s": c.wall_s, "commit": r.get("commit", ""), "reason": c.reason,
+        })
+    return rows
+
+
+def _mesher(c: Case) -> str:
+    scene = c.path / "scene.json"
+    return json.loads(scene.read_text())["numerics"]["mesher"] if scene.exists() else ""
+
+
+def write_csv(rows: list[dict], path: Path) -> None:
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=FIELDS)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+
+
+def plot(rows: list[dict], path: Path, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    a = np.linspace(10, 90, 161)
+    ax.plot(a, brown_richards_ratio(a), "k-", lw=1.2, label="Brown-Richards")
+    ok = [r for r in rows if r["status"] == "done" and math.isfinite(r["W_over_W90"])]
+    if ok:
+        ax.errorbar([r["alpha_deg"] for r in ok], [r["W_over_W90"] for r in ok],
+                    yerr=[r["W_over_W90_err"] for r in ok], fmt="o", color="C3", capsize=3,
+                    label="two-fluid model (this sweep)")
+    for r in rows:
+        if r["status"] != "done":
+            ax.axvline(r["alpha_deg"], color="0.7", ls=":", lw=1)
+            ax.text(r["alpha_deg"], 0.5, " failed", rotation=90, fontsize=7, color="0.4")
+    ax.set_xlabel("hopper half-angle alpha [deg from vertical]")
+    ax.set_ylabel("W(alpha) / W(90)")
+    ax.set_xlim(5, 95)
+    ax.set_title(title)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
