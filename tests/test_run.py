@@ -51,6 +51,7 @@ def test_results_and_plots_written(smoke_run):
         assert key in data
     assert (path / "W_t.csv").read_text().startswith("t_s,W_kg_s,discharged_kg")
     assert (path / "W_t.png").stat().st_size > 10_000
+    assert (path / f"{path.name}.foam").exists()  # ParaView opens the case as it is
 
 
 def test_second_run_refused(smoke_run):

@@ -95,6 +95,7 @@ def write(scene: Scene, out: Path) -> mesh.MeshReport:
         shutil.copy(CASE_TEMPLATE / "Allrun", out / "Allrun")
         (out / "constant" / "sceneDict").write_text(scene_dict_text(scene))
         (out / SCENE_JSON).write_text(json.dumps(scene.to_dict(), indent=2) + "\n")
+        (out / f"{out.name}.foam").touch()  # ParaView opens the case through this file
         return mesh.build(scene, out)
     except BaseException:
         shutil.rmtree(out, ignore_errors=True)  # nothing half-written left behind

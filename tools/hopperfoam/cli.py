@@ -164,16 +164,19 @@ def _dispatch(args: argparse.Namespace) -> int:
         run_mod.clean(args.case)
     elif args.command == "sweep":
         extra = ["--mesher", args.mesher] + [a for item in args.set for a in ("--set", item)]
+        t0 = time.monotonic()
         cases = sweep_mod.run(args.alpha, args.level, args.work, args.jobs, extra)
         rows = sweep_mod.table(cases)
         args.csv.parent.mkdir(parents=True, exist_ok=True)
         sweep_mod.write_csv(rows, args.csv)
+        sweep_mod.write_markdown(rows, args.csv.with_suffix(".md"),
+                                 "hopperfoam " + " ".join(sys.argv[1:]), time.monotonic() - t0)
         sweep_mod.plot(rows, args.png, f"W(alpha)/W90, {args.level}, {args.mesher}")
         for r in rows:
             print(f"  alpha {r['alpha_deg']:4g}: {r['status']:6s} W = {r['W_g_s']:7.1f} +- "
                   f"{r['W_err_g_s']:4.1f} g/s  W/W90 = {r['W_over_W90']:.3f}  "
                   f"Brown-Richards {r['brown_richards_ratio']:.3f}  wall {r['case_wall_time_s']:.0f} s")
-        print(f"wrote {args.csv}, {args.png}")
+        print(f"wrote {args.csv}, {args.csv.with_suffix('.md')}, {args.png}")
         return 0 if all(r["status"] == "done" for r in rows) else 1
     elif args.command == "env":
         print(foam.shell_exports(args.build), end="")

@@ -168,3 +168,26 @@ def plot(rows: list[dict], path: Path, title: str) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: float) -> None:
+    """The sweep's table with the command that made it."""
+    commit = next((r["commit"] for r in rows if r["commit"]), "unknown")
+    lines = [
+        "# W(alpha) against Brown-Richards",
+        "",
+        f"Made by `{command}` (commit {commit}); total wall time {total_wall_s:.0f} s. "
+        "W90 from the same sweep; errors are the batch-means standard errors (statistical only).",
+        "",
+        "| alpha (deg) | status | W (g/s) | W/W90 | Brown-Richards | cells | steps | wall time (s) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['alpha_deg']:g} | {r['status']} | {r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | "
+            f"{r['W_over_W90']:.3f} +- {r['W_over_W90_err']:.3f} | {r['brown_richards_ratio']:.3f} | "
+            f"{r['cells']} | {r['time_steps']} | {r['case_wall_time_s']:.0f} |")
+    failed = [r for r in rows if r["status"] != "done"]
+    for r in failed:
+        lines.append(f"\nalpha = {r['alpha_deg']:g} failed: {r['reason']}")
+    path.write_text("\n".join(lines) + "\n")
