@@ -97,3 +97,10 @@ def test_scene_round_trip_and_overrides():
 def test_invalid_override_raises():
     with pytest.raises(SceneError, match="alpha_deg"):
         Scene().with_overrides(geometry={"alpha_deg": 5})
+
+
+def test_fill_head_sets_the_default_fill_and_must_fit():
+    g = Geometry(alpha_deg=30, fill_head_m=0.3, cylinder_height_m=0.4)
+    assert g.fill_m == pytest.approx(g.hopper_height_m + 0.3)
+    with pytest.raises(SceneError, match="fill_head_m"):
+        Geometry(fill_head_m=0.2, cylinder_height_m=0.18)

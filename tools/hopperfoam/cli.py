@@ -1,4 +1,4 @@
-"""The ``hopperfoam`` command: mesh, case, run, analyze (and all four in a row)."""
+"""The ``hopperfoam`` command: mesh, case, run, analyze, all (the four in a row), sweep, env, clean."""
 
 from __future__ import annotations
 
@@ -187,8 +187,9 @@ def _analyze(case: Path, total_wall_s: float | None) -> None:
     res = report.analyze(case)
     print(f"{case}: {report.summary_line(res)}")
     if res["alpha_deg"] == 90.0 and abs(res["R_m"] - 0.010) < 1e-9:
-        print(f"  measured (seed 002, flat, R = 10 mm): 142.33 +- 0.47 g/s; "
-              f"this run / measured = {res['W_g_s'] / 142.33:.3f}")
+        ref = report.MEASURED_FLAT_W_G_S
+        print(f"  measured (seed 002, flat, R = 10 mm): {ref} +- 0.47 g/s; "
+              f"this run / measured = {res['W_g_s'] / ref:.3f}")
     if total_wall_s is not None:
         print(f"  total wall time (mesh + run + analysis): {total_wall_s:.0f} s")
     print(f"  wrote {case / report.RESULTS_JSON}, {case / report.W_CSV}, {case / report.W_PNG}")

@@ -22,6 +22,8 @@ from .scene import WALL_MODELS
 from .run import RUN_JSON, RunError
 
 RESULTS_JSON = "results.json"
+MEASURED_FLAT_W_G_S = 142.33
+"""Seed 002: flat silo, R = 10 mm, mean of three runs (sd 0.47 g/s)."""
 W_CSV = "W_t.csv"
 W_PNG = "W_t.png"
 
@@ -106,7 +108,9 @@ def analyze(case: Path) -> dict:
     merged.update(results)
     old.write_text(json.dumps(merged, indent=2) + "\n")
     write_w_csv(case / W_CSV, t, W, discharged)
-    plot_w(case / W_PNG, t, W, window, scene.name)
+    flat_reference = scene.geometry.alpha_deg == 90.0 and abs(scene.geometry.R_m - 0.010) < 1e-9
+    plot_w(case / W_PNG, t, W, window, scene.name,
+           reference_g_s=MEASURED_FLAT_W_G_S if flat_reference else None)
     return merged
 
 
@@ -118,7 +122,8 @@ def write_w_csv(path: Path, t: np.ndarray, W: np.ndarray, discharged: np.ndarray
             w.writerow([f"{v:.8g}" for v in row])
 
 
-def plot_w(path: Path, t: np.ndarray, W: np.ndarray, window, title: str) -> None:
+def plot_w(path: Path, t: np.ndarray, W: np.ndarray, window, title: str,
+           reference_g_s: float | None = None) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -135,7 +140,9 @@ def plot_w(path: Path, t: np.ndarray, W: np.ndarray, window, title: str) -> None
                label="steady window" if window.steady else "window (NOT steady)")
     ax.axhline(1e3 * window.W_kg_s, color="C3", lw=1.2,
                label=f"W = {1e3 * window.W_kg_s:.1f} ± {1e3 * window.W_err_kg_s:.1f} g/s")
-    ax.axhline(142.33, color="k", ls="--", lw=1, label="measured 142.33 g/s (seed 002, 90°, R = 10 mm)")
+    if reference_g_s is not None:
+        ax.axhline(reference_g_s, color="k", ls="--", lw=1,
+                   label=f"measured {reference_g_s} g/s (seed 002, 90°, R = 10 mm)")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("solids mass flow rate W [g/s]")
     top = max(1e3 * float(np.percentile(W, 99)), 1e3 * window.W_kg_s) * 1.3

@@ -40,7 +40,9 @@ class Geometry:
     cylinder_height_m: float = 0.18
     """Height of the cylindrical part above the top of the hopper."""
     fill_height_m: float | None = None
-    """Initial bed surface above the orifice plane; default hopper height + 0.15 m."""
+    """Initial bed surface above the orifice plane; default hopper height + fill_head_m."""
+    fill_head_m: float = 0.15
+    """Initial bed surface above the hopper top, used when fill_height_m is unset."""
     tube_length_m: float = 0.02
     """Free-fall tube below the orifice (empty at start), ends in the outlet patch."""
     wedge_angle_deg: float = 5.0
@@ -53,7 +55,8 @@ class Geometry:
                 f"alpha_deg = {a!r}: the hopper half-angle must lie in [10, 90] deg "
                 "(90 = flat-bottomed silo)"
             )
-        for name in ("R_m", "Rs_m", "cylinder_height_m", "tube_length_m", "wedge_angle_deg"):
+        for name in ("R_m", "Rs_m", "cylinder_height_m", "tube_length_m", "wedge_angle_deg",
+                     "fill_head_m"):
             _positive(name, getattr(self, name))
         if self.R_m >= self.Rs_m:
             raise SceneError(
@@ -78,10 +81,10 @@ class Geometry:
                     f"fill_height_m = {self.fill_height_m} m reaches the silo top at "
                     f"{self.top_height_m:.4f} m: lower it or raise cylinder_height_m"
                 )
-        elif self.fill_m >= self.top_height_m:
+        elif self.fill_head_m >= self.cylinder_height_m:
             raise SceneError(
-                f"the default fill ({self.fill_m:.4f} m) reaches the silo top at "
-                f"{self.top_height_m:.4f} m: raise cylinder_height_m above 0.15 m"
+                f"fill_head_m = {self.fill_head_m} m reaches the silo top "
+                f"(cylinder_height_m = {self.cylinder_height_m} m): raise cylinder_height_m"
             )
 
     @property
@@ -100,7 +103,7 @@ class Geometry:
         """Initial bed surface height above the orifice plane."""
         if self.fill_height_m is not None:
             return self.fill_height_m
-        return self.hopper_height_m + 0.15
+        return self.hopper_height_m + self.fill_head_m
 
 
 @dataclass(frozen=True)
