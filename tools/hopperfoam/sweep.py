@@ -89,8 +89,9 @@ def _finish(c: Case) -> None:
         return
     c.status = "failed"
     lines = [ln for ln in c.log.read_text(errors="replace").splitlines() if ln.strip()]
-    errors = [ln for ln in lines if "error" in ln.lower()]
-    c.reason = (errors or lines or ["no output"])[-1][:300] + f" (see {c.log})"
+    # the CLI's own one-line verdict ("hopperfoam all: error: ..."), else the last line
+    verdicts = [ln for ln in lines if ln.startswith("hopperfoam ") and ": error: " in ln]
+    c.reason = (verdicts or lines or ["no output"])[-1][:300] + f" (see {c.log})"
 
 
 def _last_progress(log: Path) -> str:
