@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -130,7 +131,11 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
         raise
     wall = time.monotonic() - t_wall0
     summary = series.log_summary(log.read_text(errors="replace"))
-    if proc.returncode != 0:
+    if proc.returncode < 0:
+        sig = signal.Signals(-proc.returncode).name
+        hint = " (floating-point exception)" if sig == "SIGFPE" else ""
+        status, reason = "failed", f"{solver} killed by {sig}{hint}"
+    elif proc.returncode != 0:
         status, reason = "failed", f"{solver} exited with {proc.returncode}"
     record = RunRecord(status, reason, exe, foam.build_name(), wall, summary.sim_time_s,
                        summary.time_steps)
