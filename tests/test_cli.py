@@ -39,3 +39,16 @@ def test_invalid_scene_gives_clear_error_and_writes_nothing(tmp_path, capsys, ar
 def test_run_on_a_non_case_directory_fails_clearly(tmp_path, capsys):
     assert main(["run", str(tmp_path)]) == 2
     assert "not a hopperfoam case" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("cmd", ["mesh", "case", "run", "analyze", "clean", "all", "sweep", "env"])
+def test_every_option_has_help(cmd):
+    import argparse
+
+    from hopperfoam.cli import build_parser
+
+    subparsers = next(a for a in build_parser()._actions
+                      if isinstance(a, argparse._SubParsersAction))
+    for action in subparsers.choices[cmd]._actions:
+        if action.dest != "help":
+            assert action.help, f"{cmd} {action.option_strings or action.dest} has no help"

@@ -79,7 +79,7 @@ def _parse_value(text: str):
         return text
 
 
-def main(argv: list[str] | None = None) -> int:
+def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="hopperfoam", description="Granular silo/hopper discharge with OpenFOAM "
         "(twoPhaseEulerFoam, kinetic theory).", epilog=EPILOG,
@@ -98,24 +98,27 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("case", type=Path, help="case directory made by `hopperfoam case`")
 
     p = sub.add_parser("analyze", help="W, its steady window and error, mass balance -> results.json")
-    p.add_argument("case", type=Path)
+    p.add_argument("case", type=Path, help="a case that has run")
 
     p = sub.add_parser("clean", help="remove run output, keep mesh and scene")
-    p.add_argument("case", type=Path)
+    p.add_argument("case", type=Path, help="a hopperfoam case directory")
 
     p = sub.add_parser("sweep", help="one case per hopper angle (concurrently), then "
                        "W(alpha)/W90 against Brown-Richards -> CSV + PNG")
     p.add_argument("--alpha", type=float, nargs="+", default=list(sweep_mod.ANGLES_DEG),
                    metavar="DEG", help="angles (default: 90 80 ... 10)")
-    p.add_argument("--level", choices=list(LEVELS), default="coarse")
+    p.add_argument("--level", choices=list(LEVELS), default="coarse",
+                   help="mesh resolution level of every case (default coarse)")
     p.add_argument("--mesher", choices=list(MESHERS), default="quads",
                    help="profile mesh for every angle (default quads: one method at all angles)")
     p.add_argument("-j", "--jobs", type=int, default=1, help="cases at once (one core each)")
     p.add_argument("--work", type=Path, default=Path("runs/sweep"), help="where the cases go")
     p.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                    help="scene override passed to every case")
-    p.add_argument("--csv", type=Path, default=Path("validation/W_alpha.csv"))
-    p.add_argument("--png", type=Path, default=Path("validation/W_alpha.png"))
+    p.add_argument("--csv", type=Path, default=Path("validation/W_alpha.csv"),
+                   help="table of W(alpha) (a .md with the command is written beside it)")
+    p.add_argument("--png", type=Path, default=Path("validation/W_alpha.png"),
+                   help="plot of W(alpha)/W90 against Brown-Richards")
 
     p = sub.add_parser("env", help="print the shell exports under which twoPhaseEulerFoam is "
                        "the project's corrected build: eval \"$(hopperfoam env)\"")
@@ -126,7 +129,11 @@ def main(argv: list[str] | None = None) -> int:
     _scene_args(p)
     _out_args(p)
 
-    args = parser.parse_args(argv)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
     try:
         return _dispatch(args)
     except (SceneError, FoamError, RunError, FileExistsError, FileNotFoundError) as err:
