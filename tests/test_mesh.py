@@ -86,3 +86,33 @@ def test_block_mesher_on_a_steep_cone_fails_with_a_hint(tmp_path, smoke_scene):
     scene = smoke_scene.with_overrides(geometry={"alpha_deg": 30})
     with pytest.raises(Exception, match="mesher=quads"):
         mesh.build(scene, tmp_path / "m")
+
+
+@pytest.mark.parametrize("alpha", [90, 10])
+def test_full_3d_mesh(tmp_path, smoke_scene, alpha):
+    """The 3D mesh: same patches without the wedges, volume within 1 % of the
+    full silo (the revolved faces make a polygon of 32 sides at smoke level),
+    hex-dominant, no cell on the axis."""
+    from PyFoam.RunDictionary.ParsedParameterFile import ParsedBoundaryDict
+
+    scene = smoke_scene.with_overrides(geometry={"alpha_deg": alpha},
+                                       numerics={"mesher": "quads", "mesh_3d": True})
+    case = tmp_path / "m3d"
+    rep = mesh.build(scene, case)
+    assert rep.mesh_ok and rep.failed_checks == 0
+    assert abs(rep.volume_error) < 0.01
+    assert rep.max_non_orthogonality_deg < 50
+    boundary = ParsedBoundaryDict(str(case / "constant/polyMesh/boundary"))
+    types = {name: boundary[name]["type"] for name in boundary.content}
+    assert types == {k: v for k, v in PATCH_TYPES.items() if v != "wedge"}
+    log = (case / "log.checkMesh").read_text()
+    hexes = int(log.split("hexahedra:")[1].split()[0])
+    assert hexes > 0.9 * rep.cells  # hex-dominant (measured 94.6 % at 90 deg, smoke)
+    assert "Number of regions: 1 (OK)" in log
+
+
+def test_3d_needs_the_quad_mesher():
+    from hopperfoam.scene import Numerics, SceneError
+
+    with pytest.raises(SceneError, match="mesh_3d"):
+        Numerics(mesh_3d=True, mesher="blocks")

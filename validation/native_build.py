@@ -23,7 +23,7 @@ import numpy as np
 
 from hopperfoam import case, report, run, series
 from hopperfoam.checks import rotated_copy
-from hopperfoam.geometry import wedge_fraction
+from hopperfoam.geometry import mesh_fraction
 from hopperfoam.scene import Scene
 
 HERE = Path(__file__).resolve().parent
@@ -127,7 +127,8 @@ def plot(rows: list[dict], work: Path) -> None:
     for r, ls in zip(rows, ["-", "--", "-", ":"]):
         path = work / r["run"]
         t, flux = series.patch_flux(path, "solidsOutlet")
-        W = 1e3 * flux / wedge_fraction(case.read_scene(path).geometry)
+        scene = case.read_scene(path)
+        W = 1e3 * flux / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
         ax.plot(t, W, ls, lw=1.2, label=f"{r['run']}: {r['W_g_s']:.1f} ± {r['W_err_g_s']:.1f} g/s")
     ax.axhline(142.33, color="k", ls="--", lw=0.8, label="measured 142.33 g/s (seed 002)")
     ax.set_xlabel("t [s]")

@@ -36,6 +36,9 @@ def _scene_args(p: argparse.ArgumentParser) -> None:
     g.add_argument("--mesher", choices=list(MESHERS), default=None,
                    help="profile mesh: blocks (transfinite, orthogonal at 90 deg; the default) "
                         "or quads (unstructured quad-dominant, any angle 10..90)")
+    g.add_argument("--3d", dest="mesh_3d", action="store_true",
+                   help="full 3D mesh (quad profile revolved around an O-grid core) "
+                        "instead of the 5 deg wedge; implies --mesher quads")
     g.add_argument("--R", type=float, default=None, metavar="M",
                    help="orifice radius in m (default 0.010)")
     g.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
@@ -57,6 +60,8 @@ def scene_from_args(args: argparse.Namespace) -> Scene:
         overrides["geometry"]["R_m"] = args.R
     if args.mesher is not None:
         overrides["numerics"]["mesher"] = args.mesher
+    if args.mesh_3d:
+        overrides["numerics"].update(mesh_3d=True, mesher="quads")
     base = Scene()
     for item in args.set:
         key, sep, value = item.partition("=")

@@ -126,6 +126,12 @@ def wedge_fraction(geo: Geometry) -> float:
     return math.sin(math.radians(geo.wedge_angle_deg)) / (2.0 * math.pi)
 
 
+def mesh_fraction(geo: Geometry, full_3d: bool) -> float:
+    """Fraction of the full silo a mesh covers: 1 in 3D, wedge_fraction for the wedge.
+    Patch fluxes and volumes of the mesh divided by it are those of the full silo."""
+    return 1.0 if full_3d else wedge_fraction(geo)
+
+
 def fill_volume_m3(geo: Geometry) -> float:
     """Full-circle volume of the initial fill (orifice plane up to fill height)."""
     R, Rs, Hc, zf = geo.R_m, geo.Rs_m, geo.hopper_height_m, geo.fill_m

@@ -18,7 +18,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from . import MESH_SKELETON, foam
-from .geometry import profile, wedge_fraction, full_volume_m3
+from .geometry import Grading, full_volume_m3, graded_edge, mesh_fraction, profile
 from .scene import Scene
 
 PATCH_TYPES = {
@@ -59,10 +59,15 @@ def write_msh(scene: Scene, path: Path) -> None:
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.model.add("silo")
-        profile_mesher = {"blocks": _block_profile, "quads": _quad_profile}[scene.numerics.mesher]
-        surfaces, patch_curves = profile_mesher(gmsh, scene)
-        _revolve(gmsh, surfaces, patch_curves, scene.geometry.wedge_angle_deg)
-        gmsh.model.mesh.generate(3)
+        if scene.numerics.mesh_3d:
+            _full_3d(gmsh, scene)
+            gmsh.model.mesh.generate(3)
+            gmsh.model.mesh.removeDuplicateNodes()  # the 360 deg seam and the core interface
+        else:
+            profile_mesher = {"blocks": _block_profile, "quads": _quad_profile}[scene.numerics.mesher]
+            surfaces, patch_curves = profile_mesher(gmsh, scene)
+            _revolve(gmsh, surfaces, patch_curves, scene.geometry.wedge_angle_deg)
+            gmsh.model.mesh.generate(3)
         gmsh.option.setNumber("Mesh.MshFileVersion", 2.2)
         gmsh.option.setNumber("Mesh.Binary", 0)
         gmsh.option.setNumber("Mesh.SaveAll", 0)
@@ -113,7 +118,8 @@ def _block_profile(gmsh, scene: Scene) -> tuple[list[int], dict[str, list[int]]]
     return surfaces, patches
 
 
-def _quad_profile(gmsh, scene: Scene) -> tuple[list[int], dict[str, list[int]]]:
+def _quad_profile(gmsh, scene: Scene, core_r_m: float = 0.0
+                  ) -> tuple[list[int], dict[str, list[int]]]:
     """One unstructured, recombined (quad-dominant) surface for any angle.
 
     Frontal-Delaunay for quads with Blossom recombination; the cell size is
@@ -121,20 +127,39 @@ def _quad_profile(gmsh, scene: Scene) -> tuple[list[int], dict[str, list[int]]]:
     tube, then grows linearly by (growth - 1) per unit length up to the
     largest cell size.  Quality holds across 10-90 deg (no block corner has
     to take the angle alpha).
+
+    With ``core_r_m`` > 0 (the 3D mesh) the profile starts at r = core_r_m
+    instead of the axis; that side is the "core" curve list, with the nodes
+    of ``core_layers`` so the extruded O-grid core matches it.
     """
     geo, num = scene.geometry, scene.numerics
     h0 = num.h_over_R * geo.R_m
     h_max = num.max_cell_over_Rs * geo.Rs_m
     prof = profile(geo, h0, num.growth, h_max)
     g = gmsh.model.geo
+    pts = dict(prof.points)
+    if core_r_m > 0:
+        pts["outlet_axis"] = (core_r_m, -geo.tube_length_m)
+        pts["top_axis"] = (core_r_m, geo.top_height_m)
     ring = ["outlet_axis", "outlet_edge", "orifice_edge", "hopper_top", "top_wall", "top_axis"]
     p = {}
     for k in ring:
-        r, z = prof.points[k]
+        r, z = pts[k]
         p[k] = g.addPoint(r, 0.0, z)
-    names = ["outlet", "tubeWall", "hopperWall", "siloWall", "top", "axis"]
-    c = {name: g.addLine(p[ring[i]], p[ring[(i + 1) % len(ring)]]) for i, name in enumerate(names)}
-    surface = g.addPlaneSurface([g.addCurveLoop([c[n] for n in names])])
+    names = ["outlet", "tubeWall", "hopperWall", "siloWall", "top"]
+    c = {name: g.addLine(p[ring[i]], p[ring[i + 1]]) for i, name in enumerate(names)}
+    if core_r_m > 0:
+        # down the core radius in two transfinite pieces: uniform, then graded
+        (z_mid, lower), upper = core_layers(scene)
+        p_mid = g.addPoint(core_r_m, 0.0, z_mid)
+        c_up = g.addLine(p["top_axis"], p_mid)
+        g.mesh.setTransfiniteCurve(c_up, upper.cells + 1, "Progression", -upper.ratio)
+        c_low = g.addLine(p_mid, p["outlet_axis"])
+        g.mesh.setTransfiniteCurve(c_low, lower + 1)
+        closing = [c_up, c_low]
+    else:
+        closing = [g.addLine(p["top_axis"], p["outlet_axis"])]  # the axis
+    surface = g.addPlaneSurface([g.addCurveLoop([c[n] for n in names] + closing)])
     g.mesh.setRecombine(2, surface)
     g.synchronize()
 
@@ -155,7 +180,82 @@ def _quad_profile(gmsh, scene: Scene) -> tuple[list[int], dict[str, list[int]]]:
         gmsh.option.setNumber(option, 0)
     gmsh.option.setNumber("Mesh.Algorithm", 8)  # Frontal-Delaunay for quads
     gmsh.option.setNumber("Mesh.RecombinationAlgorithm", 1)  # Blossom
-    return [surface], {name: [c[name]] for name in names[:5]}
+    return [surface], {name: [c[name]] for name in names}
+
+
+def core_layers(scene: Scene) -> tuple[tuple[float, int], Grading]:
+    """Axial layers of the 3D core: ((z_mid, uniform cells from the outlet to
+    z_mid = 2 R), graded cells from z_mid to the top)."""
+    geo, num = scene.geometry, scene.numerics
+    z_mid = 2.0 * geo.R_m
+    lower = math.ceil((z_mid + geo.tube_length_m) / (num.h_over_R * geo.R_m) - 1e-9)
+    h = (z_mid + geo.tube_length_m) / lower
+    upper = graded_edge(geo.top_height_m - z_mid, h, num.growth, num.max_cell_over_Rs * geo.Rs_m)
+    return (z_mid, lower), upper
+
+
+def _full_3d(gmsh, scene: Scene) -> None:
+    """The full silo: the quad profile for r > R/2 revolved in four quarters,
+    around an O-grid core r < R/2 (a square with corners on the axes and four
+    ring blocks, all transfinite) extruded along z with the profile's core
+    layers.  Every cell is a hex or, where the profile's recombination left a
+    triangle, a prism; none touches the axis."""
+    geo, num = scene.geometry, scene.numerics
+    h0 = num.h_over_R * geo.R_m
+    r_core = 0.5 * geo.R_m
+    n_phi = max(8, math.ceil(0.5 * math.pi * geo.R_m / h0))  # cells per quarter
+    g = gmsh.model.geo
+    [profile_surface], patch_curves = _quad_profile(gmsh, scene, core_r_m=r_core)
+
+    lateral: dict[str, list[int]] = {name: [] for name in patch_curves}
+    volumes: list[int] = []
+    current = [(2, profile_surface)]
+    order = list(patch_curves)  # the profile's boundary starts with the patches, in order
+    for _ in range(4):
+        out = g.revolve(current, 0, 0, 0, 0, 0, 1, math.pi / 2, numElements=[n_phi], recombine=True)
+        current = [out[0]]
+        volumes.append(out[1][1])
+        for name, (_, tag) in zip(order, out[2:]):
+            lateral[name].append(tag)
+
+    z0 = -geo.tube_length_m
+    centre = g.addPoint(0, 0, z0)
+    square = [g.addPoint(0.55 * r_core * math.cos(k * math.pi / 2),
+                         0.55 * r_core * math.sin(k * math.pi / 2), z0) for k in range(4)]
+    rim = [g.addPoint(r_core * math.cos(k * math.pi / 2), r_core * math.sin(k * math.pi / 2), z0)
+           for k in range(4)]
+    sides = [g.addLine(square[k], square[(k + 1) % 4]) for k in range(4)]
+    arcs = [g.addCircleArc(rim[k], centre, rim[(k + 1) % 4]) for k in range(4)]
+    spokes = [g.addLine(square[k], rim[k]) for k in range(4)]
+    for curve in sides + arcs:
+        g.mesh.setTransfiniteCurve(curve, n_phi + 1)
+    for curve in spokes:
+        g.mesh.setTransfiniteCurve(curve, max(2, math.ceil(0.45 * r_core / h0)) + 1)
+    core = [g.addPlaneSurface([g.addCurveLoop(sides)])]
+    core += [g.addPlaneSurface([g.addCurveLoop([sides[k], spokes[(k + 1) % 4], -arcs[k], -spokes[k]])])
+             for k in range(4)]
+    for surface in core:
+        g.mesh.setTransfiniteSurface(surface)
+        g.mesh.setRecombine(2, surface)
+
+    (z_mid, lower), upper = core_layers(scene)
+    out = g.extrude([(2, s) for s in core], 0, 0, z_mid - z0, numElements=[lower], recombine=True)
+    middle = [out[i - 1] for i, (d, _) in enumerate(out) if d == 3]
+    volumes += [t for d, t in out if d == 3]
+    length = geo.top_height_m - z_mid
+    sizes = upper.sizes(length)
+    heights = [sum(sizes[: i + 1]) / length for i in range(len(sizes))]
+    out = g.extrude(middle, 0, 0, length, numElements=[1] * len(sizes), heights=heights,
+                    recombine=True)
+    tops = [out[i - 1][1] for i, (d, _) in enumerate(out) if d == 3]
+    volumes += [t for d, t in out if d == 3]
+    g.synchronize()
+
+    lateral["outlet"] += core
+    lateral["top"] += tops
+    for name, tags in lateral.items():
+        gmsh.model.setPhysicalName(2, gmsh.model.addPhysicalGroup(2, tags), name)
+    gmsh.model.setPhysicalName(3, gmsh.model.addPhysicalGroup(3, volumes), "silo")
 
 
 def _revolve(gmsh, surfaces: list[int], patch_curves: dict[str, list[int]],
@@ -195,12 +295,12 @@ def build(scene: Scene, case: Path) -> MeshReport:
     msh = case / "silo.msh"
     write_msh(scene, msh)
     foam.run_step(case, ["gmshToFoam", msh.name], overwrite=True)
-    set_patch_types(case)
+    set_patch_types(case, full_3d=scene.numerics.mesh_3d)
     log = foam.run_step(case, ["checkMesh", "-constant"], overwrite=True)
     geo = scene.geometry
     report = parse_check_mesh(
         log.read_text(),
-        analytic_volume_m3=full_volume_m3(geo) * wedge_fraction(geo),
+        analytic_volume_m3=full_volume_m3(geo) * mesh_fraction(geo, scene.numerics.mesh_3d),
         h0_m=scene.numerics.h_over_R * geo.R_m,
     )
     report.write(case / "mesh.json")
@@ -216,8 +316,9 @@ def build(scene: Scene, case: Path) -> MeshReport:
     return report
 
 
-def set_patch_types(case: Path) -> None:
+def set_patch_types(case: Path, full_3d: bool = False) -> None:
     """Give gmshToFoam's patches their types; drop empty leftovers (defaultFaces)."""
+    expected = {k: v for k, v in PATCH_TYPES.items() if not (full_3d and v == "wedge")}
     from PyFoam.RunDictionary.ParsedParameterFile import ParsedBoundaryDict
 
     boundary = ParsedBoundaryDict(str(Path(case) / "constant" / "polyMesh" / "boundary"))
@@ -226,13 +327,13 @@ def set_patch_types(case: Path) -> None:
         if int(patch["nFaces"]) == 0:
             del boundary[name]
             continue
-        if name not in PATCH_TYPES:
+        if name not in expected:
             raise foam.FoamError(f"unexpected patch {name!r} from gmshToFoam")
-        patch["type"] = PATCH_TYPES[name]
+        patch["type"] = expected[name]
         for key in ("physicalType", "inGroups"):
             if key in patch:
                 del patch[key]
-    missing = set(PATCH_TYPES) - set(boundary.content)
+    missing = set(expected) - set(boundary.content)
     if missing:
         raise foam.FoamError(f"gmshToFoam produced no faces for patches {sorted(missing)}")
     boundary.writeFile()

@@ -2,7 +2,7 @@
 
 Reads the case's time series (:mod:`hopperfoam.series`), applies the rules of
 :mod:`hopperfoam.analysis`, and writes what a user reads.  Fluxes and volumes
-of the wedge are scaled to the full silo by 1 / wedge_fraction.
+of the mesh (wedge or 3D) are scaled to the full silo by 1 / mesh_fraction.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import numpy as np
 from . import REPO, series
 from .analysis import batch_means, cumulative, mass_balance, steady_window
 from .case import read_scene
-from .geometry import fill_volume_m3, wedge_fraction
+from .geometry import fill_volume_m3, mesh_fraction
 from .scene import WALL_MODELS
 from .run import RUN_JSON, RunError
 
@@ -37,7 +37,7 @@ def analyze(case: Path) -> dict:
     if run["status"] == "failed":
         raise RunError(f"the run in {case} failed ({run['reason']}): no result to analyze")
 
-    to_full = 1.0 / wedge_fraction(scene.geometry)
+    to_full = 1.0 / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
     rho = scene.material.rho_p_kg_m3
     t, out_flux = series.patch_flux(case, "solidsOutlet")
     t_top, top_flux = series.patch_flux(case, "solidsTop")

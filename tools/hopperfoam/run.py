@@ -23,7 +23,7 @@ from pathlib import Path
 from . import foam, series
 from .analysis import steady_window
 from .case import read_scene
-from .geometry import wedge_fraction
+from .geometry import mesh_fraction
 
 RUN_JSON = "run.json"
 
@@ -99,7 +99,7 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     env = foam.foam_env(case)
     exe = foam.require(solver, env)
     log = case / series.SOLVER_LOG
-    to_full = 1.0 / wedge_fraction(scene.geometry)
+    to_full = 1.0 / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
 
     t_wall0 = time.monotonic()
     with open(log, "w") as fh:

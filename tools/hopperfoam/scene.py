@@ -237,6 +237,9 @@ class Numerics:
     mesher: str = "blocks"
     """Profile mesh: 'blocks' (three transfinite quad blocks, orthogonal at 90 deg,
     fails checkMesh on steep cones) or 'quads' (unstructured quad-dominant, any angle)."""
+    mesh_3d: bool = False
+    """Full 3D mesh instead of the wedge: the quad profile outside a core radius R/2
+    revolved in four quarters, around a structured O-grid core (no cells on the axis)."""
     growth: float = 1.08
     """Largest size ratio of neighbouring cells along a graded edge."""
     max_cell_over_Rs: float = 1 / 8
@@ -257,6 +260,9 @@ class Numerics:
             )
         if self.mesher not in MESHERS:
             raise SceneError(f"mesher = {self.mesher!r}: choose one of {', '.join(MESHERS)}")
+        if self.mesh_3d and self.mesher != "quads":
+            raise SceneError("mesh_3d = true needs mesher = 'quads' (the 3D mesh revolves the "
+                             "quad profile): use --3d, which selects it")
         if not 1.0 < self.growth <= 1.3:
             raise SceneError(f"growth = {self.growth}: must be in (1, 1.3]")
         for name in ("max_cell_over_Rs", "max_co", "max_alpha_co", "max_dt_s", "initial_dt_s"):
