@@ -88,3 +88,22 @@ def test_steep_cone_smoke_run(tmp_path, smoke_scene):
     assert math.isfinite(res["W_kg_s"]) and 0.03 < res["W_kg_s"] < 0.6
     assert -1e-9 <= res["alpha_min"] and res["alpha_max"] <= res["phi_max"] + 1e-9
     assert abs(res["mass_balance_error"]) < 1e-3
+
+
+def test_parallel_smoke_run(tmp_path, smoke_scene):
+    """Two cores: decomposePar, mpirun, the same function objects, the last
+    time reconstructed."""
+    from hopperfoam import case, report
+
+    scene = smoke_scene.with_overrides(
+        run={"end_time_s": 0.1, "write_interval_s": 0.05, "stop_when_steady": False,
+             "steady_min_window_s": 0.05, "n_procs": 2})
+    path = tmp_path / "par"
+    case.write(scene, path)
+    run.run(path)
+    res = report.analyze(path)
+    assert (path / "processor1").is_dir() and (path / "0.1" / "U.particles").exists()
+    assert "nProcs : 2" in (path / "log.twoPhaseEulerFoam").read_text()
+    assert math.isfinite(res["W_kg_s"]) and res["W_kg_s"] > 0
+    assert abs(res["mass_balance_error"]) < 1e-3
+    assert res["alpha_max"] <= res["phi_max"] + 1e-9

@@ -36,3 +36,12 @@ def test_log_summary():
     assert s.sim_time_s == 3e-05
     assert s.execution_time_s == 0.5
     assert s.last_dt_s == 2e-05
+
+
+def test_field_min_max_parallel_format(tmp_path):
+    # parallel runs add the processor of each extreme
+    write(tmp_path / "postProcessing/alphaRange/0/fieldMinMax.dat",
+          "# Time field min location(min) processor max location(max) processor\n"
+          "0.02\talpha.particles \t0.0\t(1 2 3)\t0\t5.9e-01\t(4 5 6)\t1\n")
+    mm = field_min_max(tmp_path, "alpha.particles")
+    assert mm.max[0] == 0.59 and mm.max_location == ["(4 5 6)"]

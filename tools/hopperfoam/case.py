@@ -59,6 +59,7 @@ def scene_entries(scene: Scene) -> list[tuple[str, str, str]]:
         ("nAlphaSubCycles", f"{num.n_alpha_subcycles:d}", "alpha sub-cycles"),
         ("endTime", f"{run.end_time_s:g}", "last simulated time, s (steady stop earlier)"),
         ("writeInterval", f"{run.write_interval_s:g}", "field write interval, s"),
+        ("nProcs", f"{run.n_procs:d}", "cores (decomposeParDict)"),
     ]
 
 

@@ -41,6 +41,8 @@ def _scene_args(p: argparse.ArgumentParser) -> None:
                         "instead of the 5 deg wedge; implies --mesher quads")
     g.add_argument("--R", type=float, default=None, metavar="M",
                    help="orifice radius in m (default 0.010)")
+    g.add_argument("--np", type=int, default=None, metavar="N",
+                   help="cores for the solver (decomposePar + mpirun; default 1)")
     g.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                    help="override any scene field, e.g. --set granular.drag=none "
                         "--set run.end_time_s=1.5 (repeatable)")
@@ -60,6 +62,8 @@ def scene_from_args(args: argparse.Namespace) -> Scene:
         overrides["geometry"]["R_m"] = args.R
     if args.mesher is not None:
         overrides["numerics"]["mesher"] = args.mesher
+    if args.np is not None:
+        overrides["run"] = {"n_procs": args.np}
     if args.mesh_3d:
         overrides["numerics"].update(mesh_3d=True, mesher="quads")
     base = Scene()
@@ -116,7 +120,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="mesh resolution level of every case (default coarse)")
     p.add_argument("--mesher", choices=list(MESHERS), default="quads",
                    help="profile mesh for every angle (default quads: one method at all angles)")
-    p.add_argument("-j", "--jobs", type=int, default=1, help="cases at once (one core each)")
+    p.add_argument("-j", "--jobs", type=int, default=1, help="cases at once")
+    p.add_argument("--np", type=int, default=1, help="cores per case (jobs x np cores in all)")
     p.add_argument("--work", type=Path, default=Path("runs/sweep"), help="where the cases go")
     p.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                    help="scene override passed to every case")
@@ -175,7 +180,8 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "clean":
         run_mod.clean(args.case)
     elif args.command == "sweep":
-        extra = ["--mesher", args.mesher] + [a for item in args.set for a in ("--set", item)]
+        extra = ["--mesher", args.mesher, "--np", str(args.np)]
+        extra += [a for item in args.set for a in ("--set", item)]
         t0 = time.monotonic()
         cases = sweep_mod.run(args.alpha, args.level, args.work, args.jobs, extra)
         rows = sweep_mod.table(cases)

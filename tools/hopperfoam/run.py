@@ -89,6 +89,8 @@ def prepare(case: Path) -> None:
     shutil.rmtree(case / "0", ignore_errors=True)
     shutil.copytree(case / "0.orig", case / "0")
     foam.run_step(case, ["setFields"], overwrite=True)
+    if read_scene(case).run.n_procs > 1:
+        foam.run_step(case, ["decomposePar", "-force"], overwrite=True)
 
 
 def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
@@ -98,12 +100,16 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     rc = scene.run
     env = foam.foam_env(case)
     exe = foam.require(solver, env)
+    command = [exe]
+    if rc.n_procs > 1:
+        command = [foam.require("mpirun", env), "-np", str(rc.n_procs), exe, "-parallel"]
+        env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     log = case / series.SOLVER_LOG
     to_full = 1.0 / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
 
     t_wall0 = time.monotonic()
     with open(log, "w") as fh:
-        proc = subprocess.Popen([exe], cwd=case, env=env,
+        proc = subprocess.Popen(command, cwd=case, env=env,
                                 stdout=fh, stderr=subprocess.STDOUT)
     status, reason = "endTime", f"reached endTime = {rc.end_time_s:g} s"
     last_report = last_check = 0.0
@@ -143,6 +149,8 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     if status == "failed":
         raise RunError(f"{reason} at t = {summary.sim_time_s:g} s; last lines of {log}:\n"
                        f"{foam.tail(log)}")
+    if rc.n_procs > 1:  # the last state as a serial case (ParaView, field readers)
+        foam.run_step(case, ["reconstructPar", "-latestTime"], overwrite=True)
     print(f"[hopperfoam] solver done: {reason}; {summary.time_steps} steps, "
           f"t = {summary.sim_time_s:.4g} s, wall {wall:.0f} s", file=out, flush=True)
     return record
@@ -188,7 +196,7 @@ def clean(case: Path) -> None:
     """Remove everything a run wrote; keep the mesh, 0.orig and the scene."""
     case = Path(case)
     read_scene(case)  # refuse to clean a directory that is not a hopperfoam case
-    for d in time_dirs(case):
+    for d in time_dirs(case) + list(case.glob("processor*")):
         shutil.rmtree(d)
     for name in ("postProcessing",):
         shutil.rmtree(case / name, ignore_errors=True)

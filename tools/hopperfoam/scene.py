@@ -281,6 +281,8 @@ class Numerics:
 class RunControl:
     end_time_s: float = 3.0
     """Upper bound of simulated time; the run stops earlier once W is steady."""
+    n_procs: int = 1
+    """Cores for the solver (> 1: decomposePar, mpirun, reconstructPar of the last time)."""
     write_interval_s: float = 0.25
     stop_when_steady: bool = True
     steady_min_window_s: float = 0.5
@@ -294,6 +296,8 @@ class RunControl:
         for name in ("end_time_s", "write_interval_s", "steady_min_window_s", "steady_rel_err",
                      "steady_drift_tol"):
             _positive(name, getattr(self, name))
+        if not (isinstance(self.n_procs, int) and self.n_procs >= 1):
+            raise SceneError(f"n_procs = {self.n_procs!r}: must be an integer >= 1")
 
 
 @dataclass(frozen=True)

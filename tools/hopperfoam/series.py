@@ -77,7 +77,10 @@ class MinMax:
     max_location: list[str]
 
 
-_MINMAX_ROW = re.compile(r"^(\S+)\s+(\S+)\s+(\S+)\s+(\([^)]*\))\s+(\S+)\s+(\([^)]*\))")
+# time field min (location) [processor] max (location) [processor]; the
+# processor columns appear in parallel runs
+_MINMAX_ROW = re.compile(
+    r"^(\S+)\s+(\S+)\s+(\S+)\s+(\([^)]*\))(?:\s+\d+)?\s+(\S+)\s+(\([^)]*\))")
 
 
 def field_min_max(case: Path, field: str, name: str = "alphaRange") -> MinMax:
