@@ -8,7 +8,7 @@ def test_help_explains_every_subcommand(capsys):
         main(["--help"])
     assert exc.value.code == 0
     out = capsys.readouterr().out
-    for cmd in ("mesh", "case", "run", "analyze", "all", "clean"):
+    for cmd in ("mesh", "case", "run", "analyze", "all", "clean", "sweep", "vtk", "env"):
         assert cmd in out
 
 
@@ -41,7 +41,7 @@ def test_run_on_a_non_case_directory_fails_clearly(tmp_path, capsys):
     assert "not a hopperfoam case" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("cmd", ["mesh", "case", "run", "analyze", "clean", "all", "sweep", "env"])
+@pytest.mark.parametrize("cmd", ["mesh", "case", "run", "analyze", "clean", "all", "sweep", "vtk", "env"])
 def test_every_option_has_help(cmd):
     import argparse
 

@@ -54,6 +54,14 @@ def test_results_and_plots_written(smoke_run):
     assert (path / f"{path.name}.foam").exists()  # ParaView opens the case as it is
 
 
+def test_vtk_of_the_last_time(smoke_run):
+    from hopperfoam.cli import main
+
+    path, _, _ = smoke_run
+    assert main(["vtk", str(path)]) == 0
+    assert list((path / "VTK").glob("*.vt*")), "foamToVTK wrote nothing"
+
+
 def test_second_run_refused(smoke_run):
     path, _, _ = smoke_run
     with pytest.raises(RunError, match="already been run"):

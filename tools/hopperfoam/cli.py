@@ -1,4 +1,4 @@
-"""The ``hopperfoam`` command: mesh, case, run, analyze, all (the four in a row), sweep, env, clean."""
+"""The ``hopperfoam`` command: mesh, case, run, analyze, all (the four in a row), sweep, vtk, env, clean."""
 
 from __future__ import annotations
 
@@ -112,6 +112,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("clean", help="remove run output, keep mesh and scene")
     p.add_argument("case", type=Path, help="a hopperfoam case directory")
 
+    p = sub.add_parser("vtk", help="write VTK of the last time for a quick look (foamToVTK)")
+    p.add_argument("case", type=Path, help="a case that has run")
+
     p = sub.add_parser("sweep", help="one case per hopper angle (concurrently), then "
                        "W(alpha)/W90 against Brown-Richards -> CSV + PNG")
     p.add_argument("--alpha", type=float, nargs="+", default=list(sweep_mod.ANGLES_DEG),
@@ -179,6 +182,10 @@ def _dispatch(args: argparse.Namespace) -> int:
         _analyze(args.case, None)
     elif args.command == "clean":
         run_mod.clean(args.case)
+    elif args.command == "vtk":
+        case_mod.read_scene(args.case)  # a hopperfoam case
+        log = foam.run_step(args.case, ["foamToVTK", "-latestTime"], overwrite=True)
+        print(f"wrote {args.case / 'VTK'} (log: {log})")
     elif args.command == "sweep":
         extra = ["--mesher", args.mesher, "--np", str(args.np)]
         extra += [a for item in args.set for a in ("--set", item)]
