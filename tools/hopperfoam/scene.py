@@ -311,7 +311,8 @@ class Scene:
     @property
     def name(self) -> str:
         g = self.geometry
-        return f"alpha{g.alpha_deg:g}_R{g.R_m * 1e3:g}mm_{self.numerics.level}"
+        suffix = "_3d" if self.numerics.mesh_3d else ""
+        return f"alpha{g.alpha_deg:g}_R{g.R_m * 1e3:g}mm_{self.numerics.level}{suffix}"
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
