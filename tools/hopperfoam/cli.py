@@ -211,8 +211,8 @@ def _dispatch(args: argparse.Namespace) -> int:
 def _analyze(case: Path, total_wall_s: float | None) -> None:
     res = report.analyze(case)
     print(f"{case}: {report.summary_line(res)}")
-    if res["alpha_deg"] == 90.0 and abs(res["R_m"] - 0.010) < 1e-9:
-        ref = report.MEASURED_FLAT_W_G_S
+    ref = report.measured_w_g_s(res["alpha_deg"], res["R_m"])
+    if ref is not None:
         print(f"  measured (seed 002, flat, R = 10 mm): {ref} +- 0.47 g/s; "
               f"this run / measured = {res['W_g_s'] / ref:.3f}")
     if total_wall_s is not None:

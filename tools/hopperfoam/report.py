@@ -24,6 +24,12 @@ from .run import RUN_JSON, RunError
 RESULTS_JSON = "results.json"
 MEASURED_FLAT_W_G_S = 142.33
 """Seed 002: flat silo, R = 10 mm, mean of three runs (sd 0.47 g/s)."""
+
+
+def measured_w_g_s(alpha_deg: float, R_m: float) -> float | None:
+    """The measured W for this geometry, where seed 002 gives one (the flat silo
+    at R = 10 mm), else None."""
+    return MEASURED_FLAT_W_G_S if alpha_deg == 90.0 and abs(R_m - 0.010) < 1e-9 else None
 W_CSV = "W_t.csv"
 W_PNG = "W_t.png"
 
@@ -69,6 +75,8 @@ def analyze(case: Path) -> dict:
         "alpha_deg": scene.geometry.alpha_deg,
         "R_m": scene.geometry.R_m,
         "level": scene.numerics.level,
+        "mesher": scene.numerics.mesher,
+        "mesh_3d": scene.numerics.mesh_3d,
         "W_kg_s": window.W_kg_s,
         "W_err_kg_s": window.W_err_kg_s,
         "W_g_s": 1e3 * window.W_kg_s,
@@ -108,9 +116,8 @@ def analyze(case: Path) -> dict:
     merged.update(results)
     old.write_text(json.dumps(merged, indent=2) + "\n")
     write_w_csv(case / W_CSV, t, W, discharged)
-    flat_reference = scene.geometry.alpha_deg == 90.0 and abs(scene.geometry.R_m - 0.010) < 1e-9
     plot_w(case / W_PNG, t, W, window, scene.name,
-           reference_g_s=MEASURED_FLAT_W_G_S if flat_reference else None)
+           reference_g_s=measured_w_g_s(scene.geometry.alpha_deg, scene.geometry.R_m))
     return merged
 
 

@@ -80,7 +80,7 @@ def time_dirs(case: Path) -> list[Path]:
 def prepare(case: Path) -> None:
     """Fresh 0/ from 0.orig and the initial fill (setFields)."""
     case = Path(case)
-    read_scene(case)  # refuse a directory that is not a hopperfoam case
+    scene = read_scene(case)  # refuses a directory that is not a hopperfoam case
     if (case / series.SOLVER_LOG).exists() or any(float(d.name) > 0 for d in time_dirs(case)):
         raise RunError(
             f"{case} has already been run (log or time directories present): "
@@ -89,7 +89,7 @@ def prepare(case: Path) -> None:
     shutil.rmtree(case / "0", ignore_errors=True)
     shutil.copytree(case / "0.orig", case / "0")
     foam.run_step(case, ["setFields"], overwrite=True)
-    if read_scene(case).run.n_procs > 1:
+    if scene.run.n_procs > 1:
         foam.run_step(case, ["decomposePar", "-force"], overwrite=True)
 
 

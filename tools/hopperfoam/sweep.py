@@ -59,8 +59,8 @@ def run(alphas: list[float], level: str, work: Path, jobs: int = 1, extra_args: 
             cmd = [exe, "all", "--alpha", f"{c.alpha_deg:g}", "--level", level,
                    "--out", str(c.path), "--force", *extra_args]
             c.log.write_text(" ".join(cmd) + "\n")
-            c.proc = subprocess.Popen(cmd, stdout=open(c.log, "a"), stderr=subprocess.STDOUT,
-                                      cwd=REPO)
+            with open(c.log, "a") as log:  # the child keeps its own descriptor
+                c.proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=REPO)
             c.status, c.t_start = "running", time.monotonic()
             running.append(c)
         time.sleep(1.0)
@@ -122,16 +122,11 @@ def table(cases: list[Case]) -> list[dict]:
             "W_over_W90": ratio,
             "W_over_W90_err": abs(ratio) * math.hypot(W_err / W, W90_err / W90) if c is not flat else 0.0,
             "brown_richards_ratio": float(brown_richards_ratio(c.alpha_deg)),
-            "level": r.get("level", ""), "mesher": _mesher(c), "cells": r.get("cells", ""),
+            "level": r.get("level", ""), "mesher": r.get("mesher", ""), "cells": r.get("cells", ""),
             "time_steps": r.get("time_steps", ""), "wall_time_s": r.get("wall_time_s", math.nan),
             "case_wall_time_s": c.wall_s, "commit": r.get("commit", ""), "reason": c.reason,
         })
     return rows
-
-
-def _mesher(c: Case) -> str:
-    scene = c.path / "scene.json"
-    return json.loads(scene.read_text())["numerics"]["mesher"] if scene.exists() else ""
 
 
 def write_csv(rows: list[dict], path: Path) -> None:
