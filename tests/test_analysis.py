@@ -103,3 +103,30 @@ def test_transient_too_recent_is_not_steady():
     w = steady_window(t, W, min_window_s=0.5)
     assert w.steady and w.t_start_s >= 0.29
     assert w.W_kg_s == pytest.approx(0.15, rel=1e-3)
+
+
+def test_correlated_batches_inflate_the_error_to_honest_coverage():
+    # a slowly wandering rate (AR(1) over 0.05 s blocks, coefficient 0.9, i.e. a
+    # correlation time of ~0.5 s): neighbouring 0.15 s batches are alike, so the
+    # plain batch-means SE is too small; the inflated one must cover the true mean
+    from hopperfoam.analysis import autocorrelation_inflation, lag1_autocorrelation
+
+    t = np.arange(1, 15001) * 1e-4  # 1.5 s
+    rng = np.random.default_rng(3)
+    plain, inflated = [], []
+    for _ in range(200):
+        x = np.empty(30)
+        x[0] = rng.standard_normal() / math.sqrt(1 - 0.81)
+        for i in range(1, 30):
+            x[i] = 0.9 * x[i - 1] + rng.standard_normal()
+        W = 0.3 + 0.01 * np.repeat(x, 500)
+        w = window = steady_window(t, W, min_window_s=1.5, drift_tol=10.0)
+        dev = abs(window.W_kg_s - 0.3)
+        plain.append(dev < 2 * w.batch_se_kg_s / autocorrelation_inflation(w.batch_r1))
+        inflated.append(dev < 2 * w.W_err_kg_s)
+    assert np.mean(plain) < 0.8  # the plain SE under-covers
+    assert np.mean(inflated) > np.mean(plain) + 0.1
+    assert lag1_autocorrelation(np.r_[np.ones(5), -np.ones(5)]) > 0.5
+    assert lag1_autocorrelation(np.array([1.0, -1.0] * 5)) < -0.5
+    assert autocorrelation_inflation(-0.5) == 1.0
+    assert autocorrelation_inflation(0.99) == pytest.approx(3.0)

@@ -67,7 +67,7 @@ def test_drag_none_is_an_empty_table():
 def test_fill_height_follows_geometry():
     s = Scene().with_overrides(geometry={"alpha_deg": 60})
     entries = {n: v for n, v, _ in scene_entries(s)}
-    assert float(entries["fillHeight"]) == pytest.approx(s.geometry.hopper_height_m + 0.15, rel=1e-5)
+    assert float(entries["fillHeight"]) == pytest.approx(s.geometry.hopper_height_m + s.geometry.fill_head_m, rel=1e-5)
 
 
 def test_each_wall_model_defines_both_conditions():

@@ -26,10 +26,10 @@ def test_graded_edge_uniform_when_short():
 
 
 def test_volumes_flat_and_cone():
-    flat = Geometry(alpha_deg=90)
+    flat = Geometry(alpha_deg=90, cylinder_height_m=0.18, fill_head_m=0.15)
     assert full_volume_m3(flat) == pytest.approx(
         math.pi * 0.01**2 * 0.02 + math.pi * 0.0865**2 * 0.18)
-    cone = Geometry(alpha_deg=45)
+    cone = Geometry(alpha_deg=45, cylinder_height_m=0.18, fill_head_m=0.15)
     Hc = 0.0765
     frustum = math.pi * Hc * (0.01**2 + 0.01 * 0.0865 + 0.0865**2) / 3
     assert full_volume_m3(cone) == pytest.approx(math.pi * 0.01**2 * 0.02 + frustum

@@ -76,7 +76,7 @@ def test_hopper_height():
     # seed geometry: about 43 cm tall at 10 deg
     assert g.hopper_height_m == pytest.approx((0.0865 - 0.010) / math.tan(math.radians(10)))
     assert 0.42 < g.hopper_height_m < 0.44
-    assert g.fill_m == pytest.approx(g.hopper_height_m + 0.15)
+    assert g.fill_m == pytest.approx(g.hopper_height_m + g.fill_head_m)
 
 
 def test_chialvo_sundaresan_value_of_seed_002():

@@ -14,7 +14,10 @@ is the mass it discharged divided by its duration.
 2. The window [t_s, t_end] from there on must be at least ``min_window`` long,
    else the series is not (yet) steady.
 3. Split it into ``n_batches`` = 10 equal batches: W is the window mean, its
-   uncertainty the batch-means standard error, and the window counts as
+   uncertainty the batch-means standard error (inflated by
+   sqrt((1 + r1) / (1 - r1)) when the lag-1 autocorrelation r1 of the batch
+   means is positive, r1 capped at 0.8: a slow oscillation makes neighbouring
+   batches alike and the plain standard error too small), and the window counts as
    steady when the least-squares trend of the batch means is either not
    significant (|slope / standard error| below the two-sided 95 % Student-t
    value) or negligible (drift across the window below ``drift_tol`` x W).
@@ -67,6 +70,8 @@ class SteadyWindow:
     """Change of the fitted trend line across the window."""
     batch_se_kg_s: float
     batch_means_kg_s: list[float]
+    batch_r1: float = 0.0
+    """Lag-1 autocorrelation of the batch means (the SE is inflated when > 0)."""
 
     @property
     def length_s(self) -> float:
@@ -86,7 +91,8 @@ def window_stats(t: np.ndarray, mass: np.ndarray, t_start: float,
     t_end = float(t[-1])
     means = batch_means(t, mass, t_start, t_end, n_batches)
     W = float((np.interp(t_end, t, mass) - np.interp(t_start, t, mass)) / (t_end - t_start))
-    err = float(np.std(means, ddof=1) / math.sqrt(n_batches))
+    r1 = lag1_autocorrelation(means)
+    err = float(np.std(means, ddof=1) / math.sqrt(n_batches)) * autocorrelation_inflation(r1)
     x = np.arange(n_batches, dtype=float)
     x -= x.mean()
     slope = float(np.dot(x, means - means.mean()) / np.dot(x, x))
@@ -103,8 +109,25 @@ def window_stats(t: np.ndarray, mass: np.ndarray, t_start: float,
         t_start_s=float(t_start), t_end_s=t_end, W_kg_s=W,
         W_err_kg_s=math.hypot(err, drift / math.sqrt(12.0)) if significant else err,
         trend_t=trend, drift_kg_s=drift, batch_se_kg_s=err,
-        batch_means_kg_s=[float(v) for v in means],
+        batch_means_kg_s=[float(v) for v in means], batch_r1=r1,
     )
+
+
+R1_CAP = 0.8
+"""Largest lag-1 autocorrelation used for the inflation (a factor of 3)."""
+
+
+def lag1_autocorrelation(x: np.ndarray) -> float:
+    """Sample lag-1 autocorrelation (0 for a constant series)."""
+    d = np.asarray(x, float) - np.mean(x)
+    den = float(np.dot(d, d))
+    return float(np.dot(d[:-1], d[1:]) / den) if den > 0 else 0.0
+
+
+def autocorrelation_inflation(r1: float) -> float:
+    """Factor on the batch-means standard error for correlated batches (AR(1) model)."""
+    r = min(max(r1, 0.0), R1_CAP)
+    return math.sqrt((1 + r) / (1 - r))
 
 
 def mser_truncation(means: np.ndarray) -> int:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import os
 import shutil
 import sys
 import time
@@ -123,7 +124,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="mesh resolution level of every case (default coarse)")
     p.add_argument("--mesher", choices=list(MESHERS), default="quads",
                    help="profile mesh for every angle (default quads: one method at all angles)")
-    p.add_argument("-j", "--jobs", type=int, default=1, help="cases at once")
+    p.add_argument("-j", "--jobs", type=int, default=None,
+                   help="cases at once (default: cores / --np)")
     p.add_argument("--np", type=int, default=1, help="cores per case (jobs x np cores in all)")
     p.add_argument("--work", type=Path, default=Path("runs/sweep"), help="where the cases go")
     p.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
@@ -190,7 +192,8 @@ def _dispatch(args: argparse.Namespace) -> int:
         extra = ["--mesher", args.mesher, "--np", str(args.np)]
         extra += [a for item in args.set for a in ("--set", item)]
         t0 = time.monotonic()
-        cases = sweep_mod.run(args.alpha, args.level, args.work, args.jobs, extra)
+        jobs = args.jobs or max(1, (os.cpu_count() or 1) // args.np)
+        cases = sweep_mod.run(args.alpha, args.level, args.work, jobs, extra)
         rows = sweep_mod.table(cases)
         args.csv.parent.mkdir(parents=True, exist_ok=True)
         sweep_mod.write_csv(rows, args.csv)

@@ -86,9 +86,11 @@ def analyze(case: Path) -> dict:
         "steady_trend_t": window.trend_t,
         "steady_drift_kg_s": window.drift_kg_s,
         "batch_se_kg_s": window.batch_se_kg_s,
+        "batch_r1": window.batch_r1,
         "steady_rule": "MSER-truncated start-up, window >= steady_min_window_s, 10 batch "
                        "means without significant or with < steady_drift_tol drift; "
-                       "W_err = batch-means SE (+ drift/sqrt12 if the trend is significant)",
+                       "W_err = batch-means SE x sqrt((1+r1)/(1-r1)) for lag-1 "
+                       "autocorrelation r1 > 0 (+ drift/sqrt12 if the trend is significant)",
         "mass_balance_error": balance.error,
         "mass_initial_kg": balance.initial_kg,
         "mass_final_kg": balance.final_kg,

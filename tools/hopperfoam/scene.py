@@ -37,12 +37,14 @@ class Geometry:
     """Orifice (outlet) radius."""
     Rs_m: float = 0.0865
     """Silo (cylinder) inner radius, seed 002."""
-    cylinder_height_m: float = 0.18
+    cylinder_height_m: float = 0.36
     """Height of the cylindrical part above the top of the hopper."""
     fill_height_m: float | None = None
     """Initial bed surface above the orifice plane; default hopper height + fill_head_m."""
-    fill_head_m: float = 0.15
-    """Initial bed surface above the hopper top, used when fill_height_m is unset."""
+    fill_head_m: float = 0.30
+    """Initial bed surface above the hopper top, used when fill_height_m is unset.
+    0.30 m: the flat silo's W is independent of the head from there on
+    (validation/fill_height.md: 0.15 m read 5 % high)."""
     tube_length_m: float = 0.02
     """Free-fall tube below the orifice (empty at start), ends in the outlet patch."""
     wedge_angle_deg: float = 5.0
@@ -234,9 +236,10 @@ LEVELS: dict[str, float] = {
 class Numerics:
     level: str = "coarse"
     """Mesh resolution level, one of LEVELS (cell size at the orifice / R)."""
-    mesher: str = "blocks"
-    """Profile mesh: 'blocks' (three transfinite quad blocks, orthogonal at 90 deg,
-    fails checkMesh on steep cones) or 'quads' (unstructured quad-dominant, any angle)."""
+    mesher: str = "quads"
+    """Profile mesh: 'quads' (unstructured quad-dominant, every angle 10-90 deg: the
+    default, so all angles share one method) or 'blocks' (three transfinite quad
+    blocks, orthogonal at 90 deg, fails checkMesh on steep cones)."""
     mesh_3d: bool = False
     """Full 3D mesh instead of the wedge: the quad profile outside a core radius R/2
     revolved in four quarters, around a structured O-grid core (no cells on the axis)."""
@@ -279,14 +282,15 @@ class Numerics:
 
 @dataclass(frozen=True)
 class RunControl:
-    end_time_s: float = 3.0
+    end_time_s: float = 4.0
     """Upper bound of simulated time; the run stops earlier once W is steady."""
     n_procs: int = 1
     """Cores for the solver (> 1: decomposePar, mpirun, reconstructPar of the last time)."""
     write_interval_s: float = 0.25
     stop_when_steady: bool = True
-    steady_min_window_s: float = 0.5
-    """Shortest steady window that may stop the run."""
+    steady_min_window_s: float = 1.5
+    """Shortest steady window that may stop the run: 1.5 s spans more than one
+    period of the slow (~1 s) oscillation of W in steep cones (fill_height.md)."""
     steady_rel_err: float = 0.02
     """Stop once the uncertainty of W is below this fraction of W."""
     steady_drift_tol: float = 0.01
