@@ -54,6 +54,8 @@ def scene_entries(scene: Scene) -> list[tuple[str, str, str]]:
         ("maxAlphaCo", f"{num.max_alpha_co:g}", "phase-fraction Courant limit"),
         ("maxDeltaT", f"{num.max_dt_s:g}", "largest time step, s"),
         ("initialDeltaT", f"{num.initial_dt_s:g}", "first time step, s"),
+        ("faceMomentum", "yes" if num.face_momentum else "no",
+         "momentum at the faces (twoPhaseEulerFoam pUf)"),
         ("nOuter", f"{num.n_outer:d}", "PIMPLE outer correctors"),
         ("nCorr", f"{num.n_corr:d}", "PIMPLE pressure correctors"),
         ("nAlphaSubCycles", f"{num.n_alpha_subcycles:d}", "alpha sub-cycles"),

@@ -149,8 +149,8 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     if status == "failed":
         raise RunError(f"{reason} at t = {summary.sim_time_s:g} s; last lines of {log}:\n"
                        f"{foam.tail(log)}")
-    if rc.n_procs > 1:  # the last state as a serial case (ParaView, field readers)
-        foam.run_step(case, ["reconstructPar", "-latestTime"], overwrite=True)
+    if rc.n_procs > 1:  # every written time as a serial case (ParaView, field readers)
+        foam.run_step(case, ["reconstructPar"], overwrite=True)  # every time: the interval means
     print(f"[hopperfoam] solver done: {reason}; {summary.time_steps} steps, "
           f"t = {summary.sim_time_s:.4g} s, wall {wall:.0f} s", file=out, flush=True)
     return record

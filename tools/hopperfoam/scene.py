@@ -252,6 +252,10 @@ class Numerics:
     max_dt_s: float = 1.0e-3
     initial_dt_s: float = 1.0e-5
     """First time step (then adjusted to the Courant limits)."""
+    face_momentum: bool = True
+    """twoPhaseEulerFoam's faceMomentum (momentum at the faces, pUf): without it the
+    PIMPLE outer correctors of the coarse 10 and 50 deg hoppers diverged within one
+    time step (alpha.particles -> -165 / 184, SIGFPE in the Ergun drag)."""
     n_outer: int = 3
     n_corr: int = 1
     n_alpha_subcycles: int = 2
@@ -270,6 +274,8 @@ class Numerics:
             raise SceneError(f"growth = {self.growth}: must be in (1, 1.3]")
         for name in ("max_cell_over_Rs", "max_co", "max_alpha_co", "max_dt_s", "initial_dt_s"):
             _positive(name, getattr(self, name))
+        if not isinstance(self.face_momentum, bool):
+            raise SceneError(f"face_momentum = {self.face_momentum!r}: must be true or false")
         for name in ("n_outer", "n_corr", "n_alpha_subcycles"):
             v = getattr(self, name)
             if not (isinstance(v, int) and v >= 1):
@@ -286,7 +292,9 @@ class RunControl:
     """Upper bound of simulated time; the run stops earlier once W is steady."""
     n_procs: int = 1
     """Cores for the solver (> 1: decomposePar, mpirun, reconstructPar of the last time)."""
-    write_interval_s: float = 0.25
+    write_interval_s: float = 0.1
+    """Field (and interval-mean) write interval: the profiles of a run are averaged
+    over the intervals inside its steady window."""
     stop_when_steady: bool = True
     steady_min_window_s: float = 1.5
     """Shortest steady window that may stop the run: 1.5 s spans more than one

@@ -1,0 +1,151 @@
+"""Time-averaged fields of a finished run, sampled anywhere in the (r, z) plane.
+
+Averages are OpenFOAM's: the ``intervalMeans`` fieldAverage function object
+(cases/silo/system/controlDict) writes, at every write time, the time mean of
+alpha.particles and U.particles over the interval since the previous write
+(``restartOnOutput``).  The mean over the steady window is the
+length-weighted mean of the intervals that overlap it.
+
+Fields are read with PyFoam at the cell centres OpenFOAM writes
+(``writeCellCentres``).  Every case is reduced to the (r, z) half-plane: a
+wedge already is one; the cells of a 3D case that share an (r, z) position
+(the azimuthal copies of the revolved profile) are averaged, which is the
+azimuthal average.  The points are mirrored about the axis (an axisymmetric
+field is even in r, its radial velocity odd), so the axis lies inside the
+data, and interpolated linearly on their Delaunay triangulation
+(matplotlib.tri); triangles whose centroid lies outside the silo are
+masked, so no value is made up across a wall.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from . import foam
+from .series import read_field
+
+MEAN_FIELDS = ("alpha.particlesMean", "U.particlesMean")
+"""Written by the intervalMeans function object at every write time."""
+
+
+def time_dirs(case: Path) -> list[tuple[float, str]]:
+    """(time, directory name) of the written times after 0, sorted."""
+    out = []
+    for d in Path(case).iterdir():
+        if not d.is_dir():
+            continue
+        try:
+            t = float(d.name)
+        except ValueError:
+            continue
+        if t > 0:
+            out.append((t, d.name))
+    return sorted(out)
+
+
+def window_weights(times: list[float], t_start_s: float, t_end_s: float) -> np.ndarray:
+    """Weight of each write time's interval (t_prev, t_k]: its length if it lies
+    inside the window (a part-overlapping interval would bring in the start-up),
+    else 0.  The first interval starts at 0.  Weights sum to 1; ValueError when
+    no interval lies inside the window.
+    """
+    t = np.asarray(times, float)
+    prev = np.concatenate([[0.0], t[:-1]])
+    tol = 1e-6 * max(t_end_s, 1e-12)
+    inside = (prev >= t_start_s - tol) & (t <= t_end_s + tol)
+    length = np.where(inside, t - prev, 0.0)
+    if length.sum() <= 0:
+        raise ValueError(f"no written interval lies inside the window [{t_start_s:g}, {t_end_s:g}] s "
+                         f"(written times: {', '.join(f'{v:g}' for v in t)}): write more "
+                         "often (run.write_interval_s) or run longer")
+    return length / length.sum()
+
+
+def window_mean(case: Path, t_start_s: float, t_end_s: float,
+                names: tuple[str, ...] = MEAN_FIELDS) -> dict[str, np.ndarray]:
+    """Cell values of each field averaged over the window (interval means, weighted)."""
+    dirs = [(t, name) for t, name in time_dirs(case) if (Path(case) / name / names[0]).exists()]
+    if not dirs:
+        raise FileNotFoundError(
+            f"{case}: no time directory holds {names[0]}: the case ran without the "
+            "intervalMeans function object (re-create it with `hopperfoam case`)")
+    w = window_weights([t for t, _ in dirs], t_start_s, t_end_s)
+    out: dict[str, np.ndarray] = {}
+    for name in names:
+        acc = None
+        for (t, d), wk in zip(dirs, w):
+            if wk == 0:
+                continue
+            v = wk * read_field(case, d, name)
+            acc = v if acc is None else acc + v
+        out[name] = acc
+    return out
+
+
+def cell_centres(case: Path) -> np.ndarray:
+    """Cell centres (cells, 3), written once by OpenFOAM's writeCellCentres into 0/."""
+    path = Path(case) / "0" / "C"
+    if not path.exists():
+        foam.run_step(case, ["postProcess", "-func", "writeCellCentres", "-time", "0"],
+                      overwrite=True)
+    return read_field(case, "0", "C")
+
+
+@dataclass
+class PlaneField:
+    """Scalar fields on the (r, z) half-plane, interpolated linearly (mirrored about the axis)."""
+
+    r_m: np.ndarray
+    z_m: np.ndarray
+    values: dict[str, np.ndarray]
+    odd: tuple[str, ...] = ("v_r",)
+    """Fields that change sign under r -> -r."""
+    inside: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None
+    """inside(r, z) -> bool array: the silo's fluid region (for masking triangles)."""
+
+    def __post_init__(self) -> None:
+        import matplotlib.tri as mtri
+
+        r = np.concatenate([self.r_m, -self.r_m[self.r_m > 0]])
+        z = np.concatenate([self.z_m, self.z_m[self.r_m > 0]])
+        self._tri = mtri.Triangulation(r, z)
+        if self.inside is not None:
+            tri = self._tri.triangles
+            rc, zc = r[tri].mean(axis=1), z[tri].mean(axis=1)
+            self._tri.set_mask(~self.inside(np.abs(rc), zc))
+        self._interp = {}
+        for name, v in self.values.items():
+            mirror = -v[self.r_m > 0] if name in self.odd else v[self.r_m > 0]
+            self._interp[name] = mtri.LinearTriInterpolator(self._tri, np.concatenate([v, mirror]))
+
+    def __call__(self, name: str, r_m, z_m) -> np.ndarray:
+        """Values at the points (NaN outside the data)."""
+        r, z = np.broadcast_arrays(np.asarray(r_m, float), np.asarray(z_m, float))
+        return np.ma.filled(self._interp[name](r, z).astype(float), np.nan)
+
+
+def plane_field(centres_m: np.ndarray, alpha: np.ndarray, U: np.ndarray,
+                inside: Callable | None = None, decimals: int = 7) -> PlaneField:
+    """phi, v_z, v_r and |v| on the (r, z) plane from cell values of a wedge or a 3D case.
+
+    Cells at the same (r, z) (rounded to ``decimals`` digits in metres: the
+    azimuthal copies of a revolved mesh) are averaged: the azimuthal mean.
+    """
+    x, y, z = centres_m[:, 0], centres_m[:, 1], centres_m[:, 2]
+    r = np.hypot(x, y)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v_r = np.where(r > 0, (x * U[:, 0] + y * U[:, 1]) / r, 0.0)
+    cols = {"phi": alpha, "v_z": U[:, 2], "v_r": v_r, "speed": np.linalg.norm(U, axis=1)}
+    key = np.round(np.column_stack([r, z]), decimals)
+    uniq, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    inverse = inverse.ravel()
+    pooled = {}
+    for name, v in cols.items():
+        pooled[name] = np.bincount(inverse, weights=v, minlength=len(uniq)) / counts
+    r_p = np.bincount(inverse, weights=r, minlength=len(uniq)) / counts
+    z_p = np.bincount(inverse, weights=z, minlength=len(uniq)) / counts
+    return PlaneField(r_p, z_p, pooled, inside=inside)
