@@ -18,8 +18,15 @@ def smoke_mesh(tmp_path_factory, smoke_scene):
 def test_check_mesh_passes(smoke_mesh):
     case, rep = smoke_mesh
     assert rep.mesh_ok and rep.failed_checks == 0
-    assert rep.max_non_orthogonality_deg < 1.0  # flat silo: rectangular blocks
+    assert rep.max_non_orthogonality_deg < 45.0  # the quad mesher's stated limit
     assert "Mesh OK." in (case / "log.checkMesh").read_text()
+
+
+def test_blocks_mesher_is_orthogonal_on_the_flat_silo(tmp_path, smoke_scene):
+    scene = smoke_scene.with_overrides(numerics={"mesher": "blocks"})
+    rep = mesh.build(scene, tmp_path / "blocks")
+    assert rep.mesh_ok and rep.failed_checks == 0
+    assert rep.max_non_orthogonality_deg < 1.0  # rectangular blocks
 
 
 def test_volume_matches_analytic_wedge(smoke_mesh):
@@ -83,7 +90,7 @@ def test_quad_mesher_passes_check_mesh_at_every_angle(tmp_path, smoke_scene, alp
 
 
 def test_block_mesher_on_a_steep_cone_fails_with_a_hint(tmp_path, smoke_scene):
-    scene = smoke_scene.with_overrides(geometry={"alpha_deg": 30})
+    scene = smoke_scene.with_overrides(geometry={"alpha_deg": 30}, numerics={"mesher": "blocks"})
     with pytest.raises(Exception, match="mesher=quads"):
         mesh.build(scene, tmp_path / "m")
 

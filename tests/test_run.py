@@ -54,6 +54,27 @@ def test_results_and_plots_written(smoke_run):
     assert (path / f"{path.name}.foam").exists()  # ParaView opens the case as it is
 
 
+def test_outlet_analysis_of_the_smoke_run(smoke_run):
+    """The issue-5 keys exist, are finite and physical; their CSVs and figures exist."""
+    path, _, res = smoke_run
+    assert "profiles_error" not in res, res.get("profiles_error")
+    assert res["profile_intervals"] >= 1
+    for key in ("a", "b", "phi_c", "v_c_m_s", "gamma_integral", "gamma_vc", "W_eq7_kg_s",
+                "W_eq7_over_measured", "W_sampled_over_measured", "v_r_slope_1_s"):
+        assert math.isfinite(res[key]), key
+    assert 0.0 < res["phi_c"] < res["phi_max"]
+    assert 0.05 < res["v_c_m_s"] < 3.0  # sqrt(2 g R) = 0.44 m/s
+    assert 0.0 < res["gamma_vc"] < 5.0
+    assert -0.5 < res["a"] < 2.0 and -0.5 < res["b"] < 2.0
+    assert res["v_r_slope_1_s"] < 0  # the material converges on the axis
+    # Eq. 7 with the fitted profiles closes on the measured W to the sampling error
+    assert 0.7 < res["W_sampled_over_measured"] < 1.3
+    assert res["flow_regime"] in ("mass flow", "funnel flow")
+    for name in ("outlet_profile.csv", "centreline.csv", "bed_profiles.csv",
+                 "outlet_profiles.png", "centreline.png", "flow_map.png"):
+        assert (path / name).stat().st_size > 100, name
+
+
 def test_vtk_of_the_last_time(smoke_run):
     from hopperfoam.cli import main
 

@@ -1,4 +1,4 @@
-"""The ``hopperfoam`` command: mesh, case, run, analyze, all (the four in a row), sweep, vtk, env, clean."""
+"""The ``hopperfoam`` command: mesh, case, run, analyze, all (the four in a row), sweep, report, vtk, env, clean."""
 
 from __future__ import annotations
 
@@ -135,6 +135,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--png", type=Path, default=Path("validation/W_alpha.png"),
                    help="plot of W(alpha)/W90 against Brown-Richards")
 
+    p = sub.add_parser("report", help="across-angle tables and figures of a sweep folder: "
+                       "W(alpha)/W90, gamma, a, b, phi_c, Eq. 7 closure -> CSV + PNG")
+    p.add_argument("work", type=Path, help="a sweep folder (cases with results.json)")
+    p.add_argument("--csv", type=Path, default=None,
+                   help="table (default WORK/W_alpha.csv; a .md with the command beside it)")
+
     p = sub.add_parser("env", help="print the shell exports under which twoPhaseEulerFoam is "
                        "the project's corrected build: eval \"$(hopperfoam env)\"")
     p.add_argument("--build", choices=foam.BUILDS, default="native",
@@ -200,12 +206,31 @@ def _dispatch(args: argparse.Namespace) -> int:
         sweep_mod.write_markdown(rows, args.csv.with_suffix(".md"),
                                  "hopperfoam " + " ".join(sys.argv[1:]), time.monotonic() - t0)
         sweep_mod.plot(rows, args.png, f"W(alpha)/W90, {args.level}, {args.mesher}")
+        sweep_mod.plot_profiles(rows, args.png.with_name(args.png.stem + "_profiles.png"),
+                                f"outlet analysis, {args.level}, {args.mesher}")
         for r in rows:
             print(f"  alpha {r['alpha_deg']:4g}: {r['status']:6s} W = {r['W_g_s']:7.1f} +- "
                   f"{r['W_err_g_s']:4.1f} g/s  W/W90 = {r['W_over_W90']:.3f}  "
                   f"Brown-Richards {r['brown_richards_ratio']:.3f}  wall {r['case_wall_time_s']:.0f} s")
         print(f"wrote {args.csv}, {args.csv.with_suffix('.md')}, {args.png}")
         return 0 if all(r["status"] == "done" for r in rows) else 1
+    elif args.command == "report":
+        rows = sweep_mod.table(sweep_mod.collect(args.work))
+        csv_path = args.csv or args.work / "W_alpha.csv"
+        sweep_mod.write_csv(rows, csv_path)
+        sweep_mod.write_markdown(rows, csv_path.with_suffix(".md"),
+                                 "hopperfoam " + " ".join(sys.argv[1:]),
+                                 sum(r["case_wall_time_s"] for r in rows))
+        png = csv_path.with_suffix(".png")
+        sweep_mod.plot(rows, png, f"W(alpha)/W90, {args.work}")
+        sweep_mod.plot_profiles(rows, png.with_name(png.stem + "_profiles.png"),
+                                f"outlet analysis, {args.work}")
+        for r in rows:
+            print(f"  alpha {r['alpha_deg']:4g}: W/W90 = {r['W_over_W90']:.3f}  a = {r['a']:.3f}  "
+                  f"b = {r['b']:.3f}  phi_c = {r['phi_c']:.3f}  gamma = {r['gamma_integral']:.3f} "
+                  f"/ {r['gamma_vc']:.3f}  Eq.7/W = {r['W_eq7_over_measured']:.3f}  {r['flow_regime']}")
+        print(f"wrote {csv_path}, {csv_path.with_suffix('.md')}, {png}, "
+              f"{png.with_name(png.stem + '_profiles.png')}")
     elif args.command == "env":
         print(foam.shell_exports(args.build), end="")
     return 0

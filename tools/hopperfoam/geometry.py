@@ -26,6 +26,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from .scene import Geometry
 
 
@@ -137,3 +139,23 @@ def fill_volume_m3(geo: Geometry) -> float:
     R, Rs, Hc, zf = geo.R_m, geo.Rs_m, geo.hopper_height_m, geo.fill_m
     frustum = math.pi * Hc * (R**2 + R * Rs + Rs**2) / 3.0
     return frustum + math.pi * Rs**2 * (zf - Hc)
+
+
+def wall_radius_m(geo: Geometry, z_m) -> np.ndarray:
+    """Radius of the wall at height z (arrays welcome): R in the free-fall tube
+    (z < 0), the cone R + z tan(alpha) in the hopper, Rs in the cylinder."""
+    z = np.asarray(z_m, float)
+    if geo.alpha_deg >= 90.0:
+        above = np.full_like(z, geo.Rs_m)
+    else:
+        above = np.minimum(geo.R_m + np.maximum(z, 0.0) * math.tan(math.radians(geo.alpha_deg)),
+                           geo.Rs_m)
+    return np.where(z < 0.0, geo.R_m, above)
+
+
+def inside(geo: Geometry, r_m, z_m) -> np.ndarray:
+    """True where (r, z) lies in the fluid region of the profile (boundary included)."""
+    r, z = np.asarray(r_m, float), np.asarray(z_m, float)
+    eps = 1e-9
+    in_z = (z >= -geo.tube_length_m - eps) & (z <= geo.top_height_m + eps)
+    return in_z & (np.abs(r) <= wall_radius_m(geo, z) + eps)

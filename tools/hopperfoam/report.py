@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import REPO, series
+from . import REPO, outlet, series
 from .analysis import batch_means, cumulative, mass_balance, steady_window
 from .case import read_scene
 from .geometry import fill_volume_m3, mesh_fraction
@@ -113,6 +113,7 @@ def analyze(case: Path) -> dict:
         "build": run.get("build", "unknown"),
         "commit": _commit(),
     }
+    results.update(_flow_keys(case, scene, window))
     old = case / RESULTS_JSON
     merged = json.loads(old.read_text()) if old.exists() else {}
     merged.update(results)
@@ -121,6 +122,19 @@ def analyze(case: Path) -> dict:
     plot_w(case / W_PNG, t, W, window, scene.name,
            reference_g_s=measured_w_g_s(scene.geometry.alpha_deg, scene.geometry.R_m))
     return merged
+
+
+def _flow_keys(case: Path, scene, window) -> dict:
+    """The outlet / centreline / bed analysis over the steady window (issue 5),
+    with its CSVs and figures; a run without interval means gets a reason instead."""
+    try:
+        flow = outlet.analyze(case, scene, (window.t_start_s, window.t_end_s), window.W_kg_s)
+    except (FileNotFoundError, ValueError) as err:
+        return {"profiles_error": str(err)}
+    outlet.plot(flow, case, scene.name)
+    flow.keys["profile_window_s"] = [window.t_start_s, window.t_end_s]
+    flow.keys.pop("profiles_error", None)
+    return flow.keys
 
 
 def write_w_csv(path: Path, t: np.ndarray, W: np.ndarray, discharged: np.ndarray) -> None:

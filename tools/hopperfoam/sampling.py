@@ -7,7 +7,9 @@ alpha.particles and U.particles over the interval since the previous write
 length-weighted mean of the intervals that overlap it.
 
 Fields are read with PyFoam at the cell centres OpenFOAM writes
-(``writeCellCentres``).  Every case is reduced to the (r, z) half-plane: a
+(``writeCellCentres``), together with their face values on the walls (so the
+interpolation reaches the walls: without them the half cell next to the slip
+wall of the free-fall tube, 12 % of its area at the coarse level, is lost).  Every case is reduced to the (r, z) half-plane: a
 wedge already is one; the cells of a 3D case that share an (r, z) position
 (the azimuthal copies of the revolved profile) are averaged, which is the
 azimuthal average.  The points are mirrored about the axis (an axisymmetric
@@ -30,6 +32,8 @@ from .series import read_field
 
 MEAN_FIELDS = ("alpha.particlesMean", "U.particlesMean")
 """Written by the intervalMeans function object at every write time."""
+WALLS = ("tubeWall", "hopperWall", "siloWall")
+"""Patches whose face values join the cell values (the mesh's walls)."""
 
 
 def time_dirs(case: Path) -> list[tuple[float, str]]:
@@ -80,19 +84,20 @@ def window_mean(case: Path, t_start_s: float, t_end_s: float,
         for (t, d), wk in zip(dirs, w):
             if wk == 0:
                 continue
-            v = wk * read_field(case, d, name)
+            v = wk * read_field(case, d, name, WALLS)
             acc = v if acc is None else acc + v
         out[name] = acc
     return out
 
 
 def cell_centres(case: Path) -> np.ndarray:
-    """Cell centres (cells, 3), written once by OpenFOAM's writeCellCentres into 0/."""
+    """Cell centres then wall face centres (n, 3), in the order of :func:`window_mean`;
+    written once by OpenFOAM's writeCellCentres into 0/."""
     path = Path(case) / "0" / "C"
     if not path.exists():
         foam.run_step(case, ["postProcess", "-func", "writeCellCentres", "-time", "0"],
                       overwrite=True)
-    return read_field(case, "0", "C")
+    return read_field(case, "0", "C", WALLS)
 
 
 @dataclass
@@ -121,6 +126,11 @@ class PlaneField:
         for name, v in self.values.items():
             mirror = -v[self.r_m > 0] if name in self.odd else v[self.r_m > 0]
             self._interp[name] = mtri.LinearTriInterpolator(self._tri, np.concatenate([v, mirror]))
+
+    def subset(self, keep: np.ndarray) -> "PlaneField":
+        """The same fields from the points where ``keep`` holds only."""
+        return PlaneField(self.r_m[keep], self.z_m[keep],
+                          {k: v[keep] for k, v in self.values.items()}, self.odd, self.inside)
 
     def __call__(self, name: str, r_m, z_m) -> np.ndarray:
         """Values at the points (NaN outside the data)."""

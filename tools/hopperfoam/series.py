@@ -16,18 +16,29 @@ import numpy as np
 SOLVER_LOG = "log.twoPhaseEulerFoam"
 
 
-def read_field(case: Path, time: str, name: str) -> np.ndarray:
+def read_field(case: Path, time: str, name: str, patches: tuple[str, ...] = ()) -> np.ndarray:
     """Cell values of a volume field written at ``time`` (PyFoam's parser):
-    shape (cells,) for scalars, (cells, 3) for vectors."""
+    shape (cells,) for scalars, (cells, 3) for vectors; followed by the face
+    values of ``patches``, in that order, when given."""
     from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
     path = Path(case) / time / name
     if not path.exists():
         raise FileNotFoundError(f"{path} not found")
-    internal = ParsedParameterFile(str(path))["internalField"]
+    parsed = ParsedParameterFile(str(path))
+    internal = parsed["internalField"]
     if internal.isUniform():
         raise ValueError(f"{path}: internalField is uniform; expected one value per cell")
-    return np.asarray(internal.val, dtype=float)
+    parts = [np.asarray(internal.val, dtype=float)]
+    for patch in patches:
+        entry = parsed["boundaryField"].get(patch)
+        if entry is None or "value" not in entry:
+            raise ValueError(f"{path}: patch {patch!r} has no face values")
+        value = entry["value"]
+        if value.isUniform():
+            raise ValueError(f"{path}: patch {patch!r} is uniform; expected one value per face")
+        parts.append(np.asarray(value.val, dtype=float))
+    return np.concatenate(parts) if len(parts) > 1 else parts[0]
 
 
 def _start_dirs(case: Path, name: str) -> list[Path]:

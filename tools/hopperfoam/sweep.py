@@ -101,9 +101,26 @@ def _last_progress(log: Path) -> str:
     return "meshing / starting"
 
 
+PROFILE_FIELDS = ["a", "a_err", "b", "b_err", "phi_c", "phi_c_err", "v_c_m_s",
+                  "gamma_integral", "gamma_vc", "W_eq7_over_measured", "W_eq7_vc_over_measured",
+                  "flow_regime"]
+"""The outlet analysis of each case (results.json keys), carried into the sweep table."""
 FIELDS = ["alpha_deg", "status", "W_g_s", "W_err_g_s", "W_over_W90", "W_over_W90_err",
-          "brown_richards_ratio", "level", "mesher", "cells", "time_steps", "wall_time_s",
-          "case_wall_time_s", "commit", "reason"]
+          "brown_richards_ratio", *PROFILE_FIELDS, "level", "mesher", "cells", "time_steps",
+          "wall_time_s", "case_wall_time_s", "commit", "reason"]
+
+
+def collect(work: Path) -> list[Case]:
+    """The finished cases of a sweep folder (each <work>/<case>/results.json), by angle."""
+    cases = []
+    for res in sorted(Path(work).glob(f"*/{RESULTS_JSON}")):
+        r = json.loads(res.read_text())
+        c = Case(float(r["alpha_deg"]), res.parent, res.parent.with_suffix(".log"),
+                 status="done", results=r, wall_s=float(r.get("wall_time_s", math.nan)))
+        cases.append(c)
+    if not cases:
+        raise FileNotFoundError(f"no */{RESULTS_JSON} under {work}: run a sweep there first")
+    return sorted(cases, key=lambda c: c.alpha_deg)
 
 
 def table(cases: list[Case]) -> list[dict]:
@@ -122,6 +139,7 @@ def table(cases: list[Case]) -> list[dict]:
             "W_over_W90": ratio,
             "W_over_W90_err": abs(ratio) * math.hypot(W_err / W, W90_err / W90) if c is not flat else 0.0,
             "brown_richards_ratio": float(brown_richards_ratio(c.alpha_deg)),
+            **{k: r.get(k, math.nan if k != "flow_regime" else "") for k in PROFILE_FIELDS},
             "level": r.get("level", ""), "mesher": r.get("mesher", ""), "cells": r.get("cells", ""),
             "time_steps": r.get("time_steps", ""), "wall_time_s": r.get("wall_time_s", math.nan),
             "case_wall_time_s": c.wall_s, "commit": r.get("commit", ""), "reason": c.reason,
@@ -183,7 +201,66 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
             f"| {r['alpha_deg']:g} | {r['status']} | {r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | "
             f"{r['W_over_W90']:.3f} +- {r['W_over_W90_err']:.3f} | {r['brown_richards_ratio']:.3f} | "
             f"{r['cells']} | {r['time_steps']} | {r['case_wall_time_s']:.0f} |")
+    lines += [
+        "",
+        "Outlet analysis over each steady window (`hopperfoam analyze`; seed 002 flat silo: "
+        "a = 0.35, b = 0.1, gamma = 1.2):",
+        "",
+        "| alpha (deg) | a | b | phi_c | v_c (m/s) | gamma (integral) | gamma (v_c²/2gR) "
+        "| Eq. 7 / measured W | flow |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        if r["status"] != "done" or not math.isfinite(r.get("a", math.nan)):
+            continue
+        lines.append(
+            f"| {r['alpha_deg']:g} | {r['a']:.3f} +- {r['a_err']:.3f} | {r['b']:.3f} +- "
+            f"{r['b_err']:.3f} | {r['phi_c']:.3f} | {r['v_c_m_s']:.3f} | {r['gamma_integral']:.3f} | "
+            f"{r['gamma_vc']:.3f} | {r['W_eq7_over_measured']:.3f} | {r['flow_regime']} |")
     failed = [r for r in rows if r["status"] != "done"]
     for r in failed:
         lines.append(f"\nalpha = {r['alpha_deg']:g} failed: {r['reason']}")
     path.write_text("\n".join(lines) + "\n")
+
+
+def plot_profiles(rows: list[dict], path: Path, title: str) -> None:
+    """gamma, a, b, phi_c and the Eq. 7 closure against alpha (seed 002's figures)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ok = [r for r in rows if r["status"] == "done" and math.isfinite(r.get("a", math.nan))]
+    al = [r["alpha_deg"] for r in ok]
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+    ax = axes[0, 0]
+    ax.plot(al, [r["gamma_integral"] for r in ok], "o-", label="gamma (centreline integral)")
+    ax.plot(al, [r["gamma_vc"] for r in ok], "s--", label="v_c² / (2 g R)")
+    ax.axhline(1.2, color="0.6", ls=":", label="seed 002, flat silo: 1.2")
+    ax.set_ylabel("gamma")
+    ax.legend(fontsize=7)
+    ax = axes[0, 1]
+    ax.errorbar(al, [r["a"] for r in ok], yerr=[r["a_err"] for r in ok], fmt="o-", capsize=3,
+                label="a (v_z exponent)")
+    ax.errorbar(al, [r["b"] for r in ok], yerr=[r["b_err"] for r in ok], fmt="s-", capsize=3,
+                label="b (phi exponent)")
+    ax.axhline(0.35, color="C0", ls=":", lw=0.8)
+    ax.axhline(0.10, color="C1", ls=":", lw=0.8)
+    ax.set_ylabel("self-similar exponents (dotted: seed 002 flat)")
+    ax.legend(fontsize=7)
+    ax = axes[1, 0]
+    ax.errorbar(al, [r["phi_c"] for r in ok], yerr=[r["phi_c_err"] for r in ok], fmt="o-",
+                capsize=3)
+    ax.set_ylabel("phi_c (outlet centre)")
+    ax.set_xlabel("hopper half-angle alpha [deg]")
+    ax = axes[1, 1]
+    ax.plot(al, [r["W_eq7_over_measured"] for r in ok], "o-", label="Eq. 7 (gamma integral)")
+    ax.plot(al, [r["W_eq7_vc_over_measured"] for r in ok], "s--", label="Eq. 7 (v_c fit)")
+    ax.axhline(1.0, color="0.6", lw=0.8)
+    ax.set_ylabel("W from Eq. 7 / W measured")
+    ax.set_xlabel("hopper half-angle alpha [deg]")
+    ax.legend(fontsize=7)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

@@ -1,0 +1,151 @@
+"""The outlet / centreline / bed analysis on synthetic fields with known answers."""
+
+import math
+
+import numpy as np
+import pytest
+
+from hopperfoam import geometry
+from hopperfoam.outlet import analyze_fields
+from hopperfoam.profiles import G
+from hopperfoam.scene import Scene
+
+A, B_EXP, GAMMA, PHI_C, S_R = 0.35, 0.10, 1.2, 0.56, -3.0
+
+
+def graded(a, b, h, fine_until, growth=1.12):
+    """Edges from a to b: spacing h up to fine_until, then growing."""
+    edges = list(np.arange(a, fine_until, h))
+    x, dx = edges[-1], h
+    while x < b:
+        x = min(x + dx, b)
+        edges.append(x)
+        dx *= growth
+    return np.unique(np.asarray(edges))
+
+
+def flat_silo_centres(scene, h_over_R=1 / 16):
+    """Cell centres of a tensor grid filling the flat silo's (r, z) profile."""
+    g = scene.geometry
+    R = g.R_m
+    h = h_over_R * R
+    re = graded(0.0, g.Rs_m, h, 2 * R)
+    ze = np.unique(np.r_[np.arange(-g.tube_length_m, 0.0, h), graded(0.0, g.top_height_m, h, 3 * R)])
+    rc, zc = 0.5 * (re[1:] + re[:-1]), 0.5 * (ze[1:] + ze[:-1])
+    rr, zz = np.meshgrid(rc, zc)
+    rr, zz = rr.ravel(), zz.ravel()
+    keep = geometry.inside(g, rr, zz)
+    return rr[keep], zz[keep]
+
+
+def self_similar_fields(scene, r, z):
+    """phi, v_z, v_r with exactly self-similar outlet profiles, a centreline
+    v_z^2 = 2 g R gamma exp(-z / 2R), a flowing core of width R + z^2/R, and a
+    stagnant bed beside it."""
+    g = scene.geometry
+    R = g.R_m
+    width = R + np.clip(z, 0.0, None) ** 2 / R  # smooth through the orifice plane
+    u = np.clip(1.0 - (r / width) ** 2, 0.0, None)
+    v_axis = -math.sqrt(2 * G * R * GAMMA) * np.exp(-z / (4 * R))
+    v_z = v_axis * u**A
+    phi = np.where(z < g.fill_m, PHI_C * u**B_EXP + (0.6 - PHI_C) * (1 - np.exp(-np.clip(z, 0, None) / R)), 0.0)
+    phi = np.where(r < width, phi, np.where(z < g.fill_m, 0.6, 0.0))
+    v_r = S_R * r * np.exp(-(z / R) ** 2) * (r < width)
+    return phi, v_z, v_r
+
+
+def exact_W(scene):
+    R, rho = scene.geometry.R_m, scene.material.rho_p_kg_m3
+    v_c = math.sqrt(2 * G * R * GAMMA)
+    return math.pi * R**2 * rho * PHI_C * v_c / (1 + A + B_EXP)
+
+
+@pytest.fixture(scope="module")
+def flat():
+    return Scene()
+
+
+def wedge_case(scene, noise=0.0, seed=0):
+    r, z = flat_silo_centres(scene)
+    phi, v_z, v_r = self_similar_fields(scene, r, z)
+    if noise:
+        rng = np.random.default_rng(seed)
+        phi = phi * (1 + noise * rng.standard_normal(phi.size))
+        v_z = v_z * (1 + noise * rng.standard_normal(v_z.size))
+    centres = np.column_stack([r, np.zeros_like(r), z])
+    U = np.column_stack([v_r, np.zeros_like(r), v_z])
+    return centres, phi, U
+
+
+def test_exact_self_similar_fields_are_recovered_on_a_wedge(flat):
+    centres, phi, U = wedge_case(flat)
+    W = exact_W(flat)
+    k = analyze_fields(flat, centres, phi, U, W).keys
+    assert k["a"] == pytest.approx(A, rel=0.03)
+    assert k["b"] == pytest.approx(B_EXP, abs=0.01)
+    assert k["phi_c"] == pytest.approx(PHI_C, rel=0.01)
+    assert k["v_c_m_s"] == pytest.approx(math.sqrt(2 * G * flat.geometry.R_m * GAMMA), rel=0.01)
+    assert k["v_r_slope_1_s"] == pytest.approx(S_R, rel=0.02)
+    assert k["gamma_integral"] == pytest.approx(GAMMA, rel=0.03)
+    assert k["gamma_vc"] == pytest.approx(GAMMA, rel=0.02)
+    # Eq. 7 closes on exact profiles: a mismatch would be a sampling/fitting error
+    assert k["W_eq7_vc_over_measured"] == pytest.approx(1.0, abs=0.02)
+    assert k["W_eq7_over_measured"] == pytest.approx(1.0, abs=0.03)
+    assert k["W_sampled_over_measured"] == pytest.approx(1.0, abs=0.02)
+    # the bed beside the core does not move: a flat silo in funnel flow
+    assert k["flow_regime"] == "funnel flow"
+    assert k["stagnant_z_range_m"][0] < 0.02
+
+
+def test_a_3d_case_gives_the_wedge_answers(flat):
+    centres, phi, U = wedge_case(flat)
+    wedge = analyze_fields(flat, centres, phi, U, exact_W(flat)).keys
+    r, z = centres[:, 0], centres[:, 2]
+    theta = np.linspace(0, 2 * np.pi, 12, endpoint=False)
+    c3, p3, u3 = [], [], []
+    for t in theta:  # twelve azimuthal copies, as a revolved mesh has
+        c3.append(np.column_stack([r * np.cos(t), r * np.sin(t), z]))
+        u3.append(np.column_stack([U[:, 0] * np.cos(t), U[:, 0] * np.sin(t), U[:, 2]]))
+        p3.append(phi)
+    full = analyze_fields(flat, np.vstack(c3), np.concatenate(p3), np.vstack(u3), exact_W(flat)).keys
+    for key in ("a", "b", "phi_c", "v_c_m_s", "gamma_integral", "gamma_vc", "v_r_slope_1_s",
+                "W_eq7_over_measured"):
+        # equal up to the triangulation: a tensor grid has four co-circular points per
+        # cell, whose Delaunay diagonal flips with round-off
+        assert full[key] == pytest.approx(wedge[key], rel=2e-3), key
+
+
+def test_noise_moves_the_fits_within_their_errors(flat):
+    centres, phi, U = wedge_case(flat, noise=0.03, seed=4)
+    k = analyze_fields(flat, centres, phi, U, exact_W(flat)).keys
+    assert abs(k["a"] - A) < max(3 * k["a_err"], 0.05)
+    assert abs(k["phi_c"] - PHI_C) < max(3 * k["phi_c_err"], 0.02)
+    assert k["a_err"] > 0 and k["phi_c_err"] > 0
+    assert k["W_eq7_vc_over_measured"] == pytest.approx(1.0, abs=0.05)
+
+
+def test_nedderman_tuzun_width_of_a_gaussian_bed_flow(flat):
+    r, z = flat_silo_centres(flat)
+    B, z0, Q = 2.5e-3, 0.01, 5e-5  # m, virtual origin below the orifice, m3/s
+    zs = np.clip(z, 0, None) + z0
+    v_z = -Q / (4 * np.pi * B * zs) * np.exp(-r**2 / (4 * B * zs))
+    phi = np.where(z < flat.geometry.fill_m, 0.58, 0.0)
+    centres = np.column_stack([r, np.zeros_like(r), z])
+    U = np.column_stack([np.zeros_like(r), np.zeros_like(r), v_z])
+    k = analyze_fields(flat, centres, phi, U, 0.15).keys
+    R = flat.geometry.R_m
+    assert k["nt_z_over_R"] == [2.0, 3.0, 5.0, 10.0]
+    for zr, B_fit in zip(k["nt_z_over_R"], k["nt_B_m"]):
+        # v = v0 exp(-r^2 / (4 B (z + z0))) read as exp(-r^2 / (4 B' z))
+        assert B_fit == pytest.approx(B * (zr * R + z0) / (zr * R), rel=0.02)
+
+
+def test_everything_moving_is_mass_flow(flat):
+    r, z = flat_silo_centres(flat)
+    phi = np.where(z < flat.geometry.fill_m, 0.58, 0.0)
+    v_z = -0.5 * (1 + 0.2 * (r < flat.geometry.R_m)) * np.ones_like(r)
+    centres = np.column_stack([r, np.zeros_like(r), z])
+    U = np.column_stack([np.zeros_like(r), np.zeros_like(r), v_z])
+    k = analyze_fields(flat, centres, phi, U, 0.15).keys
+    assert k["flow_regime"] == "mass flow"
+    assert all(math.isnan(v) for v in k["stagnant_z_range_m"])
