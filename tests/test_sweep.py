@@ -22,8 +22,8 @@ def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
     assert by[90].status == "done" and by[90].results["W_kg_s"] > 0
     assert by[30].status == "failed"
     assert "checkMesh failed" in by[30].reason
-    assert "alpha = 30: failed" in out.getvalue()
-    assert "1/2 angles done" in out.getvalue()
+    assert "alpha30_smoke: failed" in out.getvalue()
+    assert "1/2 cases done" in out.getvalue()
 
     rows = sweep.table(cases)
     path = tmp_path / "W_alpha.csv"

@@ -124,16 +124,20 @@ def build_parser() -> argparse.ArgumentParser:
                    help="mesh resolution level of every case (default coarse)")
     p.add_argument("--mesher", choices=list(MESHERS), default="quads",
                    help="profile mesh for every angle (default quads: one method at all angles)")
+    p.add_argument("--R", type=float, nargs="+", default=None, metavar="M",
+                   help="orifice radii in m (several: the flat-silo Beverloo / Mankoc / "
+                   "gamma(R) study, table validation/flat_R.csv by default)")
     p.add_argument("-j", "--jobs", type=int, default=None,
                    help="cases at once (default: cores / --np)")
     p.add_argument("--np", type=int, default=1, help="cores per case (jobs x np cores in all)")
     p.add_argument("--work", type=Path, default=Path("runs/sweep"), help="where the cases go")
     p.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                    help="scene override passed to every case")
-    p.add_argument("--csv", type=Path, default=Path("validation/W_alpha.csv"),
-                   help="table of W(alpha) (a .md with the command is written beside it)")
-    p.add_argument("--png", type=Path, default=Path("validation/W_alpha.png"),
-                   help="plot of W(alpha)/W90 against Brown-Richards")
+    p.add_argument("--csv", type=Path, default=None,
+                   help="table (default validation/W_alpha.csv, or validation/flat_R.csv "
+                   "with several --R; a .md with the command is written beside it)")
+    p.add_argument("--png", type=Path, default=None,
+                   help="plot (default: the table's name with .png)")
 
     p = sub.add_parser("report", help="across-angle tables and figures of a sweep folder: "
                        "W(alpha)/W90, gamma, a, b, phi_c, Eq. 7 closure -> CSV + PNG")
@@ -199,7 +203,12 @@ def _dispatch(args: argparse.Namespace) -> int:
         extra += [a for item in args.set for a in ("--set", item)]
         t0 = time.monotonic()
         jobs = args.jobs or max(1, (os.cpu_count() or 1) // args.np)
-        cases = sweep_mod.run(args.alpha, args.level, args.work, jobs, extra)
+        by_size = args.R is not None and len(args.R) > 1
+        args.csv = args.csv or Path("validation/flat_R.csv" if by_size else "validation/W_alpha.csv")
+        args.png = args.png or args.csv.with_suffix(".png")
+        cases = sweep_mod.run(args.alpha, args.level, args.work, jobs, extra, radii_m=args.R)
+        if by_size:
+            return _orifice_report(cases, args)
         rows = sweep_mod.table(cases)
         args.csv.parent.mkdir(parents=True, exist_ok=True)
         sweep_mod.write_csv(rows, args.csv)
@@ -234,6 +243,21 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "env":
         print(foam.shell_exports(args.build), end="")
     return 0
+
+
+def _orifice_report(cases, args) -> int:
+    from . import orifice
+    from .scene import Material
+
+    mat = Material()
+    rows = orifice.table(cases)
+    fit = orifice.fits(rows, mat.d_p_m, mat.rho_p_kg_m3)
+    args.csv.parent.mkdir(parents=True, exist_ok=True)
+    orifice.write_csv(rows, args.csv)
+    orifice.write_markdown(rows, fit, args.csv.with_suffix(".md"), "hopperfoam " + " ".join(sys.argv[1:]))
+    orifice.plot(rows, fit, args.png, mat.d_p_m, mat.rho_p_kg_m3, f"flat silo, {args.level}")
+    print(args.csv.with_suffix(".md").read_text())
+    return 0 if all(r["status"] == "done" for r in rows) else 1
 
 
 def _analyze(case: Path, total_wall_s: float | None) -> None:

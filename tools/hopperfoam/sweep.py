@@ -36,19 +36,25 @@ class Case:
     t_start: float = 0.0
     wall_s: float = 0.0
     results: dict = field(default_factory=dict)
+    R_m: float | None = None
+    """Orifice radius of this case (None: the scene's default)."""
 
 
-def case_name(alpha_deg: float, level: str) -> str:
-    return f"alpha{alpha_deg:g}_{level}"
+def case_name(alpha_deg: float, level: str, R_m: float | None = None) -> str:
+    if R_m is None:
+        return f"alpha{alpha_deg:g}_{level}"
+    return f"alpha{alpha_deg:g}_R{R_m * 1e3:g}mm_{level}"
 
 
 def run(alphas: list[float], level: str, work: Path, jobs: int = 1, extra_args: list[str] = (),
-        report_s: float = 30.0, out=sys.stdout) -> list[Case]:
-    """Run one case per angle (at most ``jobs`` at once); never raises for a failed case."""
+        report_s: float = 30.0, out=sys.stdout, radii_m: list[float] | None = None) -> list[Case]:
+    """Run one case per angle (and orifice radius, if ``radii_m`` is given; at
+    most ``jobs`` at once); never raises for a failed case."""
     work = Path(work)
     work.mkdir(parents=True, exist_ok=True)
     exe = str(Path(sys.executable).with_name("hopperfoam"))
-    cases = [Case(a, work / case_name(a, level), work / f"{case_name(a, level)}.log") for a in alphas]
+    cases = [Case(a, work / case_name(a, level, R), work / f"{case_name(a, level, R)}.log", R_m=R)
+             for a in alphas for R in (radii_m or [None])]
     queue = list(cases)
     running: list[Case] = []
     t0 = time.monotonic()
@@ -58,6 +64,8 @@ def run(alphas: list[float], level: str, work: Path, jobs: int = 1, extra_args: 
             c = queue.pop(0)
             cmd = [exe, "all", "--alpha", f"{c.alpha_deg:g}", "--level", level,
                    "--out", str(c.path), "--force", *extra_args]
+            if c.R_m is not None:
+                cmd += ["--R", f"{c.R_m:g}"]
             c.log.write_text(" ".join(cmd) + "\n")
             with open(c.log, "a") as log:  # the child keeps its own descriptor
                 c.proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=REPO)
@@ -70,14 +78,14 @@ def run(alphas: list[float], level: str, work: Path, jobs: int = 1, extra_args: 
             running.remove(c)
             c.wall_s = time.monotonic() - c.t_start
             _finish(c)
-            print(f"[sweep] alpha = {c.alpha_deg:g}: {c.status}"
+            print(f"[sweep] {c.path.name}: {c.status}"
                   f"{'' if c.status == 'done' else ' - ' + c.reason}", file=out, flush=True)
         if time.monotonic() - last_report >= report_s and running:
             last_report = time.monotonic()
             for c in running:
-                print(f"[sweep] alpha = {c.alpha_deg:g}: {_last_progress(c.log)}", file=out, flush=True)
+                print(f"[sweep] {c.path.name}: {_last_progress(c.log)}", file=out, flush=True)
     done = sum(c.status == "done" for c in cases)
-    print(f"[sweep] {done}/{len(cases)} angles done in {time.monotonic() - t0:.0f} s", file=out,
+    print(f"[sweep] {done}/{len(cases)} cases done in {time.monotonic() - t0:.0f} s", file=out,
           flush=True)
     return cases
 
@@ -116,7 +124,8 @@ def collect(work: Path) -> list[Case]:
     for res in sorted(Path(work).glob(f"*/{RESULTS_JSON}")):
         r = json.loads(res.read_text())
         c = Case(float(r["alpha_deg"]), res.parent, res.parent.with_suffix(".log"),
-                 status="done", results=r, wall_s=float(r.get("wall_time_s", math.nan)))
+                 status="done", results=r, wall_s=float(r.get("wall_time_s", math.nan)),
+                 R_m=float(r["R_m"]))
         cases.append(c)
     if not cases:
         raise FileNotFoundError(f"no */{RESULTS_JSON} under {work}: run a sweep there first")
