@@ -106,6 +106,7 @@ def analyze(case: Path) -> dict:
         "sim_time_s": run["sim_time_s"],
         "wall_time_s": run["wall_time_s"],
         "run_status": run["status"],
+        "retries": run.get("retries", []),
         "wall_model": scene.granular.wall_model,
         "wall_model_description": WALL_MODELS[scene.granular.wall_model],
         "drag": scene.granular.drag,
@@ -183,7 +184,9 @@ def summary_line(results: dict) -> str:
             f"{results['steady_window_s'][1]:.2f} s{'' if results['steady'] else ', NOT steady'}); "
             f"mass balance error {results['mass_balance_error']:.1e}; "
             f"{results['cells']} cells, {results['time_steps']} steps, "
-            f"wall time {results['wall_time_s']:.0f} s")
+            f"wall time {results['wall_time_s']:.0f} s"
+            + (f"; {len(results['retries'])} restart(s) after a crash (run.json)"
+               if results.get("retries") else ""))
 
 
 def _commit() -> str:

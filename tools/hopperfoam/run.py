@@ -17,7 +17,7 @@ import signal
 import subprocess
 import sys
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import foam, series
@@ -41,6 +41,8 @@ class RunRecord:
     wall_time_s: float
     sim_time_s: float
     time_steps: int
+    retries: list = field(default_factory=list)
+    """Restarts after a crash: crash time, reason, restart time, calmed Courant limit."""
 
     def write(self, case: Path) -> None:
         (Path(case) / RUN_JSON).write_text(json.dumps(asdict(self), indent=2) + "\n")
@@ -95,6 +97,10 @@ def prepare(case: Path) -> None:
 
 def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
           report_s: float = 15.0, out=sys.stdout) -> RunRecord:
+    """Run the solver to endTime or a steady W.  A crash restarts it from the
+    latest complete time directory with the Courant limits lowered for a while
+    (``run.crash_retries``, ``retry_co_factor``, ``retry_calm_s``); each restart
+    is recorded in run.json.  Raises RunError when the last attempt fails."""
     case = Path(case)
     scene = read_scene(case)
     rc = scene.run
@@ -106,8 +112,54 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
         env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     log = case / series.SOLVER_LOG
     to_full = 1.0 / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
+    co = (scene.numerics.max_co, scene.numerics.max_alpha_co)
 
     t_wall0 = time.monotonic()
+    retries: list[dict] = []
+    steps_done = 0
+    calm_until = None
+    while True:
+        status, reason, summary = _attempt(case, command, env, rc, to_full, t_wall0, poll_s,
+                                           report_s, out, co, calm_until)
+        if status != "failed" or len(retries) >= rc.crash_retries:
+            break
+        restart = latest_complete_time(case, parallel=rc.n_procs > 1)
+        previous = retries[-1]["restart_s"] if retries else 0.0
+        if restart is None or float(restart.name) <= previous:
+            reason += "; no newer complete time directory to restart from"
+            break
+        steps_done += summary.time_steps
+        kept = log.with_name(f"{log.name}.attempt{len(retries) + 1}")
+        log.replace(kept)
+        calm_until = summary.sim_time_s + rc.retry_calm_s
+        set_courant(case, co[0] * rc.retry_co_factor, co[1] * rc.retry_co_factor)
+        retries.append({"crash_s": summary.sim_time_s, "reason": reason,
+                        "restart_s": float(restart.name), "calm_until_s": calm_until,
+                        "max_co": co[0] * rc.retry_co_factor, "log": kept.name})
+        print(f"[hopperfoam] {reason} at t = {summary.sim_time_s:g} s: restarting from "
+              f"t = {restart.name} s with the Courant limits x {rc.retry_co_factor:g} until "
+              f"t = {calm_until:g} s (retry {len(retries)} of {rc.crash_retries}; "
+              f"log of the crash: {kept.name})", file=out, flush=True)
+    set_courant(case, *co)
+    wall = time.monotonic() - t_wall0
+    record = RunRecord(status, reason, exe, foam.build_name(), wall, summary.sim_time_s,
+                       steps_done + summary.time_steps, retries)
+    record.write(case)
+    if status == "failed":
+        raise RunError(f"{reason} at t = {summary.sim_time_s:g} s; last lines of {log}:\n"
+                       f"{foam.tail(log)}")
+    if rc.n_procs > 1:  # every written time as a serial case (ParaView, field readers)
+        foam.run_step(case, ["reconstructPar"], overwrite=True)  # every time: the interval means
+    print(f"[hopperfoam] solver done: {reason}; {record.time_steps} steps, "
+          f"t = {summary.sim_time_s:.4g} s, wall {wall:.0f} s"
+          f"{f', {len(retries)} restart(s) after a crash' if retries else ''}",
+          file=out, flush=True)
+    return record
+
+
+def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co, calm_until):
+    """One solver process from the latest time: (status, reason, log summary)."""
+    log = case / series.SOLVER_LOG
     with open(log, "w") as fh:
         proc = subprocess.Popen(command, cwd=case, env=env,
                                 stdout=fh, stderr=subprocess.STDOUT)
@@ -118,6 +170,12 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
         while proc.poll() is None:
             time.sleep(poll_s)
             now = time.monotonic() - t_wall0
+            if calm_until is not None and now - last_check >= poll_s:
+                if series.log_summary(log.read_text(errors="replace")).sim_time_s > calm_until:
+                    set_courant(case, *co)  # past the crash: the scene's limits again
+                    print(f"[hopperfoam] past t = {calm_until:g} s: Courant limits restored",
+                          file=out, flush=True)
+                    calm_until = None
             if now - last_report >= report_s:
                 last_report = now
                 _progress(log, case, rc.end_time_s, now, to_full, out)
@@ -135,25 +193,54 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
         proc.terminate()
         proc.wait()
         raise
-    wall = time.monotonic() - t_wall0
     summary = series.log_summary(log.read_text(errors="replace"))
+    solver = Path(command[-2] if command[-1] == "-parallel" else command[0]).name
     if proc.returncode < 0:
         sig = signal.Signals(-proc.returncode).name
         hint = " (floating-point exception)" if sig == "SIGFPE" else ""
         status, reason = "failed", f"{solver} killed by {sig}{hint}"
     elif proc.returncode != 0:
         status, reason = "failed", f"{solver} exited with {proc.returncode}"
-    record = RunRecord(status, reason, exe, foam.build_name(), wall, summary.sim_time_s,
-                       summary.time_steps)
-    record.write(case)
-    if status == "failed":
-        raise RunError(f"{reason} at t = {summary.sim_time_s:g} s; last lines of {log}:\n"
-                       f"{foam.tail(log)}")
-    if rc.n_procs > 1:  # every written time as a serial case (ParaView, field readers)
-        foam.run_step(case, ["reconstructPar"], overwrite=True)  # every time: the interval means
-    print(f"[hopperfoam] solver done: {reason}; {summary.time_steps} steps, "
-          f"t = {summary.sim_time_s:.4g} s, wall {wall:.0f} s", file=out, flush=True)
-    return record
+    return status, reason, summary
+
+
+_COURANT = {name: re.compile(rf"^{name}(\s+)[^;]+;", re.M) for name in ("maxCo", "maxAlphaCo")}
+
+
+def set_courant(case: Path, max_co: float, max_alpha_co: float) -> None:
+    """Set the Courant limits in constant/sceneDict and touch controlDict, which
+    includes it: the running solver re-reads both (runTimeModifiable)."""
+    path = Path(case) / "constant" / "sceneDict"
+    text = path.read_text()
+    for name, value in (("maxCo", max_co), ("maxAlphaCo", max_alpha_co)):
+        text, n = _COURANT[name].subn(lambda m, v=value, k=name: f"{k}{m.group(1)}{v:g};", text,
+                                      count=1)
+        if n != 1:
+            raise RunError(f"no '{name}' entry in {path}")
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+    (Path(case) / "system" / "controlDict").touch()
+
+
+def latest_complete_time(case: Path, parallel: bool = False) -> Path | None:
+    """The latest time directory > 0 that holds every file the one before it holds
+    (a directory cut short by a crash or a kill is never restarted from; it is
+    removed).  For a decomposed case, processor0's times decide and an incomplete
+    time is removed from every processor."""
+    roots = sorted(Path(case).glob("processor*")) if parallel else [Path(case)]
+    times = [d for d in time_dirs(roots[0]) if float(d.name) > 0]
+    while times:
+        last = times[-1]
+        ref = times[-2] if len(times) > 1 else None
+        need = ({f.name for f in ref.iterdir()} if ref is not None
+                else {f.name for f in (roots[0] / "0").iterdir()})
+        if need <= {f.name for f in last.iterdir()}:
+            return Path(case) / last.name
+        for root in roots:
+            shutil.rmtree(root / last.name, ignore_errors=True)
+        times.pop()
+    return None
 
 
 def _steady(case: Path, rc, to_full: float):

@@ -303,6 +303,13 @@ class RunControl:
     """Stop once the uncertainty of W is below this fraction of W."""
     steady_drift_tol: float = 0.01
     """A trend whose drift across the window is below this fraction of W is negligible."""
+    crash_retries: int = 2
+    """A solver crash (signal or error exit) restarts the run from its latest complete
+    time directory, at most this often (0: a crash ends the run)."""
+    retry_co_factor: float = 0.5
+    """After a crash the Courant limits are multiplied by this ..."""
+    retry_calm_s: float = 0.1
+    """... until this much simulated time past the crash, then restored."""
 
     def __post_init__(self) -> None:
         for name in ("end_time_s", "write_interval_s", "steady_min_window_s", "steady_rel_err",
@@ -310,6 +317,11 @@ class RunControl:
             _positive(name, getattr(self, name))
         if not (isinstance(self.n_procs, int) and self.n_procs >= 1):
             raise SceneError(f"n_procs = {self.n_procs!r}: must be an integer >= 1")
+        if not (isinstance(self.crash_retries, int) and self.crash_retries >= 0):
+            raise SceneError(f"crash_retries = {self.crash_retries!r}: must be an integer >= 0")
+        if not 0.0 < self.retry_co_factor < 1.0:
+            raise SceneError(f"retry_co_factor = {self.retry_co_factor}: must be in (0, 1)")
+        _positive("retry_calm_s", self.retry_calm_s)
 
 
 @dataclass(frozen=True)
