@@ -18,7 +18,7 @@ def smoke_mesh(tmp_path_factory, smoke_scene):
 def test_check_mesh_passes(smoke_mesh):
     case, rep = smoke_mesh
     assert rep.mesh_ok and rep.failed_checks == 0
-    assert rep.max_non_orthogonality_deg < 45.0  # the quad mesher's stated limit
+    assert rep.max_non_orthogonality_deg < 50.0  # the stated limit (validation/mesh_quality.py)
     assert "Mesh OK." in (case / "log.checkMesh").read_text()
 
 

@@ -1,6 +1,7 @@
 """Smoke run of the real solver: flat silo, smoke mesh, short physical time."""
 
 import json
+import re
 import math
 
 import pytest
@@ -136,3 +137,53 @@ def test_parallel_smoke_run(tmp_path, smoke_scene):
     assert math.isfinite(res["W_kg_s"]) and res["W_kg_s"] > 0
     assert abs(res["mass_balance_error"]) < 1e-3
     assert res["alpha_max"] <= res["phi_max"] + 1e-9
+
+
+def _time_dir(root, name, files):
+    d = root / name
+    d.mkdir(parents=True)
+    for f in files:
+        (d / f).write_text("x")
+    return d
+
+
+def test_latest_complete_time_skips_and_removes_a_cut_short_directory(tmp_path):
+    fields = ["U.particles", "alpha.particles", "p"]
+    _time_dir(tmp_path, "0", fields[:2])
+    _time_dir(tmp_path, "0.1", fields)
+    _time_dir(tmp_path, "0.2", fields)
+    _time_dir(tmp_path, "0.3", fields[:1])  # a crash while writing
+    assert run.latest_complete_time(tmp_path).name == "0.2"
+    assert not (tmp_path / "0.3").exists()
+    empty = tmp_path / "fresh"
+    _time_dir(empty, "0", fields)
+    assert run.latest_complete_time(empty) is None
+
+
+def test_latest_complete_time_of_a_decomposed_case(tmp_path):
+    fields = ["U.particles", "alpha.particles"]
+    for proc in ("processor0", "processor1"):
+        _time_dir(tmp_path / proc, "0", fields)
+        _time_dir(tmp_path / proc, "0.5", fields)
+    _time_dir(tmp_path / "processor0", "0.6", fields[:1])
+    _time_dir(tmp_path / "processor1", "0.6", fields)
+    assert run.latest_complete_time(tmp_path, parallel=True).name == "0.5"
+    assert not (tmp_path / "processor1" / "0.6").exists()
+
+
+def test_set_courant_edits_scene_dict_and_touches_control_dict(tmp_path, smoke_scene):
+    from hopperfoam.case import scene_dict_text
+
+    (tmp_path / "constant").mkdir()
+    (tmp_path / "system").mkdir()
+    (tmp_path / "constant" / "sceneDict").write_text(scene_dict_text(smoke_scene))
+    ctrl = tmp_path / "system" / "controlDict"
+    ctrl.write_text("x")
+    import os
+    os.utime(ctrl, (0, 0))
+    run.set_courant(tmp_path, 0.15, 0.125)
+    text = (tmp_path / "constant" / "sceneDict").read_text()
+    assert re.search(r"^maxCo\s+0.15;", text, re.M)
+    assert re.search(r"^maxAlphaCo\s+0.125;", text, re.M)
+    assert "Courant limit" in text  # the comment survives
+    assert ctrl.stat().st_mtime > 0
