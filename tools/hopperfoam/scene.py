@@ -172,8 +172,12 @@ class Granular:
     zero-gradient Theta); see cases/silo/constant/wallModels."""
     wall_slip_fraction: float = 0.1
     """partialSlip valueFraction (0 = full slip, 1 = no slip), wall_model partialSlip only."""
-    max_nut_m2_s: float = 10.0
-    """Cap of the frictional (Schaeffer) kinematic viscosity."""
+    max_nut_m2_s: float = 1.0
+    """Cap of the frictional (Schaeffer) kinematic viscosity.  10 m2/s made the
+    PIMPLE outer correctors diverge within one step (coarse 50 deg cone at
+    t = 0.19 s, 10 deg at 1.21 s; validation/formulation.md); 1 m2/s
+    (a viscous time h^2/nu of ~1e-6 s on 1 mm cells: still rigid where capped)
+    ran both through."""
     drag: str = "GidaspowErgunWenYu"
     """Gas-solid drag model, or 'none' for the paper's decoupled phases."""
 
