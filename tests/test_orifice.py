@@ -43,7 +43,10 @@ def test_fits_recover_beverloo_and_mankoc(tmp_path):
 def test_reports_written_and_too_few_radii_said(tmp_path):
     rows = orifice.table(synthetic_cases(tmp_path))
     fit = orifice.fits(rows, 1e-3, 2500.0)
-    orifice.write_csv(rows, tmp_path / "flat_R.csv")
+    from hopperfoam.sweep import write_csv
+
+    write_csv(rows, tmp_path / "flat_R.csv", orifice.FIELDS)
+    assert (tmp_path / "flat_R.csv").read_text().startswith("R_mm,status,W_g_s")
     orifice.write_markdown(rows, fit, tmp_path / "flat_R.md", "hopperfoam sweep --R ...")
     orifice.plot(rows, fit, tmp_path / "flat_R.png", 1e-3, 2500.0, "test")
     md = (tmp_path / "flat_R.md").read_text()

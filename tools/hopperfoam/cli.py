@@ -253,7 +253,7 @@ def _orifice_report(cases, args) -> int:
     rows = orifice.table(cases)
     fit = orifice.fits(rows, mat.d_p_m, mat.rho_p_kg_m3)
     args.csv.parent.mkdir(parents=True, exist_ok=True)
-    orifice.write_csv(rows, args.csv)
+    sweep_mod.write_csv(rows, args.csv, orifice.FIELDS)
     orifice.write_markdown(rows, fit, args.csv.with_suffix(".md"), "hopperfoam " + " ".join(sys.argv[1:]))
     orifice.plot(rows, fit, args.png, mat.d_p_m, mat.rho_p_kg_m3, f"flat silo, {args.level}")
     print(args.csv.with_suffix(".md").read_text())

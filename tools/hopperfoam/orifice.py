@@ -8,7 +8,6 @@ which seed 002 finds close to 1.2 whatever R.
 
 from __future__ import annotations
 
-import csv
 import math
 from pathlib import Path
 
@@ -72,14 +71,6 @@ def fits(rows: list[dict], d_p_m: float, rho_p_kg_m3: float) -> dict:
     if np.all(np.isfinite(g)):
         out.update(gamma_mean=float(g.mean()), gamma_sd=float(g.std(ddof=1)))
     return out
-
-
-def write_csv(rows: list[dict], path: Path) -> None:
-    with open(path, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=FIELDS)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
 
 
 def write_markdown(rows: list[dict], fit: dict, path: Path, command: str) -> None:
