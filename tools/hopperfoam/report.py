@@ -58,12 +58,7 @@ def analyze(case: Path) -> dict:
             f"({scene.run.steady_min_window_s} s); raise end_time_s"
         )
 
-    # Balance from the end of the first step (function objects start there):
-    # inventory(t1) - inventory(t_end) = solids out through outlet + top after t1.
-    inventory_kg = inv * rho * to_full
-    discharged = cumulative(t, W) + np.interp(t, t_top, cumulative(t_top, top_flux * to_full))
-    balance = mass_balance(float(inventory_kg[0]), float(inventory_kg[-1]),
-                           float(discharged[-1] - discharged[0]))
+    balance, discharged = _balance(t, W, t_top, top_flux * to_full, inv * rho * to_full)
     fill_analytic_kg = scene.granular.phi_0 * rho * fill_volume_m3(scene.geometry)
     alpha = series.field_min_max(case, "alpha.particles")
     speed = series.field_min_max(case, "mag(U.particles)")
@@ -123,6 +118,29 @@ def analyze(case: Path) -> dict:
     plot_w(case / W_PNG, t, W, window, scene.name,
            reference_g_s=measured_w_g_s(scene.geometry.alpha_deg, scene.geometry.R_m))
     return merged
+
+
+def _balance(t, W, t_top, top_kg_s, inventory_kg):
+    """Balance from the end of the first step (function objects start there):
+    inventory(t1) - inventory(t_end) = solids out through outlet + top after t1.
+    Returns the balance and the discharged mass at each t."""
+    discharged = cumulative(t, W) + np.interp(t, t_top, cumulative(t_top, top_kg_s))
+    n = min(len(inventory_kg), len(discharged))  # a running case: the rows of the same steps
+    balance = mass_balance(float(inventory_kg[0]), float(inventory_kg[n - 1]),
+                           float(discharged[n - 1] - discharged[0]))
+    return balance, discharged
+
+
+def case_mass_balance(case: Path):
+    """The solids mass balance of a case so far (a running one too)."""
+    case = Path(case)
+    scene = read_scene(case)
+    to_full = 1.0 / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
+    rho = scene.material.rho_p_kg_m3
+    t, out_flux = series.patch_flux(case, "solidsOutlet")
+    t_top, top_flux = series.patch_flux(case, "solidsTop")
+    _, inv = series.vol_integral(case, "solidsInventory")
+    return _balance(t, out_flux * to_full, t_top, top_flux * to_full, inv * rho * to_full)[0]
 
 
 def _flow_keys(case: Path, scene, window) -> dict:

@@ -20,7 +20,7 @@ import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from . import foam, series
+from . import foam, monitor, series
 from .analysis import steady_window
 from .case import read_scene
 from .geometry import mesh_fraction
@@ -118,9 +118,11 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     retries: list[dict] = []
     steps_done = 0
     calm_until = None
+    limits = monitor.Limits(phi_max=scene.granular.phi_max)
     while True:
+        mon = monitor.Monitor(limits)
         status, reason, summary = _attempt(case, command, env, rc, to_full, t_wall0, poll_s,
-                                           report_s, out, co, calm_until)
+                                           report_s, out, co, calm_until, mon)
         if status != "failed" or len(retries) >= rc.crash_retries:
             break
         restart = latest_complete_time(case, parallel=rc.n_procs > 1)
@@ -145,6 +147,7 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     record = RunRecord(status, reason, exe, foam.build_name(), wall, summary.sim_time_s,
                        steps_done + summary.time_steps, retries)
     record.write(case)
+    _verdict(case, status, reason, mon, retries, rc.n_procs > 1).write(case)
     if status == "failed":
         raise RunError(f"{reason} at t = {summary.sim_time_s:g} s; last lines of {log}:\n"
                        f"{foam.tail(log)}")
@@ -157,19 +160,33 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     return record
 
 
-def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co, calm_until):
-    """One solver process from the latest time: (status, reason, log summary)."""
+def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co, calm_until,
+             mon: monitor.Monitor):
+    """One solver process from the latest time: (status, reason, log summary).
+    ``mon`` watches it; a divergence stops the solver (status "failed")."""
     log = case / series.SOLVER_LOG
     with open(log, "w") as fh:
         proc = subprocess.Popen(command, cwd=case, env=env,
                                 stdout=fh, stderr=subprocess.STDOUT)
     status, reason = "endTime", f"reached endTime = {rc.end_time_s:g} s"
-    last_report = last_check = 0.0
+    last_report = last_check = last_balance = 0.0
     stop_requested = False
+    log_tail, minmax_tail = monitor.Tail(log), None
+    diverged = None
     try:
         while proc.poll() is None:
             time.sleep(poll_s)
             now = time.monotonic() - t_wall0
+            minmax_tail = _min_max_tail(case, minmax_tail)
+            diverged = (mon.feed_log(log_tail.new_lines())
+                        or (minmax_tail and mon.feed_min_max(minmax_tail.new_lines())))
+            if not diverged and now - last_balance >= 10 * poll_s:
+                last_balance = now
+                diverged = _mass_drift(case, mon)
+            if diverged:
+                proc.terminate()
+                proc.wait()
+                break
             if calm_until is not None and now - last_check >= poll_s:
                 if series.log_summary(log.read_text(errors="replace")).sim_time_s > calm_until:
                     set_courant(case, *co)  # past the crash: the scene's limits again
@@ -195,6 +212,11 @@ def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co
         raise
     summary = series.log_summary(log.read_text(errors="replace"))
     solver = Path(command[-2] if command[-1] == "-parallel" else command[0]).name
+    if not diverged:  # what the log says up to the end (a crash's last lines)
+        diverged = mon.feed_log(log_tail.new_lines())
+    if diverged and mon.verdict.reason and proc.returncode in (-signal.SIGTERM, 0, None) \
+            and status != "steady":
+        return "failed", f"diverged: {diverged.reason} at t = {diverged.time_s:g} s", summary
     if proc.returncode < 0:
         sig = signal.Signals(-proc.returncode).name
         hint = " (floating-point exception)" if sig == "SIGFPE" else ""
@@ -202,6 +224,45 @@ def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co
     elif proc.returncode != 0:
         status, reason = "failed", f"{solver} exited with {proc.returncode}"
     return status, reason, summary
+
+
+def _verdict(case: Path, status: str, reason: str, mon: monitor.Monitor, retries: list,
+             parallel: bool) -> monitor.Verdict:
+    """verdict.json: stable, or diverged / crashed with the field, time, place and
+    the last good time directory."""
+    if status != "failed":
+        note = f"; {len(retries)} restart(s) after a crash on the way" if retries else ""
+        return monitor.Verdict("stable", reason + note, checks=asdict(mon.limits))
+    v = mon.verdict or monitor.Verdict("crashed", reason, time_s=mon.time_s,
+                                       checks=asdict(mon.limits))
+    if not reason.startswith("diverged"):
+        v.verdict = "crashed"
+        v.reason = f"{reason}; {v.reason}" if mon.verdict else reason
+    good = latest_complete_time(case, parallel=parallel)
+    v.last_good_time_s = float(good.name) if good is not None else None
+    return v
+
+
+def _min_max_tail(case: Path, current):
+    """A Tail on the newest fieldMinMax.dat (a restart opens a new start-time folder)."""
+    root = case / "postProcessing" / "alphaRange"
+    if not root.is_dir():
+        return current
+    starts = sorted((d for d in root.iterdir() if d.is_dir()), key=lambda d: float(d.name))
+    path = starts[-1] / "fieldMinMax.dat" if starts else None
+    if path is None or (current is not None and current.path == path):
+        return current
+    return monitor.Tail(path)
+
+
+def _mass_drift(case: Path, mon: monitor.Monitor):
+    from .report import case_mass_balance  # report imports this module
+
+    try:
+        balance = case_mass_balance(case)
+    except (FileNotFoundError, ValueError, IndexError):
+        return None
+    return mon.mass_drift(balance.error)
 
 
 _COURANT = {name: re.compile(rf"^{name}(\s+)[^;]+;", re.M) for name in ("maxCo", "maxAlphaCo")}
