@@ -187,3 +187,46 @@ def test_set_courant_edits_scene_dict_and_touches_control_dict(tmp_path, smoke_s
     assert re.search(r"^maxAlphaCo\s+0.125;", text, re.M)
     assert "Courant limit" in text  # the comment survives
     assert ctrl.stat().st_mtime > 0
+
+
+def test_a_killed_run_resumes_from_its_last_complete_time(tmp_path, smoke_scene):
+    """Kill `hopperfoam run` and its solver mid-way (SIGKILL: no clean-up), then
+    `run --resume`: the run ends at endTime and the analysis spans the whole history."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    import numpy as np
+
+    from hopperfoam import case, report
+
+    scene = smoke_scene.with_overrides(run={"end_time_s": 0.3, "write_interval_s": 0.05,
+                                            "stop_when_steady": False, "steady_min_window_s": 0.1})
+    path = tmp_path / "killed"
+    case.write(scene, path)
+    exe = str(Path(sys.executable).with_name("hopperfoam"))
+    proc = subprocess.Popen([exe, "run", str(path)], start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+    deadline = time.monotonic() + 240
+    while not (path / "0.15" / "U.particles").exists():
+        assert proc.poll() is None and time.monotonic() < deadline, "the run did not get going"
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    killed_at = max(float(d.name) for d in run.time_dirs(path))
+    assert killed_at < 0.3
+
+    record = run.resume(path)
+    assert record.status == "endTime"
+    assert record.sim_time_s == pytest.approx(0.3, abs=1e-6)
+    assert 0.15 <= record.resumed_from_s[0] <= killed_at
+    assert list(path.glob("log.twoPhaseEulerFoam.resumed1"))
+    res = report.analyze(path)
+    assert res["verdict"] == "stable"
+    t = np.loadtxt(path / "W_t.csv", delimiter=",", skiprows=1)[:, 0]
+    assert t[0] < 1e-3 and t[-1] == pytest.approx(0.3, abs=1e-6)
+    assert np.all(np.diff(t) > 0)  # one history, no overlap at the restart
+    assert abs(res["mass_balance_error"]) < 1e-3

@@ -106,6 +106,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("run", help="set the fill and run the solver until W is steady")
     p.add_argument("case", type=Path, help="case directory made by `hopperfoam case`")
+    p.add_argument("--resume", action="store_true",
+                   help="continue a stopped, killed or crashed run from its latest complete "
+                   "time directory (the analysis uses the whole history)")
 
     p = sub.add_parser("analyze", help="W, its steady window and error, mass balance -> results.json")
     p.add_argument("case", type=Path, help="a case that has run")
@@ -189,7 +192,7 @@ def _dispatch(args: argparse.Namespace) -> int:
             run_mod.run(args.out)
             _analyze(args.out, time.monotonic() - t0)
     elif args.command == "run":
-        run_mod.run(args.case)
+        (run_mod.resume if args.resume else run_mod.run)(args.case)
     elif args.command == "analyze":
         _analyze(args.case, None)
     elif args.command == "clean":

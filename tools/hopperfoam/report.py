@@ -19,6 +19,7 @@ from .analysis import batch_means, cumulative, mass_balance, steady_window
 from .case import read_scene
 from .geometry import fill_volume_m3, mesh_fraction
 from .scene import WALL_MODELS
+from .monitor import VERDICT_JSON
 from .run import RUN_JSON, RunError
 
 RESULTS_JSON = "results.json"
@@ -102,6 +103,8 @@ def analyze(case: Path) -> dict:
         "wall_time_s": run["wall_time_s"],
         "run_status": run["status"],
         "retries": run.get("retries", []),
+        "resumed_from_s": run.get("resumed_from_s", []),
+        "verdict": _verdict_of(case),
         "wall_model": scene.granular.wall_model,
         "wall_model_description": WALL_MODELS[scene.granular.wall_model],
         "drag": scene.granular.drag,
@@ -118,6 +121,11 @@ def analyze(case: Path) -> dict:
     plot_w(case / W_PNG, t, W, window, scene.name,
            reference_g_s=measured_w_g_s(scene.geometry.alpha_deg, scene.geometry.R_m))
     return merged
+
+
+def _verdict_of(case: Path) -> str:
+    path = case / VERDICT_JSON
+    return json.loads(path.read_text())["verdict"] if path.exists() else "unknown"
 
 
 def _balance(t, W, t_top, top_kg_s, inventory_kg):

@@ -43,6 +43,8 @@ class RunRecord:
     time_steps: int
     retries: list = field(default_factory=list)
     """Restarts after a crash: crash time, reason, restart time, calmed Courant limit."""
+    resumed_from_s: list = field(default_factory=list)
+    """Times from which `hopperfoam run --resume` continued the run."""
 
     def write(self, case: Path) -> None:
         (Path(case) / RUN_JSON).write_text(json.dumps(asdict(self), indent=2) + "\n")
@@ -338,6 +340,37 @@ def _hms(seconds: float) -> str:
 def run(case: Path, out=sys.stdout) -> RunRecord:
     prepare(case)
     return solve(case, out=out)
+
+
+def resume(case: Path, out=sys.stdout) -> RunRecord:
+    """Continue a stopped, killed or crashed run from its latest complete time
+    directory (one cut short is removed first).  The earlier logs are kept
+    (log.twoPhaseEulerFoam.resumedN), the time series join over the restart,
+    and the run record adds up steps, wall time and restarts."""
+    case = Path(case)
+    scene = read_scene(case)
+    parallel = scene.run.n_procs > 1
+    start = latest_complete_time(case, parallel=parallel)
+    if start is None:
+        raise RunError(f"{case} has no complete time directory after 0 to resume from: "
+                       "run it from the start (`hopperfoam run`)")
+    previous = json.loads((case / RUN_JSON).read_text()) if (case / RUN_JSON).exists() else {}
+    log = case / series.SOLVER_LOG
+    steps_before = previous.get("time_steps", 0)
+    if log.exists():
+        if not previous:
+            steps_before = series.log_summary(log.read_text(errors="replace")).time_steps
+        n = 1 + len(list(case.glob(f"{log.name}.resumed*")))
+        log.replace(log.with_name(f"{log.name}.resumed{n}"))
+    set_stop_at(case, "endTime")
+    print(f"[hopperfoam] resuming {case} from t = {start.name} s", file=out, flush=True)
+    record = solve(case, out=out)
+    record.time_steps += steps_before
+    record.wall_time_s += previous.get("wall_time_s", 0.0)
+    record.retries = previous.get("retries", []) + record.retries
+    record.resumed_from_s = [*previous.get("resumed_from_s", []), float(start.name)]
+    record.write(case)
+    return record
 
 
 def clean(case: Path) -> None:
