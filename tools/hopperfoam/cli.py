@@ -148,6 +148,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", type=Path, default=None,
                    help="table (default WORK/W_alpha.csv; a .md with the command beside it)")
 
+    p = sub.add_parser("stability", help="the stability suite: stiff and extreme cases with "
+                       "their verdicts -> validation/stability.{csv,md}")
+    p.add_argument("--level", choices=list(LEVELS), default="smoke")
+    p.add_argument("--end-time", type=float, default=1.0, metavar="S",
+                   help="simulated time per case (default 1 s)")
+    p.add_argument("--cases", nargs="+", default=None, metavar="NAME",
+                   help="some of the cases (default: all)")
+    p.add_argument("-j", "--jobs", type=int, default=None, help="cases at once (default: cores)")
+    p.add_argument("--work", type=Path, default=Path("runs/stability"))
+    p.add_argument("--csv", type=Path, default=Path("validation/stability.csv"))
+
     p = sub.add_parser("env", help="print the shell exports under which twoPhaseEulerFoam is "
                        "the project's corrected build: eval \"$(hopperfoam env)\"")
     p.add_argument("--build", choices=foam.BUILDS, default="native",
@@ -243,6 +254,23 @@ def _dispatch(args: argparse.Namespace) -> int:
                   f"/ {r['gamma_vc']:.3f}  Eq.7/W = {r['W_eq7_over_measured']:.3f}  {r['flow_regime']}")
         print(f"wrote {csv_path}, {csv_path.with_suffix('.md')}, {png}, "
               f"{png.with_name(png.stem + '_profiles.png')}")
+    elif args.command == "stability":
+        from . import stability
+
+        names = args.cases or list(stability.NAMES)
+        unknown = sorted(set(names) - set(stability.NAMES))
+        if unknown:
+            raise SceneError(f"--cases {' '.join(unknown)}: unknown; choose from "
+                             f"{', '.join(stability.NAMES)}")
+        rows = stability.run(args.level, args.end_time, args.work,
+                             args.jobs or (os.cpu_count() or 1), names)
+        args.csv.parent.mkdir(parents=True, exist_ok=True)
+        sweep_mod.write_csv(rows, args.csv, stability.FIELDS)
+        stability.write_markdown(rows, args.csv.with_suffix(".md"),
+                                 "hopperfoam " + " ".join(sys.argv[1:]))
+        for r in rows:
+            print(f"  {r['case']:14s} {r['outcome']}")
+        print(f"wrote {args.csv}, {args.csv.with_suffix('.md')}")
     elif args.command == "env":
         print(foam.shell_exports(args.build), end="")
     return 0

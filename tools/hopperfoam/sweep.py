@@ -38,6 +38,8 @@ class Case:
     results: dict = field(default_factory=dict)
     R_m: float | None = None
     """Orifice radius of this case (None: the scene's default)."""
+    extra: list[str] = field(default_factory=list)
+    """`hopperfoam all` options of this case alone (after the sweep's common ones)."""
 
 
 def case_name(alpha_deg: float, level: str, R_m: float | None = None) -> str:
@@ -51,10 +53,18 @@ def run(alphas: list[float], level: str, work: Path, jobs: int = 1, extra_args: 
     """Run one case per angle (and orifice radius, if ``radii_m`` is given; at
     most ``jobs`` at once); never raises for a failed case."""
     work = Path(work)
-    work.mkdir(parents=True, exist_ok=True)
-    exe = str(Path(sys.executable).with_name("hopperfoam"))
     cases = [Case(a, work / case_name(a, level, R), work / f"{case_name(a, level, R)}.log", R_m=R)
              for a in alphas for R in (radii_m or [None])]
+    return run_cases(cases, level, jobs, extra_args, report_s, out)
+
+
+def run_cases(cases: list[Case], level: str, jobs: int = 1, extra_args: list[str] = (),
+              report_s: float = 30.0, out=sys.stdout) -> list[Case]:
+    """Run prepared cases (at most ``jobs`` at once), a status line per case;
+    never raises for a failed case."""
+    exe = str(Path(sys.executable).with_name("hopperfoam"))
+    for c in cases:
+        c.path.parent.mkdir(parents=True, exist_ok=True)
     queue = list(cases)
     running: list[Case] = []
     t0 = time.monotonic()
@@ -63,7 +73,7 @@ def run(alphas: list[float], level: str, work: Path, jobs: int = 1, extra_args: 
         while queue and len(running) < jobs:
             c = queue.pop(0)
             cmd = [exe, "all", "--alpha", f"{c.alpha_deg:g}", "--level", level,
-                   "--out", str(c.path), "--force", *extra_args]
+                   "--out", str(c.path), "--force", *extra_args, *c.extra]
             if c.R_m is not None:
                 cmd += ["--R", f"{c.R_m:g}"]
             c.log.write_text(" ".join(cmd) + "\n")
@@ -159,7 +169,7 @@ def table(cases: list[Case]) -> list[dict]:
 def write_csv(rows: list[dict], path: Path, fields: list[str] = FIELDS) -> None:
     """Rows as CSV, floats with 6 significant digits."""
     with open(path, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=fields)
+        w = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
         w.writeheader()
         for r in rows:
             w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})

@@ -1,0 +1,35 @@
+"""The stability suite's cases are valid scenes that change what they say."""
+
+import pytest
+
+from hopperfoam import stability
+from hopperfoam.cli import build_parser, scene_from_args
+from hopperfoam.scene import Scene
+
+
+def scene_of(case, extra=()):
+    argv = ["all", "--alpha", f"{case.alpha_deg:g}", "--out", "x",
+            *stability.common_options(1.0), *case.options, *extra]
+    if case.R_m is not None:
+        argv += ["--R", f"{case.R_m:g}"]
+    return scene_from_args(build_parser().parse_args(argv))
+
+
+@pytest.mark.parametrize("case", stability.CASES, ids=stability.NAMES)
+def test_each_case_is_a_valid_scene(case):
+    s = scene_of(case)
+    assert s.geometry.alpha_deg == case.alpha_deg
+    assert s.run.crash_retries == 0 and not s.run.stop_when_steady
+    rec = scene_of(case, stability.RECOMMENDED)
+    assert rec.numerics.max_co == 0.15 and rec.run.crash_retries == 2
+
+
+def test_the_cases_change_what_they_describe():
+    by = {c.name: scene_of(c) for c in stability.CASES}
+    base = Scene()
+    assert by["phi0_062"].granular.phi_0 == 0.62
+    assert by["deltamin_0005"].granular.alpha_delta_min == 0.005
+    assert by["courant_x2"].numerics.max_co == 2 * base.numerics.max_co
+    assert by["R_5d"].geometry.R_m == 5 * base.material.d_p_m
+    alt = by["seed_alt_30"].granular
+    assert (alt.phi_min, alt.phi_max, alt.specularity) == (0.57, 0.62, 0.2)
