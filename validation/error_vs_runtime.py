@@ -1,0 +1,171 @@
+"""Error against run time (issue 6 A): a ladder of mesh levels and Courant limits per angle.
+
+For each angle: smoke, coarse and medium meshes (the cell size at the orifice
+halving each step: R/4, R/8, R/16) at maxCo = 0.3, and the middle (coarse)
+mesh again at maxCo = 0.15.  Per run: cells, time steps, simulated time to
+the steady window, wall time, cost per cell-step, W, W_err, gamma, a, b.
+Reference per angle: the Richardson extrapolation of the three meshes where
+they converge monotonically (with the observed order), else the finest mesh
+(the table says which).  Writes validation/error_vs_runtime.{csv,md,png}.
+
+    .venv/bin/python validation/error_vs_runtime.py [--alphas 90 60 30 10] [-j 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+from pathlib import Path
+
+from hopperfoam import sweep
+from hopperfoam.report import RESULTS_JSON
+
+HERE = Path(__file__).resolve().parent
+LADDER = [("smoke", 0.3), ("coarse", 0.3), ("medium", 0.3), ("coarse", 0.15)]
+FIELDS = ["alpha_deg", "level", "max_co", "status", "cells", "time_steps", "t_steady_start_s",
+          "sim_time_s", "wall_time_s", "cost_us_per_cell_step", "W_g_s", "W_err_g_s",
+          "W_ref_g_s", "rel_error", "reference", "observed_order", "gamma_integral", "a", "b",
+          "commit"]
+
+
+def name(alpha: float, level: str, co: float) -> str:
+    return f"alpha{alpha:g}_{level}_co{co:g}"
+
+
+def run(alphas, work: Path, jobs: int) -> list[sweep.Case]:
+    cases = []
+    for a in alphas:
+        for level, co in LADDER:
+            c = sweep.Case(a, work / name(a, level, co), work / f"{name(a, level, co)}.log",
+                           extra=["--level", level, "--set", f"numerics.max_co={co}",
+                                  "--set", f"numerics.max_alpha_co={co}"])
+            if not (c.path / RESULTS_JSON).exists():  # resumable: finished rungs are kept
+                cases.append(c)
+    # the level given to run_cases is overridden per case by its own --level
+    sweep.run_cases(cases, "coarse", jobs)
+    return cases
+
+
+def rows_of(alphas, work: Path) -> list[dict]:
+    rows = []
+    for a in alphas:
+        by = {}
+        for level, co in LADDER:
+            p = work / name(a, level, co) / RESULTS_JSON
+            r = json.loads(p.read_text()) if p.exists() else {}
+            steps, cells = r.get("time_steps", 0), r.get("cells", 0)
+            row = {"alpha_deg": a, "level": level, "max_co": co,
+                   "status": "done" if r else "failed", "cells": cells, "time_steps": steps,
+                   "t_steady_start_s": (r.get("steady_window_s") or [math.nan])[0],
+                   "sim_time_s": r.get("sim_time_s", math.nan),
+                   "wall_time_s": r.get("wall_time_s", math.nan),
+                   "cost_us_per_cell_step": (1e6 * r["wall_time_s"] / (cells * steps)
+                                             if r and cells and steps else math.nan),
+                   "W_g_s": r.get("W_g_s", math.nan), "W_err_g_s": r.get("W_err_g_s", math.nan),
+                   **{k: r.get(k, math.nan) for k in ("gamma_integral", "a", "b")},
+                   "commit": r.get("commit", "")}
+            by[(level, co)] = row
+            rows.append(row)
+        ref, how, order = reference(by[("smoke", 0.3)]["W_g_s"], by[("coarse", 0.3)]["W_g_s"],
+                                    by[("medium", 0.3)]["W_g_s"])
+        for row in by.values():
+            row.update(W_ref_g_s=ref, reference=how, observed_order=order,
+                       rel_error=abs(row["W_g_s"] - ref) / ref if math.isfinite(ref) else math.nan)
+    return rows
+
+
+def reference(W1: float, W2: float, W3: float) -> tuple[float, str, float]:
+    """(W_ref, how, observed order) from three meshes refined by 2 each step
+    (W1 coarsest).  Richardson where the differences shrink with one sign."""
+    if not all(math.isfinite(w) for w in (W1, W2, W3)):
+        return (W3 if math.isfinite(W3) else math.nan), "finest available", math.nan
+    d12, d23 = W2 - W1, W3 - W2
+    if d23 == 0:
+        return W3, "converged (medium = coarse)", math.inf
+    ratio = d12 / d23
+    if ratio > 1.0:  # monotone and converging
+        p = math.log(ratio) / math.log(2.0)
+        return W3 + d23 / (2.0**p - 1.0), "Richardson (monotone)", p
+    kind = "oscillatory" if ratio < 0 else "monotone but not converging"
+    return W3, f"medium mesh ({kind}: no extrapolation)", math.nan
+
+
+def write(rows: list[dict], out: Path, command: str) -> None:
+    sweep.write_csv(rows, out, FIELDS)
+    lines = ["# Error against run time", "",
+             f"Made by `{command}`.  Wall time on one core per run, two runs at a time "
+             "(2-core machine).  Error = |W - W_ref| / W_ref.", "",
+             "| alpha | level | maxCo | cells | steps | wall (s) | us/cell-step | W (g/s) | "
+             "error | reference | gamma | a | b |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(
+            f"| {r['alpha_deg']:g} | {r['level']} | {r['max_co']:g} | {r['cells']} | "
+            f"{r['time_steps']} | {r['wall_time_s']:.0f} | {r['cost_us_per_cell_step']:.1f} | "
+            f"{r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | {100 * r['rel_error']:.1f} % | "
+            f"{r['W_ref_g_s']:.1f} ({r['reference']}, p = {r['observed_order']:.2f}) | "
+            f"{r['gamma_integral']:.3f} | {r['a']:.3f} | {r['b']:.3f} |")
+    lines += ["", "Cheapest setting within 5 % / 2 % of the reference at every angle:", ""]
+    for tol in (0.05, 0.02):
+        ok = {}
+        for level, co in LADDER:
+            errs = [r["rel_error"] for r in rows if r["level"] == level and r["max_co"] == co]
+            walls = [r["wall_time_s"] for r in rows if r["level"] == level and r["max_co"] == co]
+            if errs and all(math.isfinite(e) and e <= tol for e in errs):
+                ok[(level, co)] = sum(walls)
+        best = min(ok, key=ok.get) if ok else None
+        lines.append(f"- within {100 * tol:g} %: " + (f"{best[0]}, maxCo {best[1]:g} "
+                     f"({ok[best]:.0f} s for all angles)" if best else "none of the ladder"))
+    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    plot(rows, out.with_suffix(".png"))
+
+
+def plot(rows: list[dict], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 5))
+    marks = {("smoke", 0.3): "o", ("coarse", 0.3): "s", ("medium", 0.3): "^", ("coarse", 0.15): "D"}
+    for i, a in enumerate(sorted({r["alpha_deg"] for r in rows})):
+        mine = [r for r in rows if r["alpha_deg"] == a and math.isfinite(r["rel_error"])
+                and r["rel_error"] > 0]
+        mine.sort(key=lambda r: r["wall_time_s"])
+        ax.plot([r["wall_time_s"] for r in mine], [r["rel_error"] for r in mine], "-",
+                color=f"C{i}", lw=0.8)
+        for r in mine:
+            ax.plot(r["wall_time_s"], r["rel_error"], marks[(r["level"], r["max_co"])],
+                    color=f"C{i}", label=f"{a:g} deg" if r is mine[0] else None)
+    ax.axhline(0.05, color="0.6", ls=":")
+    ax.axhline(0.02, color="0.6", ls="--")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("wall time [s] (one core)")
+    ax.set_ylabel("|W - W_ref| / W_ref")
+    ax.set_title("o smoke, s coarse, ^ medium (maxCo 0.3); D coarse maxCo 0.15", fontsize=9)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--alphas", type=float, nargs="+", default=[90, 60, 30, 10])
+    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--work", type=Path, default=Path("runs/error_vs_runtime"))
+    ap.add_argument("--out", type=Path, default=HERE / "error_vs_runtime.csv")
+    args = ap.parse_args()
+    run(args.alphas, args.work, args.jobs)
+    rows = rows_of(args.alphas, args.work)
+    write(rows, args.out, ".venv/bin/python validation/error_vs_runtime.py " + " ".join(sys.argv[1:]))
+    print(args.out.with_suffix(".md").read_text())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
