@@ -206,11 +206,12 @@ def plot(rows: list[dict], path: Path, title: str) -> None:
 
 def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: float) -> None:
     """The sweep's table with the command that made it."""
-    commit = next((r["commit"] for r in rows if r["commit"]), "unknown")
+    commit = ", ".join(sorted({r["commit"] for r in rows if r["commit"]})) or "unknown"
     lines = [
         "# W(alpha) against Brown-Richards",
         "",
-        f"Made by `{command}` (commit {commit}); total wall time {total_wall_s:.0f} s. "
+        f"Made by `{command}` (cases run at commit {commit}); total wall time "
+        f"{total_wall_s:.0f} s. "
         "W90 from the same sweep; errors are the batch-means standard errors (statistical only).",
         "",
         "| alpha (deg) | status | W (g/s) | W/W90 | Brown-Richards | cells | steps | wall time (s) |",
