@@ -42,8 +42,8 @@ CASES = (
     StiffCase("alpha90", "flat bottom, alpha = 90 deg", 90),
     StiffCase("phi0_062", "initial fill phi_0 = 0.62, next to phi_max = 0.63 (60 deg)", 60,
               _set(granular__phi_0=0.62)),
-    StiffCase("deltamin_0005", "alphaDeltaMin = 0.005: the frictional pressure floor "
-              "(phi_max - phi)^5 ~ 6 orders stiffer (60 deg)", 60,
+    StiffCase("deltamin_0005", "alphaDeltaMin = 0.005: the frictional pressure near "
+              "packing (0.03/0.005)^5 ~ 8e3 times stiffer (60 deg)", 60,
               _set(granular__alpha_delta_min=0.005)),
     StiffCase("courant_x2", "twice the Courant limits, maxCo = maxAlphaCo = 0.6 (30 deg)", 30,
               _set(numerics__max_co=0.6, numerics__max_alpha_co=0.6)),
