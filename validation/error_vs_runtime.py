@@ -26,7 +26,7 @@ from hopperfoam.report import RESULTS_JSON
 HERE = Path(__file__).resolve().parent
 LADDER = [("smoke", 0.3), ("coarse", 0.3), ("medium", 0.3), ("coarse", 0.15)]
 FIELDS = ["alpha_deg", "level", "max_co", "status", "cells", "time_steps", "t_steady_start_s",
-          "sim_time_s", "wall_time_s", "cost_us_per_cell_step", "W_g_s", "W_err_g_s",
+          "sim_time_s", "wall_time_s", "cpu_time_s", "cost_us_per_cell_step", "W_g_s", "W_err_g_s",
           "W_ref_g_s", "rel_error", "reference", "observed_order", "gamma_integral", "a", "b",
           "commit"]
 
@@ -62,7 +62,8 @@ def rows_of(alphas, work: Path) -> list[dict]:
                    "t_steady_start_s": (r.get("steady_window_s") or [math.nan])[0],
                    "sim_time_s": r.get("sim_time_s", math.nan),
                    "wall_time_s": r.get("wall_time_s", math.nan),
-                   "cost_us_per_cell_step": (1e6 * r["wall_time_s"] / (cells * steps)
+                   "cpu_time_s": r.get("cpu_time_s", math.nan),
+                   "cost_us_per_cell_step": (1e6 * r["cpu_time_s"] / (cells * steps)
                                              if r and cells and steps else math.nan),
                    "W_g_s": r.get("W_g_s", math.nan), "W_err_g_s": r.get("W_err_g_s", math.nan),
                    **{k: r.get(k, math.nan) for k in ("gamma_integral", "a", "b")},
@@ -96,15 +97,17 @@ def reference(W1: float, W2: float, W3: float) -> tuple[float, str, float]:
 def write(rows: list[dict], out: Path, command: str) -> None:
     sweep.write_csv(rows, out, FIELDS)
     lines = ["# Error against run time", "",
-             f"Made by `{command}`.  Wall time on one core per run, two runs at a time "
-             "(2-core machine).  Error = |W - W_ref| / W_ref.", "",
-             "| alpha | level | maxCo | cells | steps | wall (s) | us/cell-step | W (g/s) | "
+             f"Made by `{command}`.  Cost = the solver's CPU time (OpenFOAM's "
+             "ExecutionTime, one core per run; other jobs on the machine do not inflate it); "
+             "wall time as it was.  Error = |W - W_ref| / W_ref.", "",
+             "| alpha | level | maxCo | cells | steps | CPU (s) | wall (s) | us/cell-step | W (g/s) | "
              "error | reference | gamma | a | b |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(
             f"| {r['alpha_deg']:g} | {r['level']} | {r['max_co']:g} | {r['cells']} | "
-            f"{r['time_steps']} | {r['wall_time_s']:.0f} | {r['cost_us_per_cell_step']:.1f} | "
+            f"{r['time_steps']} | {r['cpu_time_s']:.0f} | {r['wall_time_s']:.0f} | "
+            f"{r['cost_us_per_cell_step']:.1f} | "
             f"{r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | {100 * r['rel_error']:.1f} % | "
             f"{r['W_ref_g_s']:.1f} ({r['reference']}, p = {r['observed_order']:.2f}) | "
             f"{r['gamma_integral']:.3f} | {r['a']:.3f} | {r['b']:.3f} |")
@@ -113,12 +116,12 @@ def write(rows: list[dict], out: Path, command: str) -> None:
         ok = {}
         for level, co in LADDER:
             errs = [r["rel_error"] for r in rows if r["level"] == level and r["max_co"] == co]
-            walls = [r["wall_time_s"] for r in rows if r["level"] == level and r["max_co"] == co]
+            walls = [r["cpu_time_s"] for r in rows if r["level"] == level and r["max_co"] == co]
             if errs and all(math.isfinite(e) and e <= tol for e in errs):
                 ok[(level, co)] = sum(walls)
         best = min(ok, key=ok.get) if ok else None
         lines.append(f"- within {100 * tol:g} %: " + (f"{best[0]}, maxCo {best[1]:g} "
-                     f"({ok[best]:.0f} s for all angles)" if best else "none of the ladder"))
+                     f"({ok[best]:.0f} s of CPU for all angles)" if best else "none of the ladder"))
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     plot(rows, out.with_suffix(".png"))
 
@@ -134,17 +137,17 @@ def plot(rows: list[dict], path: Path) -> None:
     for i, a in enumerate(sorted({r["alpha_deg"] for r in rows})):
         mine = [r for r in rows if r["alpha_deg"] == a and math.isfinite(r["rel_error"])
                 and r["rel_error"] > 0]
-        mine.sort(key=lambda r: r["wall_time_s"])
-        ax.plot([r["wall_time_s"] for r in mine], [r["rel_error"] for r in mine], "-",
+        mine.sort(key=lambda r: r["cpu_time_s"])
+        ax.plot([r["cpu_time_s"] for r in mine], [r["rel_error"] for r in mine], "-",
                 color=f"C{i}", lw=0.8)
         for r in mine:
-            ax.plot(r["wall_time_s"], r["rel_error"], marks[(r["level"], r["max_co"])],
+            ax.plot(r["cpu_time_s"], r["rel_error"], marks[(r["level"], r["max_co"])],
                     color=f"C{i}", label=f"{a:g} deg" if r is mine[0] else None)
     ax.axhline(0.05, color="0.6", ls=":")
     ax.axhline(0.02, color="0.6", ls="--")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("wall time [s] (one core)")
+    ax.set_xlabel("solver CPU time [s] (one core)")
     ax.set_ylabel("|W - W_ref| / W_ref")
     ax.set_title("o smoke, s coarse, ^ medium (maxCo 0.3); D coarse maxCo 0.15", fontsize=9)
     ax.legend(fontsize=8)

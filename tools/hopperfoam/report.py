@@ -101,6 +101,7 @@ def analyze(case: Path) -> dict:
         "time_steps": run["time_steps"],
         "sim_time_s": run["sim_time_s"],
         "wall_time_s": run["wall_time_s"],
+        "cpu_time_s": run.get("cpu_time_s", float("nan")),
         "run_status": run["status"],
         "retries": run.get("retries", []),
         "resumed_from_s": run.get("resumed_from_s", []),

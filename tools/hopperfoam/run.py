@@ -45,6 +45,9 @@ class RunRecord:
     """Restarts after a crash: crash time, reason, restart time, calmed Courant limit."""
     resumed_from_s: list = field(default_factory=list)
     """Times from which `hopperfoam run --resume` continued the run."""
+    cpu_time_s: float = 0.0
+    """Solver CPU time (OpenFOAM's ExecutionTime, x cores), summed over attempts:
+    the cost measure that other jobs on the machine do not inflate."""
 
     def write(self, case: Path) -> None:
         (Path(case) / RUN_JSON).write_text(json.dumps(asdict(self), indent=2) + "\n")
@@ -119,6 +122,7 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     t_wall0 = time.monotonic()
     retries: list[dict] = []
     steps_done = 0
+    cpu_done = 0.0
     calm_until = None
     limits = monitor.Limits(phi_max=scene.granular.phi_max)
     while True:
@@ -133,6 +137,7 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
             reason += "; no newer complete time directory to restart from"
             break
         steps_done += summary.time_steps
+        cpu_done += summary.execution_time_s * rc.n_procs
         kept = log.with_name(f"{log.name}.attempt{len(retries) + 1}")
         log.replace(kept)
         calm_until = summary.sim_time_s + rc.retry_calm_s
@@ -147,7 +152,8 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     set_courant(case, *co)
     wall = time.monotonic() - t_wall0
     record = RunRecord(status, reason, exe, foam.build_name(), wall, summary.sim_time_s,
-                       steps_done + summary.time_steps, retries)
+                       steps_done + summary.time_steps, retries,
+                       cpu_time_s=cpu_done + summary.execution_time_s * rc.n_procs)
     record.write(case)
     _verdict(case, status, reason, mon, retries, rc.n_procs > 1).write(case)
     if status == "failed":
@@ -367,6 +373,7 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
     record = solve(case, out=out)
     record.time_steps += steps_before
     record.wall_time_s += previous.get("wall_time_s", 0.0)
+    record.cpu_time_s += previous.get("cpu_time_s", 0.0)
     record.retries = previous.get("retries", []) + record.retries
     record.resumed_from_s = [*previous.get("resumed_from_s", []), float(start.name)]
     record.write(case)
