@@ -120,8 +120,8 @@ def _last_progress(log: Path) -> str:
 
 
 PROFILE_FIELDS = ["a", "a_err", "b", "b_err", "phi_c", "phi_c_err", "v_c_m_s",
-                  "gamma_integral", "gamma_vc", "W_eq7_over_measured", "W_eq7_vc_over_measured",
-                  "flow_regime"]
+                  "gamma_integral", "gamma_vc", "W_eq7_kg_s", "W_eq7_over_measured",
+                  "W_eq7_vc_over_measured", "flow_regime"]
 """The outlet analysis of each case (results.json keys), carried into the sweep table."""
 FIELDS = ["alpha_deg", "status", "W_g_s", "W_err_g_s", "W_over_W90", "W_over_W90_err",
           "brown_richards_ratio", *PROFILE_FIELDS, "level", "mesher", "cells", "time_steps",
@@ -245,15 +245,17 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
 
 
 def plot_profiles(rows: list[dict], path: Path, title: str) -> None:
-    """gamma, a, b, phi_c and the Eq. 7 closure against alpha (seed 002's figures)."""
+    """gamma, a, b, phi_c, the Eq. 7 closure, W from Eq. 7 against W measured and
+    W/W90 against alpha (seed 002's figures)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import numpy as np
 
     ok = [r for r in rows if r["status"] == "done" and math.isfinite(r.get("a", math.nan))]
     al = [r["alpha_deg"] for r in ok]
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+    fig, axes = plt.subplots(2, 3, figsize=(14, 7))
     ax = axes[0, 0]
     ax.plot(al, [r["gamma_integral"] for r in ok], "o-", label="gamma (centreline integral)")
     ax.plot(al, [r["gamma_vc"] for r in ok], "s--", label="v_c² / (2 g R)")
@@ -281,6 +283,28 @@ def plot_profiles(rows: list[dict], path: Path, title: str) -> None:
     ax.set_ylabel("W from Eq. 7 / W measured")
     ax.set_xlabel("hopper half-angle alpha [deg]")
     ax.legend(fontsize=7)
+    ax = axes[0, 2]
+    W = [r["W_g_s"] for r in ok]
+    W7 = [1e3 * r["W_eq7_kg_s"] for r in ok]
+    ax.plot(W, W7, "o", color="C3")
+    for r, x, y in zip(ok, W, W7):
+        ax.annotate(f"{r['alpha_deg']:g}", (x, y), fontsize=7, xytext=(3, 3),
+                    textcoords="offset points")
+    lim = [0.9 * min(W + W7, default=1), 1.1 * max(W + W7, default=2)]
+    ax.plot(lim, lim, "k-", lw=0.8, label="1:1")
+    ax.set_xlabel("W measured at the outlet [g/s]")
+    ax.set_ylabel("W from Eq. 7 [g/s]")
+    ax.legend(fontsize=7)
+    ax = axes[1, 2]
+    a_br = np.linspace(10, 90, 161)
+    ax.plot(a_br, brown_richards_ratio(a_br), "k-", lw=1, label="Brown-Richards")
+    ax.plot(al, [r["W_over_W90"] for r in ok], "o", color="C3", label="model")
+    ax.set_xlabel("hopper half-angle alpha [deg]")
+    ax.set_ylabel("W / W90")
+    ax.legend(fontsize=7)
+    for ax in axes.ravel():
+        if ax is not axes[0, 2]:
+            ax.set_xlim(5, 95)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
