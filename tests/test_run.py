@@ -230,3 +230,16 @@ def test_a_killed_run_resumes_from_its_last_complete_time(tmp_path, smoke_scene)
     assert t[0] < 1e-3 and t[-1] == pytest.approx(0.3, abs=1e-6)
     assert np.all(np.diff(t) > 0)  # one history, no overlap at the restart
     assert abs(res["mass_balance_error"]) < 1e-3
+
+
+def test_discard_output_from_a_restart_time(tmp_path):
+    for fo in ("solidsOutlet", "alphaRange"):
+        for start in ("0", "0.5", "1.2"):
+            d = tmp_path / "postProcessing" / fo / start
+            d.mkdir(parents=True)
+            (d / "x.dat").write_text("1")
+    run.discard_output_from(tmp_path, 0.5, "attempt1")
+    kept = sorted(p.name for p in (tmp_path / "postProcessing" / "solidsOutlet").iterdir())
+    assert kept == ["0"]
+    moved = tmp_path / "postProcessing.discarded" / "attempt1" / "alphaRange"
+    assert sorted(p.name for p in moved.iterdir()) == ["0.5", "1.2"]

@@ -145,8 +145,12 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("report", help="across-angle tables and figures of a sweep folder: "
                        "W(alpha)/W90, gamma, a, b, phi_c, Eq. 7 closure -> CSV + PNG")
     p.add_argument("work", type=Path, help="a sweep folder (cases with results.json)")
+    p.add_argument("--by", choices=["alpha", "R"], default="alpha",
+                   help="alpha: W(alpha) against Brown-Richards (default); R: the flat silo "
+                   "against the orifice radius (Beverloo, Mankoc, gamma(R))")
     p.add_argument("--csv", type=Path, default=None,
-                   help="table (default WORK/W_alpha.csv; a .md with the command beside it)")
+                   help="table (default WORK/W_alpha.csv or WORK/flat_R.csv; a .md with the "
+                   "command beside it)")
 
     p = sub.add_parser("stability", help="the stability suite: stiff and extreme cases with "
                        "their verdicts -> validation/stability.{csv,md}")
@@ -237,6 +241,11 @@ def _dispatch(args: argparse.Namespace) -> int:
                   f"Brown-Richards {r['brown_richards_ratio']:.3f}  wall {r['case_wall_time_s']:.0f} s")
         print(f"wrote {args.csv}, {args.csv.with_suffix('.md')}, {args.png}")
         return 0 if all(r["status"] == "done" for r in rows) else 1
+    elif args.command == "report" and args.by == "R":
+        args.csv = args.csv or args.work / "flat_R.csv"
+        args.png = args.csv.with_suffix(".png")
+        args.level = "as run"
+        return _orifice_report(sweep_mod.collect(args.work), args)
     elif args.command == "report":
         rows = sweep_mod.table(sweep_mod.collect(args.work))
         csv_path = args.csv or args.work / "W_alpha.csv"

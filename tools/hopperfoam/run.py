@@ -131,11 +131,13 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
                                            report_s, out, co, calm_until, mon)
         if status != "failed" or len(retries) >= rc.crash_retries:
             break
-        restart = latest_complete_time(case, parallel=rc.n_procs > 1)
-        previous = retries[-1]["restart_s"] if retries else 0.0
-        if restart is None or float(restart.name) <= previous:
-            reason += "; no newer complete time directory to restart from"
+        # the latest complete write, or the initial state if the crash came before one
+        restart = latest_complete_time(case, parallel=rc.n_procs > 1) or case / "0"
+        previous = retries[-1]["restart_s"] if retries else -1.0
+        if float(restart.name) <= previous:
+            reason += f"; it crashed again after the restart from t = {restart.name} s"
             break
+        discard_output_from(case, float(restart.name), f"attempt{len(retries) + 1}")
         steps_done += summary.time_steps
         cpu_done += summary.execution_time_s * rc.n_procs
         kept = log.with_name(f"{log.name}.attempt{len(retries) + 1}")
@@ -292,6 +294,25 @@ def set_courant(case: Path, max_co: float, max_alpha_co: float) -> None:
     (Path(case) / "system" / "controlDict").touch()
 
 
+def discard_output_from(case: Path, t_s: float, tag: str) -> None:
+    """Move the function-object output that starts at or after ``t_s`` aside
+    (postProcessing.discarded/<tag>/...): a restart from ``t_s`` writes its own,
+    and OpenFOAM would otherwise open a second file beside the old one."""
+    root = Path(case) / "postProcessing"
+    if not root.is_dir():
+        return
+    for fo in root.iterdir():
+        for start in [d for d in fo.iterdir() if d.is_dir()]:
+            try:
+                late = float(start.name) >= t_s - 1e-12
+            except ValueError:
+                continue
+            if late:
+                dest = Path(case) / "postProcessing.discarded" / tag / fo.name / start.name
+                dest.parent.mkdir(parents=True, exist_ok=True)
+                shutil.move(str(start), str(dest))
+
+
 def latest_complete_time(case: Path, parallel: bool = False) -> Path | None:
     """The latest time directory > 0 that holds every file the one before it holds
     (a directory cut short by a crash or a kill is never restarted from; it is
@@ -369,6 +390,8 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
         n = 1 + len(list(case.glob(f"{log.name}.resumed*")))
         log.replace(log.with_name(f"{log.name}.resumed{n}"))
     set_stop_at(case, "endTime")
+    discard_output_from(case, float(start.name),
+                        f"resumed{1 + len(previous.get('resumed_from_s', []))}")
     print(f"[hopperfoam] resuming {case} from t = {start.name} s", file=out, flush=True)
     record = solve(case, out=out)
     record.time_steps += steps_before
@@ -386,7 +409,7 @@ def clean(case: Path) -> None:
     read_scene(case)  # refuse to clean a directory that is not a hopperfoam case
     for d in time_dirs(case) + list(case.glob("processor*")):
         shutil.rmtree(d)
-    for name in ("postProcessing",):
+    for name in ("postProcessing", "postProcessing.discarded"):
         shutil.rmtree(case / name, ignore_errors=True)
     for f in list(case.glob("log.*")) + [case / RUN_JSON, case / "results.json",
                                           case / "W_t.csv", case / "W_t.png"]:
