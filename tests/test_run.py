@@ -243,3 +243,29 @@ def test_discard_output_from_a_restart_time(tmp_path):
     assert kept == ["0"]
     moved = tmp_path / "postProcessing.discarded" / "attempt1" / "alphaRange"
     assert sorted(p.name for p in moved.iterdir()) == ["0.5", "1.2"]
+
+
+def test_a_deliberately_unstable_run_is_stopped_with_a_verdict(tmp_path, smoke_scene, monkeypatch):
+    """Courant limits of 20 from a 1 ms first step, and floating-point traps off
+    (the worst case: NaN would spread silently): the run must end within seconds
+    with a verdict that names the field and the time, never as a result."""
+    import time
+
+    from hopperfoam import case
+    from hopperfoam.monitor import VERDICT_JSON
+
+    monkeypatch.setenv("FOAM_SIGFPE", "false")
+    scene = smoke_scene.with_overrides(
+        numerics={"max_co": 20.0, "max_alpha_co": 20.0, "initial_dt_s": 1e-3},
+        run={"end_time_s": 0.3, "crash_retries": 0})
+    path = tmp_path / "unstable"
+    case.write(scene, path)
+    t0 = time.monotonic()
+    with pytest.raises(RunError):
+        run.run(path)
+    assert time.monotonic() - t0 < 60
+    v = json.loads((path / VERDICT_JSON).read_text())
+    assert v["verdict"] in ("diverged", "crashed")
+    assert v["field_name"] == "alpha.particles" and "left [" in v["reason"]
+    assert v["time_s"] <= 0.01
+    assert not (path / "results.json").exists()
