@@ -226,7 +226,7 @@ def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co
         diverged = mon.feed_log(log_tail.new_lines())
     if diverged and mon.verdict.reason and proc.returncode in (-signal.SIGTERM, 0, None) \
             and status != "steady":
-        return "failed", f"diverged: {diverged.reason} at t = {diverged.time_s:g} s", summary
+        return "failed", f"diverged: {diverged.reason}", summary
     if proc.returncode < 0:
         sig = signal.Signals(-proc.returncode).name
         hint = " (floating-point exception)" if sig == "SIGFPE" else ""
