@@ -86,12 +86,13 @@ def test_field_operators_wrong_with_stock_flags(mesh_case):
 ROT = rotation_about_y(30.0)
 
 
-def _one_step_pair(tmp_path, smoke_scene):
+def _one_step_pair(tmp_path, smoke_scene, **numerics):
     """The flat silo and the same silo rotated by 30 deg (mesh and gravity),
     both with the fill set, ready for one 1e-7 s step."""
     scene = smoke_scene.with_overrides(
-        numerics={"initial_dt_s": 1e-7, "max_dt_s": 1e-7},
-        run={"end_time_s": 1e-7, "write_interval_s": 1e-7, "stop_when_steady": False})
+        numerics={"initial_dt_s": 1e-7, "max_dt_s": 1e-7, **numerics},
+        run={"end_time_s": 1e-7, "write_interval_s": 1e-7, "stop_when_steady": False,
+             "crash_retries": 0})
     flat, rotated = tmp_path / "flat", tmp_path / "rotated"
     case.write(scene, flat)
     run.prepare(flat)
@@ -116,18 +117,41 @@ def test_rotated_flat_silo_matches_unrotated(tmp_path, smoke_scene):
 
 
 @pytest.mark.stock
-def test_rotated_flat_silo_is_wrong_with_stock_solver(tmp_path, smoke_scene, monkeypatch):
-    """Debian's binary: odd cells get velocities orders of magnitude off."""
+def test_flat_silo_is_wrong_with_stock_solver_on_the_quad_mesh(tmp_path, smoke_scene,
+                                                               monkeypatch):
+    """The default mesh (quads) is unstructured even in the flat silo, its cells not
+    aligned with the axes: Debian's binary is wrong there too (one 1e-7 s step,
+    against the project's build; measured: 75.8 against 0.02 m/s with cell-centred
+    momentum, 2.4e3 m/s with face momentum)."""
+    flat, _ = _one_step_pair(tmp_path / "project", smoke_scene)
+    run.solve(flat, poll_s=0.5, report_s=1e9)
+    U_project = float(np.abs(read_field(flat, "1e-07", "U.particles")).max())
     monkeypatch.setenv("HOPPERFOAM_BUILD", "stock")
-    flat, rotated = _one_step_pair(tmp_path, smoke_scene)
+    stock, _ = _one_step_pair(tmp_path / "stock", smoke_scene)
+    try:
+        run.solve(stock, poll_s=0.5, report_s=1e9)
+    except run.RunError:
+        return  # stopped by the monitor or the solver: no result
+    U_stock = float(np.abs(read_field(stock, "1e-07", "U.particles")).max())
+    assert U_stock > 1e3 * U_project
+
+
+@pytest.mark.stock
+def test_rotated_flat_silo_is_wrong_with_stock_solver(tmp_path, smoke_scene, monkeypatch):
+    """Debian's binary on the blocks mesh with cell-centred momentum (where the
+    axis-aligned flat silo still runs right): odd cells of the rotated silo get
+    velocities orders of magnitude off."""
+    monkeypatch.setenv("HOPPERFOAM_BUILD", "stock")
+    flat, rotated = _one_step_pair(tmp_path, smoke_scene, face_momentum=False, mesher="blocks")
     run.solve(flat, poll_s=0.5, report_s=1e9)  # axis-aligned: runs
     try:
         run.solve(rotated, poll_s=0.5, report_s=1e9)
     except run.RunError:
-        # the wrong velocities wreck the first step (seen: a negative
-        # particle temperature in the energy solve): no result was written
-        assert not (rotated / "1e-07").exists()
-        return
+        # the wrong velocities wreck the first step (seen: a negative particle
+        # temperature in the energy solve; the monitor: |U| of 567 m/s) -
+        # compare what was written, if the step got that far
+        if not (rotated / "1e-07" / "U.particles").exists():
+            return
     U_flat = read_field(flat, "1e-07", "U.particles")
     diff = np.linalg.norm(read_field(rotated, "1e-07", "U.particles") @ ROT - U_flat, axis=1)
     odd, even = diff[1::2], diff[0::2]

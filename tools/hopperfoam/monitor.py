@@ -39,7 +39,10 @@ class Limits:
     alpha_tol: float = 0.01
     dt_collapse: float = 1e-3
     dt_min_s: float = 1e-9
-    U_max_m_s: float = 50.0
+    U_max_m_s: float = 500.0
+    """Well above any real particle speed here (free fall from the top ~5 m/s, the
+    start-up eruption ~13 m/s) and above what an empty cell's meaningless velocity
+    reaches in a first step; genuine blow-ups went to 1e4 m/s."""
     Theta_max_m2_s2: float = 1e3
     mass_tol: float = 1e-3
 
