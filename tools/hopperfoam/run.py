@@ -197,12 +197,11 @@ def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co
                 proc.terminate()
                 proc.wait()
                 break
-            if calm_until is not None and now - last_check >= poll_s:
-                if series.log_summary(log.read_text(errors="replace")).sim_time_s > calm_until:
-                    set_courant(case, *co)  # past the crash: the scene's limits again
-                    print(f"[hopperfoam] past t = {calm_until:g} s: Courant limits restored",
-                          file=out, flush=True)
-                    calm_until = None
+            if calm_until is not None and mon.time_s > calm_until:
+                set_courant(case, *co)  # past the crash: the scene's limits again
+                print(f"[hopperfoam] past t = {calm_until:g} s: Courant limits restored",
+                      file=out, flush=True)
+                calm_until = None
             if now - last_report >= report_s:
                 last_report = now
                 _progress(log, case, rc.end_time_s, now, to_full, out)
