@@ -174,12 +174,10 @@ def analyze(case: Path, scene: Scene, window_s: tuple[float, float],
             W_measured_kg_s: float) -> FlowAnalysis:
     """Read the window means of a case, analyse them and write the three CSVs."""
     case = Path(case)
-    means = sampling.window_mean(case, *window_s)
+    means, n_intervals = sampling.window_mean(case, *window_s)
     flow = analyze_fields(scene, sampling.cell_centres(case), means["alpha.particlesMean"],
                           means["U.particlesMean"], W_measured_kg_s)
-    n = int(round(sampling.window_weights(
-        [t for t, _ in sampling.time_dirs(case)], *window_s).astype(bool).sum()))
-    flow.keys["profile_intervals"] = n
+    flow.keys["profile_intervals"] = n_intervals
     _write_table(case / OUTLET_CSV, flow.outlet)
     _write_table(case / CENTRELINE_CSV, flow.centreline)
     rows = {k: np.concatenate([np.full(b["r_m"].size, b[k]) if np.isscalar(b[k]) else b[k]

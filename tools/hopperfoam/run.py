@@ -24,6 +24,7 @@ from . import foam, monitor, series
 from .analysis import steady_window
 from .case import read_scene
 from .geometry import mesh_fraction
+from .series import time_dirs
 
 RUN_JSON = "run.json"
 
@@ -70,18 +71,6 @@ def set_stop_at(case: Path, value: str) -> None:
     tmp = path.with_suffix(".tmp")
     tmp.write_text(text)
     tmp.replace(path)
-
-
-def time_dirs(case: Path) -> list[Path]:
-    out = []
-    for d in Path(case).iterdir():
-        try:
-            float(d.name)
-        except ValueError:
-            continue
-        if d.is_dir():
-            out.append(d)
-    return sorted(out, key=lambda d: float(d.name))
 
 
 def prepare(case: Path) -> None:

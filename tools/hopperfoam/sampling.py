@@ -28,27 +28,12 @@ from typing import Callable
 import numpy as np
 
 from . import foam
-from .series import read_field
+from .series import read_field, time_dirs
 
 MEAN_FIELDS = ("alpha.particlesMean", "U.particlesMean")
 """Written by the intervalMeans function object at every write time."""
 WALLS = ("tubeWall", "hopperWall", "siloWall")
 """Patches whose face values join the cell values (the mesh's walls)."""
-
-
-def time_dirs(case: Path) -> list[tuple[float, str]]:
-    """(time, directory name) of the written times after 0, sorted."""
-    out = []
-    for d in Path(case).iterdir():
-        if not d.is_dir():
-            continue
-        try:
-            t = float(d.name)
-        except ValueError:
-            continue
-        if t > 0:
-            out.append((t, d.name))
-    return sorted(out)
 
 
 def window_weights(times: list[float], t_start_s: float, t_end_s: float) -> np.ndarray:
@@ -70,9 +55,11 @@ def window_weights(times: list[float], t_start_s: float, t_end_s: float) -> np.n
 
 
 def window_mean(case: Path, t_start_s: float, t_end_s: float,
-                names: tuple[str, ...] = MEAN_FIELDS) -> dict[str, np.ndarray]:
-    """Cell values of each field averaged over the window (interval means, weighted)."""
-    dirs = [(t, name) for t, name in time_dirs(case) if (Path(case) / name / names[0]).exists()]
+                names: tuple[str, ...] = MEAN_FIELDS) -> tuple[dict[str, np.ndarray], int]:
+    """Cell (then wall-face) values of each field averaged over the window
+    (interval means, weighted), and the number of intervals used."""
+    dirs = [(float(d.name), d.name) for d in time_dirs(case)
+            if float(d.name) > 0 and (d / names[0]).exists()]
     if not dirs:
         raise FileNotFoundError(
             f"{case}: no time directory holds {names[0]}: the case ran without the "
@@ -87,7 +74,7 @@ def window_mean(case: Path, t_start_s: float, t_end_s: float,
             v = wk * read_field(case, d, name, WALLS)
             acc = v if acc is None else acc + v
         out[name] = acc
-    return out
+    return out, int(np.count_nonzero(w))
 
 
 def cell_centres(case: Path) -> np.ndarray:

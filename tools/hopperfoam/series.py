@@ -16,6 +16,19 @@ import numpy as np
 SOLVER_LOG = "log.twoPhaseEulerFoam"
 
 
+def time_dirs(case: Path) -> list[Path]:
+    """The time directories of a case (names that are numbers), in time order."""
+    out = []
+    for d in Path(case).iterdir():
+        try:
+            float(d.name)
+        except ValueError:
+            continue
+        if d.is_dir():
+            out.append(d)
+    return sorted(out, key=lambda d: float(d.name))
+
+
 def read_field(case: Path, time: str, name: str, patches: tuple[str, ...] = ()) -> np.ndarray:
     """Cell values of a volume field written at ``time`` (PyFoam's parser):
     shape (cells,) for scalars, (cells, 3) for vectors; followed by the face
