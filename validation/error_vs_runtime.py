@@ -25,6 +25,9 @@ from hopperfoam.report import RESULTS_JSON
 
 HERE = Path(__file__).resolve().parent
 LADDER = [("smoke", 0.3), ("coarse", 0.3), ("medium", 0.3), ("coarse", 0.15)]
+FINE = ("fine", 0.3)
+"""Used where it exists (run by hand: too costly for every angle); then the
+reference comes from the three finest meshes."""
 FIELDS = ["alpha_deg", "level", "max_co", "status", "cells", "time_steps", "t_steady_start_s",
           "sim_time_s", "wall_time_s", "cpu_time_s", "cost_us_per_cell_step", "W_g_s", "W_err_g_s",
           "W_ref_g_s", "rel_error", "reference", "observed_order", "gamma_integral", "a", "b",
@@ -53,7 +56,8 @@ def rows_of(alphas, work: Path) -> list[dict]:
     rows = []
     for a in alphas:
         by = {}
-        for level, co in LADDER:
+        rungs = LADDER + ([FINE] if (work / name(a, *FINE) / RESULTS_JSON).exists() else [])
+        for level, co in rungs:
             p = work / name(a, level, co) / RESULTS_JSON
             r = json.loads(p.read_text()) if p.exists() else {}
             steps, cells = r.get("time_steps", 0), r.get("cells", 0)
@@ -70,20 +74,27 @@ def rows_of(alphas, work: Path) -> list[dict]:
                    "commit": r.get("commit", "")}
             by[(level, co)] = row
             rows.append(row)
-        ref, how, order = reference(by[("smoke", 0.3)]["W_g_s"], by[("coarse", 0.3)]["W_g_s"],
-                                    by[("medium", 0.3)]["W_g_s"])
+        meshes = [lv for lv in ("smoke", "coarse", "medium", "fine") if (lv, 0.3) in by][-3:]
+        e2, e3 = (by[(lv, 0.3)]["W_err_g_s"] for lv in meshes[-2:])
+        ref, how, order = reference(*(by[(lv, 0.3)]["W_g_s"] for lv in meshes),
+                                    err23=2.0 * math.hypot(e2, e3) if len(meshes) == 3 else 0.0)
+        how += f" from {', '.join(meshes)}"
         for row in by.values():
             row.update(W_ref_g_s=ref, reference=how, observed_order=order,
                        rel_error=abs(row["W_g_s"] - ref) / ref if math.isfinite(ref) else math.nan)
     return rows
 
 
-def reference(W1: float, W2: float, W3: float) -> tuple[float, str, float]:
+def reference(W1: float, W2: float, W3: float, err23: float = 0.0) -> tuple[float, str, float]:
     """(W_ref, how, observed order) from three meshes refined by 2 each step
-    (W1 coarsest).  Richardson where the differences shrink with one sign."""
+    (W1 coarsest).  Richardson where the differences shrink with one sign; the
+    finest mesh where its change from the second is within ``err23`` (twice the
+    combined statistical error of the two)."""
     if not all(math.isfinite(w) for w in (W1, W2, W3)):
         return (W3 if math.isfinite(W3) else math.nan), "finest available", math.nan
     d12, d23 = W2 - W1, W3 - W2
+    if abs(d23) <= err23:
+        return W3, "finest mesh (converged within the statistical error)", math.nan
     if d23 == 0:
         return W3, "converged (medium = coarse)", math.inf
     ratio = d12 / d23
@@ -133,7 +144,8 @@ def plot(rows: list[dict], path: Path) -> None:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(7, 5))
-    marks = {("smoke", 0.3): "o", ("coarse", 0.3): "s", ("medium", 0.3): "^", ("coarse", 0.15): "D"}
+    marks = {("smoke", 0.3): "o", ("coarse", 0.3): "s", ("medium", 0.3): "^", ("coarse", 0.15): "D",
+             ("fine", 0.3): "v"}
     for i, a in enumerate(sorted({r["alpha_deg"] for r in rows})):
         mine = [r for r in rows if r["alpha_deg"] == a and math.isfinite(r["rel_error"])
                 and r["rel_error"] > 0]
@@ -149,7 +161,8 @@ def plot(rows: list[dict], path: Path) -> None:
     ax.set_yscale("log")
     ax.set_xlabel("solver CPU time [s] (one core)")
     ax.set_ylabel("|W - W_ref| / W_ref")
-    ax.set_title("o smoke, s coarse, ^ medium (maxCo 0.3); D coarse maxCo 0.15", fontsize=9)
+    ax.set_title("o smoke, s coarse, ^ medium, v fine (maxCo 0.3); D coarse maxCo 0.15",
+                 fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
