@@ -74,10 +74,15 @@ def rows_of(alphas, work: Path) -> list[dict]:
                    "commit": r.get("commit", "")}
             by[(level, co)] = row
             rows.append(row)
-        meshes = [lv for lv in ("smoke", "coarse", "medium", "fine") if (lv, 0.3) in by][-3:]
-        e2, e3 = (by[(lv, 0.3)]["W_err_g_s"] for lv in meshes[-2:])
-        ref, how, order = reference(*(by[(lv, 0.3)]["W_g_s"] for lv in meshes),
-                                    err23=2.0 * math.hypot(e2, e3) if len(meshes) == 3 else 0.0)
+        meshes = [lv for lv in ("smoke", "coarse", "medium", "fine")
+                  if (lv, 0.3) in by and math.isfinite(by[(lv, 0.3)]["W_g_s"])][-3:]
+        if len(meshes) == 3:
+            e2, e3 = (by[(lv, 0.3)]["W_err_g_s"] for lv in meshes[1:])
+            ref, how, order = reference(*(by[(lv, 0.3)]["W_g_s"] for lv in meshes),
+                                        err23=2.0 * math.hypot(e2, e3))
+        else:  # a mesh failed: the finest that finished, said so
+            ref = by[(meshes[-1], 0.3)]["W_g_s"] if meshes else math.nan
+            how, order = "finest finished mesh (a finer one failed)", math.nan
         how += f" from {', '.join(meshes)}"
         for row in by.values():
             row.update(W_ref_g_s=ref, reference=how, observed_order=order,
