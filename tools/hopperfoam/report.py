@@ -157,8 +157,8 @@ def _flow_keys(case: Path, scene, window) -> dict:
     with its CSVs and figures; a run without interval means gets a reason instead."""
     try:
         flow = outlet.analyze(case, scene, (window.t_start_s, window.t_end_s), window.W_kg_s)
-    except (FileNotFoundError, ValueError) as err:
-        return {"profiles_error": str(err)}
+    except (FileNotFoundError, ValueError, RuntimeError) as err:  # RuntimeError: matplotlib.tri
+        return {"profiles_error": f"{type(err).__name__}: {err}"}
     outlet.plot(flow, case, scene.name)
     flow.keys["profile_window_s"] = [window.t_start_s, window.t_end_s]
     flow.keys.pop("profiles_error", None)

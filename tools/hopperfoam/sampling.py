@@ -126,11 +126,11 @@ class PlaneField:
 
 
 def plane_field(centres_m: np.ndarray, alpha: np.ndarray, U: np.ndarray,
-                inside: Callable | None = None, decimals: int = 7) -> PlaneField:
+                inside: Callable | None = None, decimals: int = 6) -> PlaneField:
     """phi, v_z, v_r and |v| on the (r, z) plane from cell values of a wedge or a 3D case.
 
-    Cells at the same (r, z) (rounded to ``decimals`` digits in metres: the
-    azimuthal copies of a revolved mesh) are averaged: the azimuthal mean.
+    Cells at the same (r, z) (rounded to ``decimals`` digits in metres, 1 um:
+    the azimuthal copies of a revolved mesh) are averaged: the azimuthal mean.
     """
     x, y, z = centres_m[:, 0], centres_m[:, 1], centres_m[:, 2]
     r = np.hypot(x, y)
