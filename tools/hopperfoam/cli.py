@@ -226,7 +226,7 @@ def _dispatch(args: argparse.Namespace) -> int:
         args.png = args.png or args.csv.with_suffix(".png")
         cases = sweep_mod.run(args.alpha, args.level, args.work, jobs, extra, radii_m=args.R)
         if by_size:
-            return _orifice_report(cases, args)
+            return _orifice_report(cases, args, f"flat silo, {args.level}")
         rows = sweep_mod.table(cases)
         args.csv.parent.mkdir(parents=True, exist_ok=True)
         sweep_mod.write_csv(rows, args.csv)
@@ -244,8 +244,7 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "report" and args.by == "R":
         args.csv = args.csv or args.work / "flat_R.csv"
         args.png = args.csv.with_suffix(".png")
-        args.level = "as run"
-        return _orifice_report(sweep_mod.collect(args.work), args)
+        return _orifice_report(sweep_mod.collect(args.work), args, f"flat silo, {args.work}")
     elif args.command == "report":
         rows = sweep_mod.table(sweep_mod.collect(args.work))
         csv_path = args.csv or args.work / "W_alpha.csv"
@@ -285,7 +284,7 @@ def _dispatch(args: argparse.Namespace) -> int:
     return 0
 
 
-def _orifice_report(cases, args) -> int:
+def _orifice_report(cases, args, title: str) -> int:
     from . import orifice
     from .scene import Material
 
@@ -295,7 +294,7 @@ def _orifice_report(cases, args) -> int:
     args.csv.parent.mkdir(parents=True, exist_ok=True)
     sweep_mod.write_csv(rows, args.csv, orifice.FIELDS)
     orifice.write_markdown(rows, fit, args.csv.with_suffix(".md"), "hopperfoam " + " ".join(sys.argv[1:]))
-    orifice.plot(rows, fit, args.png, mat.d_p_m, mat.rho_p_kg_m3, f"flat silo, {args.level}")
+    orifice.plot(rows, fit, args.png, mat.d_p_m, mat.rho_p_kg_m3, title)
     print(args.csv.with_suffix(".md").read_text())
     return 0 if all(r["status"] == "done" for r in rows) else 1
 
