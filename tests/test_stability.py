@@ -31,5 +31,6 @@ def test_the_cases_change_what_they_describe():
     assert by["deltamin_0005"].granular.alpha_delta_min == 0.005
     assert by["courant_x2"].numerics.max_co == 2 * base.numerics.max_co
     assert by["R_5d"].geometry.R_m == 5 * base.material.d_p_m
+    assert by["R_15mm"].geometry.R_m == 0.015
     alt = by["seed_alt_30"].granular
     assert (alt.phi_min, alt.phi_max, alt.specularity) == (0.57, 0.62, 0.2)

@@ -48,6 +48,8 @@ CASES = (
     StiffCase("courant_x2", "twice the Courant limits, maxCo = maxAlphaCo = 0.6 (30 deg)", 30,
               _set(numerics__max_co=0.6, numerics__max_alpha_co=0.6)),
     StiffCase("R_5d", "small orifice R = 5 d = 5 mm (flat)", 90, R_m=0.005),
+    StiffCase("R_15mm", "large orifice R = 15 mm (flat; diverged at 0.09 s in the coarse "
+              "orifice-size study)", 90, R_m=0.015),
     StiffCase("seed_alt_30", "seed 002's alternative set phi_min 0.57, phi_max 0.62, "
               "specularity 0.2 at 30 deg (unstable below 50 deg in the paper)", 30,
               _set(granular__phi_min=0.57, granular__phi_max=0.62, granular__specularity=0.2)),
