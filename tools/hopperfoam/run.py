@@ -64,10 +64,19 @@ def set_stop_at(case: Path, value: str) -> None:
     expand the #include of sceneDict into the file.  Written to a temporary
     file and renamed, so the solver never reads half a file.
     """
-    path = Path(case) / "system" / "controlDict"
-    text, n = _STOP_AT.subn(f"stopAt          {value};", path.read_text(), count=1)
-    if n != 1:
-        raise RunError(f"no 'stopAt' entry in {path}")
+    _edit_entries(Path(case) / "system" / "controlDict",
+                  [("stopAt", _STOP_AT, f"stopAt          {value};")])
+
+
+def _edit_entries(path: Path, edits) -> None:
+    """Replace one line per (name, pattern, replacement) in an OpenFOAM file the
+    solver may be reading: written to a temporary file and renamed, so it never
+    reads half a file.  A missing entry is an error naming it."""
+    text = path.read_text()
+    for name, pattern, replacement in edits:
+        text, n = pattern.subn(replacement, text, count=1)
+        if n != 1:
+            raise RunError(f"no '{name}' entry in {path}")
     tmp = path.with_suffix(".tmp")
     tmp.write_text(text)
     tmp.replace(path)
@@ -212,8 +221,7 @@ def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co
     solver = Path(command[-2] if command[-1] == "-parallel" else command[0]).name
     if not diverged:  # what the log says up to the end (a crash's last lines)
         diverged = mon.feed_log(log_tail.new_lines())
-    if diverged and mon.verdict.reason and proc.returncode in (-signal.SIGTERM, 0, None) \
-            and status != "steady":
+    if diverged and status != "steady" and proc.returncode in (-signal.SIGTERM, 0):
         return "failed", f"diverged: {diverged.reason}", summary
     if proc.returncode < 0:
         sig = signal.Signals(-proc.returncode).name
@@ -269,16 +277,9 @@ _COURANT = {name: re.compile(rf"^{name}(\s+)[^;]+;", re.M) for name in ("maxCo",
 def set_courant(case: Path, max_co: float, max_alpha_co: float) -> None:
     """Set the Courant limits in constant/sceneDict and touch controlDict, which
     includes it: the running solver re-reads both (runTimeModifiable)."""
-    path = Path(case) / "constant" / "sceneDict"
-    text = path.read_text()
-    for name, value in (("maxCo", max_co), ("maxAlphaCo", max_alpha_co)):
-        text, n = _COURANT[name].subn(lambda m, v=value, k=name: f"{k}{m.group(1)}{v:g};", text,
-                                      count=1)
-        if n != 1:
-            raise RunError(f"no '{name}' entry in {path}")
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(text)
-    tmp.replace(path)
+    _edit_entries(Path(case) / "constant" / "sceneDict",
+                  [(name, _COURANT[name], lambda m, v=value, k=name: f"{k}{m.group(1)}{v:g};")
+                   for name, value in (("maxCo", max_co), ("maxAlphaCo", max_alpha_co))])
     (Path(case) / "system" / "controlDict").touch()
 
 
@@ -381,13 +382,16 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
     discard_output_from(case, float(start.name),
                         f"resumed{1 + len(previous.get('resumed_from_s', []))}")
     print(f"[hopperfoam] resuming {case} from t = {start.name} s", file=out, flush=True)
-    record = solve(case, out=out)
-    record.time_steps += steps_before
-    record.wall_time_s += previous.get("wall_time_s", 0.0)
-    record.cpu_time_s += previous.get("cpu_time_s", 0.0)
-    record.retries = previous.get("retries", []) + record.retries
-    record.resumed_from_s = [*previous.get("resumed_from_s", []), float(start.name)]
-    record.write(case)
+    try:
+        solve(case, out=out)
+    finally:  # the record of the whole run, also when the resumed part fails
+        record = RunRecord(**json.loads((case / RUN_JSON).read_text()))
+        record.time_steps += steps_before
+        record.wall_time_s += previous.get("wall_time_s", 0.0)
+        record.cpu_time_s += previous.get("cpu_time_s", 0.0)
+        record.retries = previous.get("retries", []) + record.retries
+        record.resumed_from_s = [*previous.get("resumed_from_s", []), float(start.name)]
+        record.write(case)
     return record
 
 
