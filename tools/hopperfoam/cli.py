@@ -228,18 +228,12 @@ def _dispatch(args: argparse.Namespace) -> int:
         if by_size:
             return _orifice_report(cases, args, f"flat silo, {args.level}")
         rows = sweep_mod.table(cases)
-        args.csv.parent.mkdir(parents=True, exist_ok=True)
-        sweep_mod.write_csv(rows, args.csv)
-        sweep_mod.write_markdown(rows, args.csv.with_suffix(".md"),
-                                 "hopperfoam " + " ".join(sys.argv[1:]), time.monotonic() - t0)
-        sweep_mod.plot(rows, args.png, f"W(alpha)/W90, {args.level}, {args.mesher}")
-        sweep_mod.plot_profiles(rows, args.png.with_name(args.png.stem + "_profiles.png"),
-                                f"outlet analysis, {args.level}, {args.mesher}")
+        _angle_report(rows, args.csv, args.png, time.monotonic() - t0,
+                      f"{args.level}, {args.mesher}")
         for r in rows:
             print(f"  alpha {r['alpha_deg']:4g}: {r['status']:6s} W = {r['W_g_s']:7.1f} +- "
                   f"{r['W_err_g_s']:4.1f} g/s  W/W90 = {r['W_over_W90']:.3f}  "
                   f"Brown-Richards {r['brown_richards_ratio']:.3f}  wall {r['case_wall_time_s']:.0f} s")
-        print(f"wrote {args.csv}, {args.csv.with_suffix('.md')}, {args.png}")
         return 0 if all(r["status"] == "done" for r in rows) else 1
     elif args.command == "report" and args.by == "R":
         args.csv = args.csv or args.work / "flat_R.csv"
@@ -248,20 +242,12 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "report":
         rows = sweep_mod.table(sweep_mod.collect(args.work))
         csv_path = args.csv or args.work / "W_alpha.csv"
-        sweep_mod.write_csv(rows, csv_path)
-        sweep_mod.write_markdown(rows, csv_path.with_suffix(".md"),
-                                 "hopperfoam " + " ".join(sys.argv[1:]),
-                                 sum(r["case_wall_time_s"] for r in rows))
-        png = csv_path.with_suffix(".png")
-        sweep_mod.plot(rows, png, f"W(alpha)/W90, {args.work}")
-        sweep_mod.plot_profiles(rows, png.with_name(png.stem + "_profiles.png"),
-                                f"outlet analysis, {args.work}")
         for r in rows:
             print(f"  alpha {r['alpha_deg']:4g}: W/W90 = {r['W_over_W90']:.3f}  a = {r['a']:.3f}  "
                   f"b = {r['b']:.3f}  phi_c = {r['phi_c']:.3f}  gamma = {r['gamma_integral']:.3f} "
                   f"/ {r['gamma_vc']:.3f}  Eq.7/W = {r['W_eq7_over_measured']:.3f}  {r['flow_regime']}")
-        print(f"wrote {csv_path}, {csv_path.with_suffix('.md')}, {png}, "
-              f"{png.with_name(png.stem + '_profiles.png')}")
+        _angle_report(rows, csv_path, csv_path.with_suffix(".png"),
+                      sum(r["case_wall_time_s"] for r in rows), str(args.work))
     elif args.command == "stability":
         from . import stability
 
@@ -282,6 +268,19 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "env":
         print(foam.shell_exports(args.build), end="")
     return 0
+
+
+def _angle_report(rows: list[dict], csv_path: Path, png: Path, total_wall_s: float,
+                  title: str) -> None:
+    """W(alpha) table (CSV + markdown with the command) and the two figures."""
+    csv_path.parent.mkdir(parents=True, exist_ok=True)
+    sweep_mod.write_csv(rows, csv_path)
+    sweep_mod.write_markdown(rows, csv_path.with_suffix(".md"),
+                             "hopperfoam " + " ".join(sys.argv[1:]), total_wall_s)
+    profiles_png = png.with_name(png.stem + "_profiles.png")
+    sweep_mod.plot(rows, png, f"W(alpha)/W90, {title}")
+    sweep_mod.plot_profiles(rows, profiles_png, f"outlet analysis, {title}")
+    print(f"wrote {csv_path}, {csv_path.with_suffix('.md')}, {png}, {profiles_png}")
 
 
 def _orifice_report(cases, args, title: str) -> int:
