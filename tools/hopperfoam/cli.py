@@ -35,8 +35,9 @@ def _scene_args(p: argparse.ArgumentParser) -> None:
                    help="mesh resolution: cell size at the orifice = "
                         + ", ".join(f"{k} R*{v:g}" for k, v in LEVELS.items()) + " (default coarse)")
     g.add_argument("--mesher", choices=list(MESHERS), default=None,
-                   help="profile mesh: blocks (transfinite, orthogonal at 90 deg; the default) "
-                        "or quads (unstructured quad-dominant, any angle 10..90)")
+                   help="profile mesh: quads (unstructured quad-dominant, any angle 10..90; the "
+                        "default) or blocks (transfinite, orthogonal at 90 deg, fails checkMesh "
+                        "on steep cones)")
     g.add_argument("--3d", dest="mesh_3d", action="store_true",
                    help="full 3D mesh (quad profile revolved around an O-grid core) "
                         "instead of the 5 deg wedge; implies --mesher quads")

@@ -260,7 +260,9 @@ class Numerics:
     """twoPhaseEulerFoam's faceMomentum (momentum at the faces, pUf): without it the
     PIMPLE outer correctors of the coarse 10 and 50 deg hoppers diverged within one
     time step (alpha.particles -> -165 / 184, SIGFPE in the Ergun drag)."""
-    n_outer: int = 3
+    n_outer: int = 2
+    """PIMPLE outer correctors.  2, not 3: 38 % less CPU per cell-step with W within its
+    error at 90 and 30 deg; 1 moves W by 4 % (validation/profile.md)."""
     n_corr: int = 1
     n_alpha_subcycles: int = 2
 
