@@ -27,10 +27,14 @@ HERE = Path(__file__).resolve().parent
 LADDER = [("smoke", 0.3), ("coarse", 0.3), ("medium", 0.3), ("coarse", 0.15)]
 FINE = ("fine", 0.3)
 """Used where it exists (run by hand: too costly for every angle); then the
-reference comes from the three finest meshes."""
+reference comes from the three finest meshes.  The 60 deg fine rung was run with
+a 0.6 s steady window (the table shows each run's window):
+    .venv/bin/hopperfoam all --alpha 60 --level fine --set numerics.max_co=0.3
+        --set numerics.max_alpha_co=0.3 --set run.steady_min_window_s=0.6
+        --out runs/error_vs_runtime/alpha60_fine_co0.3"""
 FIELDS = ["alpha_deg", "level", "max_co", "status", "cells", "time_steps", "t_steady_start_s",
-          "sim_time_s", "wall_time_s", "cpu_time_s", "cost_us_per_cell_step", "W_g_s", "W_err_g_s",
-          "W_ref_g_s", "rel_error", "reference", "observed_order", "gamma_integral", "a", "b",
+          "t_steady_end_s", "sim_time_s", "wall_time_s", "cpu_time_s", "cost_us_per_cell_step",
+          "W_g_s", "W_err_g_s", "W_ref_g_s", "rel_error", "reference", "observed_order", "gamma_integral", "a", "b",
           "commit"]
 
 
@@ -64,6 +68,7 @@ def rows_of(alphas, work: Path) -> list[dict]:
             row = {"alpha_deg": a, "level": level, "max_co": co,
                    "status": "done" if r else "failed", "cells": cells, "time_steps": steps,
                    "t_steady_start_s": (r.get("steady_window_s") or [math.nan])[0],
+                   "t_steady_end_s": (r.get("steady_window_s") or [math.nan, math.nan])[-1],
                    "sim_time_s": r.get("sim_time_s", math.nan),
                    "wall_time_s": r.get("wall_time_s", math.nan),
                    "cpu_time_s": r.get("cpu_time_s", math.nan),
@@ -116,17 +121,32 @@ def write(rows: list[dict], out: Path, command: str) -> None:
              f"Made by `{command}`.  Cost = the solver's CPU time (OpenFOAM's "
              "ExecutionTime, one core per run; other jobs on the machine do not inflate it); "
              "wall time as it was.  Error = |W - W_ref| / W_ref.", "",
-             "| alpha | level | maxCo | cells | steps | CPU (s) | wall (s) | us/cell-step | W (g/s) | "
-             "error | reference | gamma | a | b |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| alpha | level | maxCo | cells | steps | window (s) | CPU (s) | wall (s) | us/cell-step | "
+             "W (g/s) | error | reference | gamma | a | b |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(
             f"| {r['alpha_deg']:g} | {r['level']} | {r['max_co']:g} | {r['cells']} | "
-            f"{r['time_steps']} | {r['cpu_time_s']:.0f} | {r['wall_time_s']:.0f} | "
+            f"{r['time_steps']} | {r['t_steady_start_s']:.2f}-{r['t_steady_end_s']:.2f} | "
+            f"{r['cpu_time_s']:.0f} | {r['wall_time_s']:.0f} | "
             f"{r['cost_us_per_cell_step']:.1f} | "
             f"{r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | {100 * r['rel_error']:.1f} % | "
             f"{r['W_ref_g_s']:.1f} ({r['reference']}, p = {r['observed_order']:.2f}) | "
             f"{r['gamma_integral']:.3f} | {r['a']:.3f} | {r['b']:.3f} |")
+    lines += ["", "Cheapest setting within 5 % / 2 % of its angle's reference (rungs on the "
+              "reference's own mesh measure only the time-step error and do not count):", ""]
+    for a in sorted({r["alpha_deg"] for r in rows}, reverse=True):
+        ref_levels = {r["level"] for r in rows if r["alpha_deg"] == a and _is_reference(r)}
+        # on the reference's own mesh only the time-step error is measured
+        mine = [r for r in rows if r["alpha_deg"] == a and math.isfinite(r["rel_error"])
+                and r["level"] not in ref_levels]
+        found = []
+        for tol in (0.05, 0.02):
+            ok = sorted((r for r in mine if r["rel_error"] <= tol), key=lambda r: r["cpu_time_s"])
+            found.append(f"within {100 * tol:g} %: " + (
+                f"{ok[0]['level']}, maxCo {ok[0]['max_co']:g} ({ok[0]['cpu_time_s']:.0f} s CPU, "
+                f"{100 * ok[0]['rel_error']:.1f} %)" if ok else "none measured"))
+        lines.append(f"- {a:g} deg: " + "; ".join(found))
     lines += ["", "Cheapest setting within 5 % / 2 % of the reference at every angle:", ""]
     for tol in (0.05, 0.02):
         ok = {}
@@ -140,6 +160,11 @@ def write(rows: list[dict], out: Path, command: str) -> None:
                      f"({ok[best]:.0f} s of CPU for all angles)" if best else "none of the ladder"))
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     plot(rows, out.with_suffix(".png"))
+
+
+def _is_reference(r: dict) -> bool:
+    """The rung whose W is the reference itself (not an extrapolation)."""
+    return r["W_g_s"] == r["W_ref_g_s"]
 
 
 def plot(rows: list[dict], path: Path) -> None:
@@ -180,8 +205,11 @@ def main() -> int:
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--work", type=Path, default=Path("runs/error_vs_runtime"))
     ap.add_argument("--out", type=Path, default=HERE / "error_vs_runtime.csv")
+    ap.add_argument("--report-only", action="store_true",
+                    help="tabulate the finished rungs, run nothing (a failed rung stays failed)")
     args = ap.parse_args()
-    run(args.alphas, args.work, args.jobs)
+    if not args.report_only:
+        run(args.alphas, args.work, args.jobs)
     rows = rows_of(args.alphas, args.work)
     write(rows, args.out, ".venv/bin/python validation/error_vs_runtime.py " + " ".join(sys.argv[1:]))
     print(args.out.with_suffix(".md").read_text())
