@@ -140,9 +140,15 @@ def test_flat_silo_is_wrong_with_stock_solver_on_the_quad_mesh(tmp_path, smoke_s
 def test_rotated_flat_silo_is_wrong_with_stock_solver(tmp_path, smoke_scene, monkeypatch):
     """Debian's binary on the blocks mesh with cell-centred momentum (where the
     axis-aligned flat silo still runs right): odd cells of the rotated silo get
-    velocities orders of magnitude off."""
+    velocities orders of magnitude off.  Debian's solver with Debian's own kinetic-theory
+    models and three outer correctors: with two, the wrong odd cells already spoil an
+    even neighbour within the step (29 m/s off, against 1e3 m/s in the odd ones), and
+    the odd/even contrast this test measures is gone."""
+    from hopperfoam.box import BUILTIN
+
     monkeypatch.setenv("HOPPERFOAM_BUILD", "stock")
-    flat, rotated = _one_step_pair(tmp_path, smoke_scene, face_momentum=False, mesher="blocks")
+    flat, rotated = _one_step_pair(tmp_path, smoke_scene.with_overrides(granular=BUILTIN),
+                                   face_momentum=False, mesher="blocks", n_outer=3)
     run.solve(flat, poll_s=0.5, report_s=1e9)  # axis-aligned: runs
     try:
         run.solve(rotated, poll_s=0.5, report_s=1e9)

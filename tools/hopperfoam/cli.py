@@ -164,6 +164,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--work", type=Path, default=Path("runs/stability"))
     p.add_argument("--csv", type=Path, default=Path("validation/stability.csv"))
 
+    p = sub.add_parser("box", help="check the kinetic-theory closures the solver computes "
+                       "against their formulas, in a sheared box (every model set)")
+    p.add_argument("--work", type=Path, default=Path("runs/box"))
+    p.add_argument("--md", type=Path, default=Path("validation/models_box.md"))
+    p.add_argument("--gamma-dot", type=float, default=10.0, metavar="1/S",
+                   help="shear rate of the box (default 10 1/s)")
+
     p = sub.add_parser("env", help="print the shell exports under which twoPhaseEulerFoam is "
                        "the project's corrected build: eval \"$(hopperfoam env)\"")
     p.add_argument("--build", choices=foam.BUILDS, default="native",
@@ -266,6 +273,13 @@ def _dispatch(args: argparse.Namespace) -> int:
         for r in rows:
             print(f"  {r['case']:14s} {r['outcome']}")
         print(f"wrote {args.csv}, {args.csv.with_suffix('.md')}")
+    elif args.command == "box":
+        from . import box
+
+        ok = box.suite(args.work, args.md, args.gamma_dot)
+        print(args.md.read_text())
+        print(f"wrote {args.md}" + ("" if ok else ": SOME CHECKS FAILED"))
+        return 0 if ok else 1
     elif args.command == "env":
         print(foam.shell_exports(args.build), end="")
     return 0

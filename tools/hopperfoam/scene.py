@@ -135,6 +135,11 @@ class Material:
             )
 
     @property
+    def mu_friction(self) -> float:
+        """Friction coefficient tan(friction angle), the mu of Eq. 8."""
+        return math.tan(math.radians(self.friction_angle_deg))
+
+    @property
     def e_eff(self) -> float:
         """Chialvo-Sundaresan effective restitution (seed 002, Eq. 8)."""
         return chialvo_sundaresan_e_eff(self.e_n, self.friction_angle_deg)
@@ -156,8 +161,30 @@ class Granular:
     """Solid fraction above which frictional stress acts (alphaMinFriction)."""
     phi_max: float = 0.63
     """Packing limit (alphaMax)."""
+    kinetic_theory: str = "ChialvoSundaresanKineticTheory"
+    """Phase RAS model, one of KINETIC_THEORIES: the project's (normal restitution
+    e_n in the stresses, Chialvo-Sundaresan e_eff in the dissipation only) or
+    v1912's 'kineticTheory' (one restitution, e_eff, everywhere)."""
+    radial_model: str = "ChialvoSundaresan"
+    """Radial distribution g0, one of RADIAL_MODELS."""
+    alpha_jam: float | None = None
+    """Jamming fraction phi_c of the ChialvoSundaresan g0 (None: phi_max)."""
+    alpha_delta_jam: float = 0.01
+    """ChialvoSundaresan g0 follows its tangent within this of phi_c."""
+    frictional_model: str = "JohnsonJacksonFrPhi"
+    """Frictional stress, one of FRICTIONAL_MODELS."""
+    Fr0_Pa: float = 0.1
+    """JohnsonJacksonFrPhi: Fr = Fr0 phi (seed 002 Eq. 9: Fr = 0.1 phi Pa)."""
+    frictional_viscosity: str = "Schaeffer"
+    """JohnsonJacksonFrPhi viscosity: 'Schaeffer' (sin(phi_f) p_f / gammaDot) or
+    'muI' (mu(I) p_f / gammaDot, mu = mu_s + mu_I_slope I)."""
+    mu_s: float = 0.365
+    """mu(I) static friction coefficient (seed 001, 1 mm glass beads)."""
+    mu_I_slope: float = 0.827
+    """mu(I) slope a in mu = mu_s + a I (seed 001)."""
     Fr_Pa: float = 0.06
-    """Johnson-Jackson prefactor; seed 002's Fr = 0.1 phi Pa, taken at phi_0 = 0.6."""
+    """JohnsonJacksonSchaeffer (v1912) constant prefactor: seed 002's 0.1 phi Pa
+    taken at phi_0 = 0.6."""
     Fr_eta: float = 2.0
     Fr_p: float = 5.0
     alpha_delta_min: float = 0.03
@@ -210,11 +237,56 @@ class Granular:
                 f"e_wall = {self.e_wall}: the Johnson-Jackson wall with the algebraic "
                 "granular temperature needs e_wall < 1 (no wall dissipation, no balance)"
             )
+        for name, table in (("kinetic_theory", KINETIC_THEORIES), ("radial_model", RADIAL_MODELS),
+                            ("frictional_model", FRICTIONAL_MODELS),
+                            ("frictional_viscosity", FRICTIONAL_VISCOSITIES)):
+            v = getattr(self, name)
+            if v not in table:
+                raise SceneError(f"{name} = {v!r}: choose one of {', '.join(table)}")
+        if self.frictional_viscosity != "Schaeffer" and self.frictional_model != "JohnsonJacksonFrPhi":
+            raise SceneError(
+                f"frictional_viscosity = {self.frictional_viscosity!r} needs frictional_model = "
+                "'JohnsonJacksonFrPhi' (v1912's models have their own viscosity)")
+        for name in ("Fr0_Pa", "mu_s", "alpha_delta_jam"):
+            _positive(name, getattr(self, name))
+        if self.mu_I_slope < 0:
+            raise SceneError(f"mu_I_slope = {self.mu_I_slope}: must be >= 0")
+        if self.alpha_delta_min >= self.phi_max - self.phi_min:
+            raise SceneError(
+                f"alpha_delta_min = {self.alpha_delta_min}: must be below phi_max - phi_min = "
+                f"{self.phi_max - self.phi_min:g} (the frictional pressure's power law "
+                "would vanish)")
+        if self.phi_jam <= self.alpha_delta_jam or self.phi_jam >= 1.0:
+            raise SceneError(f"alpha_jam = {self.alpha_jam}: must be in (alpha_delta_jam, 1)")
         if self.drag not in DRAG_MODELS:
             raise SceneError(
                 f"drag = {self.drag!r}: choose one of {', '.join(sorted(DRAG_MODELS))}"
             )
 
+
+    @property
+    def phi_jam(self) -> float:
+        """Jamming fraction of the ChialvoSundaresan g0."""
+        return self.phi_max if self.alpha_jam is None else self.alpha_jam
+
+
+KINETIC_THEORIES = {
+    "ChialvoSundaresanKineticTheory": "the project's (tools/native/kineticTheory): e_n in the "
+                                      "stresses, e_eff in the collisional dissipation only",
+    "kineticTheory": "v1912's: one restitution coefficient (e_eff) in the whole theory",
+}
+RADIAL_MODELS = {
+    "ChialvoSundaresan": "Chialvo-Sundaresan (2013) near jamming, the project's",
+    "SinclairJackson": "v1912: 1/(1 - (phi/phi_max)^(1/3))",
+    "CarnahanStarling": "v1912: (1 - phi/2)/(1 - phi)^3",
+    "LunSavage": "v1912: (1 - phi/phi_max)^(-2.5 phi_max)",
+}
+FRICTIONAL_MODELS = {
+    "JohnsonJacksonFrPhi": "the project's: Fr = Fr0 phi (seed 002 Eq. 9), exact derivative, "
+                           "viscosity over the strain rate (Schaeffer or mu(I))",
+    "JohnsonJacksonSchaeffer": "v1912: constant Fr, Schaeffer viscosity",
+}
+FRICTIONAL_VISCOSITIES = ("Schaeffer", "muI")
 
 WALL_MODELS = {
     "JohnsonJackson": "Johnson-Jackson (1987) slip and granular-temperature walls, the "
@@ -309,6 +381,9 @@ class RunControl:
     """Stop once the uncertainty of W is below this fraction of W."""
     steady_drift_tol: float = 0.01
     """A trend whose drift across the window is below this fraction of W is negligible."""
+    write_closures: bool = False
+    """Also write gs0, g0prime, pf and pfPrime of the particles
+    (ChialvoSundaresanKineticTheory only; the box checks use them)."""
     crash_retries: int = 2
     """A solver crash (signal or error exit) restarts the run from its latest complete
     time directory, at most this often (0: a crash ends the run)."""

@@ -23,15 +23,18 @@ inline const phaseModel& phase(const fvPatch& p, const word& group)
     return fluid.phase1().name() == group ? fluid.phase1() : fluid.phase2();
 }
 
-//- kineticTheoryCoeffs of the phase's turbulenceProperties
+//- The coefficients of the phase's kinetic-theory RAS model: <RASModel>Coeffs
+//  (kineticTheoryCoeffs for v1912's model, ChialvoSundaresanKineticTheoryCoeffs
+//  for the project's), which both hold alphaMax and equilibrium
 inline const dictionary& kineticTheoryCoeffs(const fvPatch& p, const phaseModel& ph)
 {
-    return p.boundaryMesh().mesh()
+    const dictionary& ras = p.boundaryMesh().mesh()
         .lookupObject<IOdictionary>
         (
             IOobject::groupName("turbulenceProperties", ph.name())
         )
-        .subDict("RAS").subDict("kineticTheoryCoeffs");
+        .subDict("RAS");
+    return ras.subDict(ras.get<word>("RASModel") + "Coeffs");
 }
 
 //- A patch field of the phase, e.g. field(p, ph, "gs0") -> gs0.particles

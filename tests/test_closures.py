@@ -1,0 +1,96 @@
+"""The Python closures (tools/hopperfoam/closures.py): derivatives against
+finite differences, continuity at the cut-offs, limits and published values."""
+
+import math
+
+import numpy as np
+import pytest
+
+from hopperfoam import closures
+
+PHI = np.linspace(0.05, 0.628, 400)
+
+
+def fd(f, x, h=1e-6):
+    return (f(x + h) - f(x - h)) / (2 * h)
+
+
+def test_e_eff_is_seed_002_value():
+    assert closures.e_eff(0.97, math.tan(math.radians(30))) == pytest.approx(0.817, abs=5e-4)
+    assert closures.e_eff(0.9, 0.0) == 0.9
+
+
+@pytest.mark.parametrize("phi_c, delta", [(0.63, 0.01), (0.64, 0.005), (0.60, 0.02)])
+def test_cs_g0_derivative_is_the_derivative(phi_c, delta):
+    x = PHI[np.abs(PHI - (phi_c - delta)) > 1e-4]
+    num = fd(lambda p: closures.g0_chialvo_sundaresan(p, phi_c, delta), x)
+    ana = closures.g0prime_chialvo_sundaresan(x, phi_c, delta)
+    assert np.allclose(num, ana, rtol=1e-5)
+
+
+def test_cs_g0_limits_and_continuity():
+    # dilute: Carnahan-Starling, g0 -> 1
+    assert closures.g0_chialvo_sundaresan(1e-9, 0.63) == pytest.approx(1.0, abs=1e-6)
+    cs = (1 - 0.25) / 0.5**3 + 0.58 * 0.25 / (0.63 - 0.5) ** 1.5
+    assert closures.g0_chialvo_sundaresan(0.5, 0.63) == pytest.approx(cs, rel=1e-12)
+    s = 0.62
+    below, above = closures.g0_chialvo_sundaresan([s - 1e-9, s + 1e-9], 0.63, 0.01)
+    assert above == pytest.approx(below, rel=1e-6)
+    # finite and increasing up to and past phi_c
+    g = closures.g0_chialvo_sundaresan(np.linspace(0.6, 0.66, 50), 0.63, 0.01)
+    assert np.all(np.isfinite(g)) and np.all(np.diff(g) > 0)
+
+
+def test_cs_g0_derivative_sign_errors_would_show():
+    # the published-code pitfall: the phi^2 term's derivative has two positive parts
+    phi, pc = 0.55, 0.63
+    wrong = (2.5 - phi) / (1 - phi) ** 4 + 0.58 * (2 * phi / (pc - phi) ** 1.5
+                                                   - 1.5 * phi**2 / (pc - phi) ** 2.5)
+    right = closures.g0prime_chialvo_sundaresan(phi, pc)
+    assert right == pytest.approx(fd(lambda p: closures.g0_chialvo_sundaresan(p, pc), phi), rel=1e-6)
+    assert abs(wrong - right) / right > 0.5
+
+
+def test_fr_phi_pressure_derivative_and_continuity():
+    args = (0.1, 0.52, 0.63, 2.0, 5.0, 0.03)
+    x = PHI[(np.abs(PHI - 0.52) > 1e-4) & (np.abs(PHI - 0.60) > 1e-4)]
+    num = fd(lambda p: closures.pf_johnson_jackson_fr_phi(p, *args), x)
+    ana = closures.pf_prime_johnson_jackson_fr_phi(x, *args)
+    assert np.allclose(num, ana, rtol=1e-5, atol=1e-8)
+    lo, hi = closures.pf_johnson_jackson_fr_phi([0.6 - 1e-10, 0.6 + 1e-10], *args)
+    assert hi == pytest.approx(lo, rel=1e-6)
+    assert closures.pf_johnson_jackson_fr_phi(0.52, *args) == 0.0
+    # Eq. 9 at phi = 0.58 by hand: 0.1 * 0.58 * 0.06^2 / 0.05^5
+    assert closures.pf_johnson_jackson_fr_phi(0.58, *args) == pytest.approx(
+        0.1 * 0.58 * 0.06**2 / 0.05**5, rel=1e-12)
+
+
+def test_fr_phi_equals_constant_fr_where_fr0_phi_is_that_constant():
+    phi = 0.58
+    assert closures.pf_johnson_jackson_fr_phi(phi, 0.1, 0.52, 0.63) == pytest.approx(
+        closures.pf_johnson_jackson(phi, 0.1 * phi, 0.52, 0.63), rel=1e-12)
+
+
+def test_frictional_viscosities_give_coulomb_stress_in_shear():
+    pf, rho, gd = 2000.0, 2500.0, 7.0
+    tau = rho * closures.nu_schaeffer(pf, rho, gd, 30.0) * gd
+    assert tau == pytest.approx(0.5 * pf)
+    d, mus, a = 1e-3, 0.365, 0.827
+    tau = rho * closures.nu_mu_I(pf, rho, gd, d, mus, a) * gd
+    I = closures.inertial_number(pf, rho, gd, d)
+    assert tau == pytest.approx((mus + a * I) * pf)
+
+
+def test_algebraic_theta_balances_production_and_dissipation():
+    # tau:D = 2 rho nu_shear D:D with nu_shear = K3 sqrt(Theta)/rho ... the
+    # closed form must make production = dissipation for any phi
+    phi, d, e, ed, gd = 0.5, 1e-3, 0.97, 0.817, 10.0
+    g0 = closures.g0_chialvo_sundaresan(phi, 0.63)
+    th = closures.theta_algebraic_shear(phi, g0, gd, d, e, ed)
+    K3 = 0.5 * d * ((closures.SQRT_PI / (3 * (3 - e))) * (1 + 0.4 * (1 + e) * (3 * e - 1) * phi * g0)
+                    + 1.6 * phi * g0 * (1 + e) / closures.SQRT_PI)
+    production = 2 * K3 * math.sqrt(th) * (gd**2 / 2)       # 2 mu D:D, mu = K3 sqrt(Theta)
+    dissipation = 12 * (1 - ed**2) * g0 * phi * th**1.5 / (d * closures.SQRT_PI)
+    assert production == pytest.approx(dissipation, rel=1e-12)
+    # less dissipation (e_eff closer to e) -> hotter
+    assert closures.theta_algebraic_shear(phi, g0, gd, d, e, 0.9) > th

@@ -1,0 +1,141 @@
+"""The kinetic-theory closures as plain functions over arrays, in SI units.
+
+Python counterparts of the models the solver runs (v1912's and the project's
+tools/native/kineticTheory), written from their formulas, for the box checks
+(:mod:`hopperfoam.box`) and for anyone who wants a number without a run.
+phi is the solid fraction; pressures in Pa, kinematic viscosities in m^2/s,
+strain rates in 1/s, Theta in m^2/s^2.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+SQRT_PI = math.sqrt(math.pi)
+
+
+def e_eff(e_n: float, mu: float) -> float:
+    """Chialvo-Sundaresan effective restitution e_n - 1.5 mu exp(-3 mu) (seed 002, Eq. 8)."""
+    return e_n - 1.5 * mu * math.exp(-3.0 * mu)
+
+
+# --- radial distribution -----------------------------------------------------
+
+def _cs(phi, phi_c):
+    return (1 - 0.5 * phi) / (1 - phi) ** 3 + 0.58 * phi**2 / (phi_c - phi) ** 1.5
+
+
+def _cs_prime(phi, phi_c):
+    return ((2.5 - phi) / (1 - phi) ** 4
+            + 0.58 * (2 * phi / (phi_c - phi) ** 1.5 + 1.5 * phi**2 / (phi_c - phi) ** 2.5))
+
+
+def g0_chialvo_sundaresan(phi, phi_c: float, delta: float = 0.01):
+    """(1 - phi/2)/(1 - phi)^3 + 0.58 phi^2/(phi_c - phi)^1.5, continued by its
+    tangent beyond phi_c - delta."""
+    phi = np.maximum(np.asarray(phi, float), 0.0)
+    s = phi_c - delta
+    return np.where(phi <= s, _cs(np.minimum(phi, s), phi_c),
+                    _cs(s, phi_c) + _cs_prime(s, phi_c) * (phi - s))
+
+
+def g0prime_chialvo_sundaresan(phi, phi_c: float, delta: float = 0.01):
+    """d g0/d phi of :func:`g0_chialvo_sundaresan`."""
+    phi = np.clip(np.asarray(phi, float), 0.0, phi_c - delta)
+    return _cs_prime(phi, phi_c)
+
+
+def g0_sinclair_jackson(phi, phi_min: float, phi_max: float):
+    """v1912's SinclairJackson: 1/(1 - (min(phi, phi_min)/phi_max)^(1/3))
+    (frozen above alphaMinFriction)."""
+    return 1.0 / (1.0 - np.cbrt(np.minimum(np.asarray(phi, float), phi_min) / phi_max))
+
+
+# --- frictional pressure -----------------------------------------------------
+
+def _power(phi, phi_min, phi_max, eta, p):
+    return phi * (phi - phi_min) ** eta / (phi_max - phi) ** p
+
+
+def _power_prime(phi, phi_min, phi_max, eta, p):
+    x, y = phi - phi_min, phi_max - phi
+    return (x**eta + phi * eta * x ** (eta - 1)) / y**p + p * phi * x**eta / y ** (p + 1)
+
+
+def pf_johnson_jackson_fr_phi(phi, Fr0_Pa: float, phi_min: float, phi_max: float,
+                              eta: float = 2.0, p: float = 5.0, delta: float = 0.03):
+    """Fr0 phi (phi - phi_min)^eta/(phi_max - phi)^p above phi_min, its tangent
+    beyond phi_max - delta (JohnsonJacksonFrPhi)."""
+    phi = np.asarray(phi, float)
+    s = phi_max - delta
+    inner = np.clip(phi, phi_min, s)
+    law = np.where(phi <= s, _power(inner, phi_min, phi_max, eta, p),
+                   _power(s, phi_min, phi_max, eta, p)
+                   + _power_prime(s, phi_min, phi_max, eta, p) * (phi - s))
+    return Fr0_Pa * np.where(phi > phi_min, law, 0.0)
+
+
+def pf_prime_johnson_jackson_fr_phi(phi, Fr0_Pa: float, phi_min: float, phi_max: float,
+                                    eta: float = 2.0, p: float = 5.0, delta: float = 0.03):
+    """d p_f/d phi of :func:`pf_johnson_jackson_fr_phi`."""
+    phi = np.asarray(phi, float)
+    inner = np.clip(phi, phi_min, phi_max - delta)
+    return Fr0_Pa * np.where(phi > phi_min, _power_prime(inner, phi_min, phi_max, eta, p), 0.0)
+
+
+def pf_johnson_jackson(phi, Fr_Pa: float, phi_min: float, phi_max: float,
+                       eta: float = 2.0, p: float = 5.0, delta: float = 0.03):
+    """v1912's JohnsonJackson(Schaeffer) pressure: Fr (phi - phi_min)^eta /
+    max(phi_max - phi, delta)^p, constant Fr."""
+    phi = np.asarray(phi, float)
+    return (Fr_Pa * np.maximum(phi - phi_min, 0.0) ** eta
+            / np.maximum(phi_max - phi, delta) ** p)
+
+
+# --- frictional viscosity ----------------------------------------------------
+
+def nu_schaeffer(pf_Pa, rho_kg_m3: float, gamma_dot_1_s, friction_angle_deg: float):
+    """sin(phi_f) p_f / (rho gammaDot): shear stress = tan-like friction x pressure."""
+    return math.sin(math.radians(friction_angle_deg)) * np.asarray(pf_Pa) / rho_kg_m3 \
+        / np.asarray(gamma_dot_1_s)
+
+
+def nu_mu_I(pf_Pa, rho_kg_m3: float, gamma_dot_1_s, d_m: float, mu_s: float, slope: float):
+    """mu(I) p_f/(rho gammaDot), mu = mu_s + slope I, I = gammaDot d/sqrt(p_f/rho)."""
+    pk = np.asarray(pf_Pa) / rho_kg_m3
+    return mu_s * pk / np.asarray(gamma_dot_1_s) + slope * d_m * np.sqrt(pk)
+
+
+def inertial_number(pf_Pa, rho_kg_m3: float, gamma_dot_1_s, d_m: float):
+    return np.asarray(gamma_dot_1_s) * d_m / np.sqrt(np.asarray(pf_Pa) / rho_kg_m3)
+
+
+# --- kinetic theory (Lun et al. stresses, Gidaspow viscosity) -----------------
+
+def theta_algebraic_shear(phi, g0, gamma_dot_1_s, d_m: float, e: float, e_diss: float):
+    """Algebraic granular temperature in simple shear (div u = 0): production
+    tau:D by the shear viscosity = dissipation, i.e. Theta = K3 gammaDot^2/(phi K4)
+    with K3 the viscosity coefficient (restitution e) and K4 the dissipation
+    coefficient (restitution e_diss)."""
+    phi, g0 = np.asarray(phi, float), np.asarray(g0, float)
+    K3 = 0.5 * d_m * ((SQRT_PI / (3 * (3 - e))) * (1 + 0.4 * (1 + e) * (3 * e - 1) * phi * g0)
+                      + 1.6 * phi * g0 * (1 + e) / SQRT_PI)
+    K4 = 12 * (1 - e_diss**2) * g0 / (d_m * SQRT_PI)
+    return K3 * np.asarray(gamma_dot_1_s) ** 2 / (phi * K4)
+
+
+def nu_gidaspow(phi, theta, g0, d_m: float, e: float):
+    """Gidaspow's kinetic + collisional kinematic shear viscosity (as v1912)."""
+    phi, g0 = np.asarray(phi, float), np.asarray(g0, float)
+    return d_m * np.sqrt(theta) * (0.8 * phi**2 * g0 * (1 + e) / SQRT_PI
+                                   + SQRT_PI * g0 * (1 + e) * phi**2 / 15
+                                   + SQRT_PI * phi / 6
+                                   + 10 * SQRT_PI / (96 * (1 + e) * g0))
+
+
+def granular_pressure_lun(phi, theta, g0, rho_kg_m3: float, e: float):
+    """rho phi Theta (1 + 2 (1 + e) phi g0)."""
+    phi = np.asarray(phi, float)
+    return rho_kg_m3 * phi * np.asarray(theta) * (1 + 2 * (1 + e) * phi * np.asarray(g0))

@@ -1,0 +1,315 @@
+/*---------------------------------------------------------------------------*\
+  hopperfoam: see ChialvoSundaresanKineticTheory.H
+\*---------------------------------------------------------------------------*/
+
+#include "ChialvoSundaresanKineticTheory.H"
+#include "mathematicalConstants.H"
+#include "fvc.H"
+#include "fvm.H"
+
+using Foam::RASModels::ChialvoSundaresanKineticTheory;
+
+Foam::scalar ChialvoSundaresanKineticTheory::effectiveRestitution(scalar e, scalar mu)
+{
+    return e - 1.5*mu*exp(-3.0*mu);
+}
+
+
+Foam::volScalarField ChialvoSundaresanKineticTheory::diagnostic
+(
+    const word& name,
+    const dimensionSet& dims
+) const
+{
+    return volScalarField
+    (
+        IOobject
+        (
+            IOobject::groupName(name, phase_.name()),
+            U_.time().timeName(),
+            U_.mesh(),
+            IOobject::NO_READ,
+            writeDiagnostics_ ? IOobject::AUTO_WRITE : IOobject::NO_WRITE
+        ),
+        U_.mesh(),
+        dimensionedScalar(dims, Zero)
+    );
+}
+
+
+ChialvoSundaresanKineticTheory::ChialvoSundaresanKineticTheory
+(
+    const volScalarField& alpha,
+    const volScalarField& rho,
+    const volVectorField& U,
+    const surfaceScalarField& alphaRhoPhi,
+    const surfaceScalarField& phi,
+    const phaseModel& phase,
+    const word& propertiesName,
+    const word& type
+)
+:
+    eddyViscosity<RASModel<EddyDiffusivity<phaseCompressibleTurbulenceModel>>>
+    (
+        type, alpha, rho, U, alphaRhoPhi, phi, phase, propertiesName
+    ),
+    phase_(phase),
+    viscosityModel_(kineticTheoryModels::viscosityModel::New(coeffDict_)),
+    conductivityModel_(kineticTheoryModels::conductivityModel::New(coeffDict_)),
+    radialModel_(kineticTheoryModels::radialModel::New(coeffDict_)),
+    granularPressureModel_(kineticTheoryModels::granularPressureModel::New(coeffDict_)),
+    frictionalStressModel_(kineticTheoryModels::frictionalStressModel::New(coeffDict_)),
+    e_("e", dimless, coeffDict_),
+    muParticle_("muParticle", dimless, coeffDict_),
+    eDissipation_("eDissipation", dimless, 0),
+    alphaMax_("alphaMax", dimless, coeffDict_),
+    alphaMinFriction_("alphaMinFriction", dimless, coeffDict_),
+    residualAlpha_("residualAlpha", dimless, coeffDict_),
+    maxNut_("maxNut", dimViscosity, 1000, coeffDict_),
+    writeDiagnostics_(coeffDict_.lookupOrDefault<Switch>("writeDiagnostics", false)),
+    Theta_
+    (
+        IOobject
+        (
+            IOobject::groupName("Theta", phase.name()),
+            U.time().timeName(),
+            U.mesh(),
+            IOobject::MUST_READ,
+            IOobject::AUTO_WRITE
+        ),
+        U.mesh()
+    ),
+    lambda_(diagnostic("lambda", dimViscosity)),
+    gs0_(diagnostic("gs0", dimless)),
+    kappa_(diagnostic("kappa", dimensionSet(1, -1, -1, 0, 0))),
+    nuFric_
+    (
+        IOobject
+        (
+            IOobject::groupName("nuFric", phase.name()),
+            U.time().timeName(),
+            U.mesh(),
+            IOobject::NO_READ,
+            IOobject::AUTO_WRITE
+        ),
+        U.mesh(),
+        dimensionedScalar(dimViscosity, Zero)
+    ),
+    g0prime_(diagnostic("g0prime", dimless)),
+    pf_(diagnostic("pf", dimPressure)),
+    pfPrime_(diagnostic("pfPrime", dimPressure))
+{
+    readCoeffs();
+    if (type == typeName)
+    {
+        printCoeffs(type);
+    }
+}
+
+
+void ChialvoSundaresanKineticTheory::readCoeffs()
+{
+    if (!coeffDict_.get<Switch>("equilibrium"))
+    {
+        FatalIOErrorInFunction(coeffDict_)
+            << typeName << " solves the algebraic granular temperature only: set "
+            << "equilibrium on, or use v1912's kineticTheory for the transport equation"
+            << exit(FatalIOError);
+    }
+    e_.readIfPresent(coeffDict_);
+    muParticle_.readIfPresent(coeffDict_);
+    alphaMax_.readIfPresent(coeffDict_);
+    alphaMinFriction_.readIfPresent(coeffDict_);
+    eDissipation_.value() = effectiveRestitution(e_.value(), muParticle_.value());
+    if (e_.value() <= 0 || e_.value() > 1 || muParticle_.value() < 0)
+    {
+        FatalIOErrorInFunction(coeffDict_)
+            << "need 0 < e <= 1 and muParticle >= 0; got e = " << e_.value()
+            << ", muParticle = " << muParticle_.value() << exit(FatalIOError);
+    }
+    if (eDissipation_.value() <= 0 || eDissipation_.value() >= 1)
+    {
+        FatalIOErrorInFunction(coeffDict_)
+            << "e_eff = e - 1.5 muParticle exp(-3 muParticle) = " << eDissipation_.value()
+            << " must lie in (0, 1): check e and muParticle" << exit(FatalIOError);
+    }
+    Info<< typeName << ": e = " << e_.value() << " (pressure, viscosities, conductivity), "
+        << "e_eff = " << eDissipation_.value() << " (collisional dissipation)" << endl;
+}
+
+
+bool ChialvoSundaresanKineticTheory::read()
+{
+    if
+    (
+        eddyViscosity<RASModel<EddyDiffusivity<phaseCompressibleTurbulenceModel>>>::read()
+    )
+    {
+        readCoeffs();
+        viscosityModel_->read();
+        conductivityModel_->read();
+        radialModel_->read();
+        granularPressureModel_->read();
+        frictionalStressModel_->read();
+        return true;
+    }
+    return false;
+}
+
+
+Foam::tmp<Foam::volScalarField> ChialvoSundaresanKineticTheory::k() const
+{
+    FatalErrorInFunction << typeName << " has no turbulent kinetic energy" << exit(FatalError);
+    return nut_;
+}
+
+
+Foam::tmp<Foam::volScalarField> ChialvoSundaresanKineticTheory::epsilon() const
+{
+    FatalErrorInFunction << typeName << " has no turbulent dissipation" << exit(FatalError);
+    return nut_;
+}
+
+
+Foam::tmp<Foam::volSymmTensorField> ChialvoSundaresanKineticTheory::R() const
+{
+    return volSymmTensorField::New
+    (
+        IOobject::groupName("R", U_.group()),
+      - nut_*dev(twoSymm(fvc::grad(U_))) - (lambda_*fvc::div(phi_))*symmTensor::I
+    );
+}
+
+
+Foam::tmp<Foam::volScalarField> ChialvoSundaresanKineticTheory::pPrime() const
+{
+    // d p_s/d alpha = Theta d(PsCoeff)/d alpha + d p_f/d alpha, with the
+    // normal restitution in the kinetic part
+    const volScalarField& rho = phase_.rho();
+    tmp<volScalarField> tpPrime
+    (
+        Theta_
+       *granularPressureModel_->granularPressureCoeffPrime
+        (
+            alpha_,
+            radialModel_->g0(alpha_, alphaMinFriction_, alphaMax_),
+            radialModel_->g0prime(alpha_, alphaMinFriction_, alphaMax_),
+            rho,
+            e_
+        )
+      + frictionalStressModel_->frictionalPressurePrime(phase_, alphaMinFriction_, alphaMax_)
+    );
+    volScalarField::Boundary& bpPrime = tpPrime.ref().boundaryFieldRef();
+    forAll(bpPrime, patchi)
+    {
+        if (!bpPrime[patchi].coupled())
+        {
+            bpPrime[patchi] == 0;
+        }
+    }
+    return tpPrime;
+}
+
+
+Foam::tmp<Foam::surfaceScalarField> ChialvoSundaresanKineticTheory::pPrimef() const
+{
+    return fvc::interpolate(pPrime());
+}
+
+
+Foam::tmp<Foam::volSymmTensorField> ChialvoSundaresanKineticTheory::devRhoReff() const
+{
+    return volSymmTensorField::New
+    (
+        IOobject::groupName("devRhoReff", U_.group()),
+      - (rho_*nut_)*dev(twoSymm(fvc::grad(U_)))
+      - ((rho_*lambda_)*fvc::div(phi_))*symmTensor::I
+    );
+}
+
+
+Foam::tmp<Foam::fvVectorMatrix> ChialvoSundaresanKineticTheory::divDevRhoReff
+(
+    volVectorField& U
+) const
+{
+    return
+    (
+      - fvm::laplacian(rho_*nut_, U)
+      - fvc::div
+        (
+            (rho_*nut_)*dev2(T(fvc::grad(U)))
+          + ((rho_*lambda_)*fvc::div(phi_))
+           *dimensioned<symmTensor>("I", dimless, symmTensor::I)
+        )
+    );
+}
+
+
+void ChialvoSundaresanKineticTheory::correct()
+{
+    const volScalarField alpha(max(alpha_, scalar(0)));
+    const volScalarField& rho = phase_.rho();
+    tmp<volScalarField> tda(phase_.d());
+    const volScalarField& da = tda();
+    const scalar sqrtPi = sqrt(constant::mathematical::pi);
+    const dimensionedScalar& e = e_;
+    const dimensionedScalar& eD = eDissipation_;
+
+    tmp<volTensorField> tgradU(fvc::grad(U_));
+    const volTensorField& gradU = tgradU();
+    const volSymmTensorField D(symm(gradU));
+
+    gs0_ = radialModel_->g0(alpha, alphaMinFriction_, alphaMax_);
+
+    // Algebraic granular temperature: the balance
+    //   -p_s tr(D) + tau:D = gamma,   p_s = PsCoeff Theta,
+    // with Lun et al.'s stress (e) and the dissipation (e_eff) is a
+    // quadratic in sqrt(Theta); K1..K4 as in v1912's equilibrium branch,
+    // K4 carrying e_eff instead of e.
+    const volScalarField K1(2.0*(1.0 + e)*rho*gs0_);
+    const volScalarField K3
+    (
+        0.5*da*rho
+       *(
+            (sqrtPi/(3.0*(3.0 - e)))*(1.0 + 0.4*(1.0 + e)*(3.0*e - 1.0)*alpha*gs0_)
+          + 1.6*alpha*gs0_*(1.0 + e)/sqrtPi
+        )
+    );
+    const volScalarField K2(4.0*da*rho*(1.0 + e)*alpha*gs0_/(3.0*sqrtPi) - 2.0*K3/3.0);
+    const volScalarField K4(12.0*(1.0 - sqr(eD))*rho*gs0_/(da*sqrtPi));
+
+    const volScalarField trD(alpha/(alpha + residualAlpha_)*fvc::div(phi_));
+    const volScalarField tr2D(sqr(trD));
+    const volScalarField trD2(tr(D & D));
+    const volScalarField t1(K1*alpha + rho);
+    const volScalarField l1(-t1*trD);
+    const volScalarField l2(sqr(t1)*tr2D);
+    const volScalarField l3(4.0*K4*alpha*(2.0*K3*trD2 + K2*tr2D));
+
+    Theta_ = sqr((l1 + sqrt(l2 + l3))/(2.0*max(alpha, residualAlpha_)*K4));
+    Theta_.max(0);
+    Theta_.min(100);
+
+    kappa_ = conductivityModel_->kappa(alpha, Theta_, gs0_, rho, da, e);
+    nut_ = viscosityModel_->nu(alpha, Theta_, gs0_, rho, da, e);
+    lambda_ = (4.0/3.0)*sqr(alpha)*da*gs0_*(1.0 + e)*sqrt(Theta_)/sqrtPi;
+
+    const volScalarField pf
+    (
+        frictionalStressModel_->frictionalPressure(phase_, alphaMinFriction_, alphaMax_)
+    );
+    nuFric_ = frictionalStressModel_->nu(phase_, alphaMinFriction_, alphaMax_, pf/rho, D);
+
+    nut_.min(maxNut_);
+    nuFric_ = min(nuFric_, maxNut_ - nut_);
+    nut_ += nuFric_;
+
+    if (writeDiagnostics_)
+    {
+        g0prime_ = radialModel_->g0prime(alpha, alphaMinFriction_, alphaMax_);
+        pf_ = pf;
+        pfPrime_ =
+            frictionalStressModel_->frictionalPressurePrime(phase_, alphaMinFriction_, alphaMax_);
+    }
+}

@@ -1,0 +1,279 @@
+/*---------------------------------------------------------------------------*\
+  hopperfoam: see JohnsonJacksonFrPhiFrictionalStress.H
+\*---------------------------------------------------------------------------*/
+
+#include "JohnsonJacksonFrPhiFrictionalStress.H"
+#include "pointwiseField.H"
+#include "phaseModel.H"
+#include "mathematicalConstants.H"
+#include "addToRunTimeSelectionTable.H"
+
+namespace Foam
+{
+namespace kineticTheoryModels
+{
+namespace frictionalStressModels
+{
+    defineTypeNameAndDebug(JohnsonJacksonFrPhi, 0);
+    addToRunTimeSelectionTable(frictionalStressModel, JohnsonJacksonFrPhi, dictionary);
+}
+}
+}
+
+using Foam::kineticTheoryModels::frictionalStressModels::JohnsonJacksonFrPhi;
+
+
+Foam::kineticTheoryModels::frictionalStressModels::JohnsonJacksonFrPhi::
+JohnsonJacksonFrPhi(const dictionary& dict)
+:
+    frictionalStressModel(dict),
+    coeffDict_(dict.optionalSubDict(typeName + "Coeffs")),
+    Fr0_("Fr0", dimPressure, 0.1),
+    eta_(2),
+    p_(5),
+    phi_(0),
+    alphaDeltaMin_(0.03),
+    viscosity_(viscosityType::Schaeffer),
+    mus_(0.365),
+    muISlope_(0.827)
+{
+    readCoeffs();
+}
+
+
+void JohnsonJacksonFrPhi::readCoeffs()
+{
+    Fr0_ = dimensionedScalar("Fr0", dimPressure, coeffDict_);
+    eta_ = coeffDict_.get<scalar>("eta");
+    p_ = coeffDict_.get<scalar>("p");
+    phi_ = coeffDict_.get<scalar>("phi")*constant::mathematical::pi/180.0;
+    alphaDeltaMin_ = coeffDict_.get<scalar>("alphaDeltaMin");
+
+    const word visc(coeffDict_.lookupOrDefault<word>("viscosity", "Schaeffer"));
+    if (visc == "Schaeffer")
+    {
+        viscosity_ = viscosityType::Schaeffer;
+    }
+    else if (visc == "muI")
+    {
+        viscosity_ = viscosityType::muI;
+        mus_ = coeffDict_.get<scalar>("mus");
+        muISlope_ = coeffDict_.get<scalar>("muISlope");
+    }
+    else
+    {
+        FatalIOErrorInFunction(coeffDict_)
+            << "viscosity " << visc << ": choose Schaeffer or muI"
+            << exit(FatalIOError);
+    }
+
+    if (Fr0_.value() < 0 || eta_ < 1 || p_ < 0 || alphaDeltaMin_ <= 0)
+    {
+        FatalIOErrorInFunction(coeffDict_)
+            << "need Fr0 >= 0, eta >= 1, p >= 0 and alphaDeltaMin > 0; got Fr0 = "
+            << Fr0_.value() << ", eta = " << eta_ << ", p = " << p_
+            << ", alphaDeltaMin = " << alphaDeltaMin_ << exit(FatalIOError);
+    }
+    if (phi_ <= 0 || phi_ >= 0.5*constant::mathematical::pi)
+    {
+        FatalIOErrorInFunction(coeffDict_)
+            << "phi (internal friction angle) must lie in (0, 90) deg"
+            << exit(FatalIOError);
+    }
+}
+
+
+Foam::scalar JohnsonJacksonFrPhi::alphaStar
+(
+    scalar alphaMinFriction,
+    scalar alphaMax
+) const
+{
+    const scalar aStar = alphaMax - alphaDeltaMin_;
+    if (aStar <= alphaMinFriction)
+    {
+        FatalErrorInFunction
+            << "alphaMax - alphaDeltaMin = " << aStar << " must exceed alphaMinFriction = "
+            << alphaMinFriction << ": lower alphaDeltaMin" << exit(FatalError);
+    }
+    return aStar;
+}
+
+
+// The power law f(a) = a x^eta / y^p, x = a - amin, y = amax - a, and its
+// derivative f' = [x^eta + a eta x^(eta-1)]/y^p + p a x^eta / y^(p+1).
+namespace
+{
+    inline Foam::scalar f(Foam::scalar a, Foam::scalar amin, Foam::scalar amax,
+                          Foam::scalar eta, Foam::scalar p)
+    {
+        const Foam::scalar x = a - amin, y = amax - a;
+        return a*Foam::pow(x, eta)/Foam::pow(y, p);
+    }
+
+    inline Foam::scalar fPrime(Foam::scalar a, Foam::scalar amin, Foam::scalar amax,
+                               Foam::scalar eta, Foam::scalar p)
+    {
+        const Foam::scalar x = a - amin, y = amax - a;
+        return (Foam::pow(x, eta) + a*eta*Foam::pow(x, eta - 1))/Foam::pow(y, p)
+             + p*a*Foam::pow(x, eta)/Foam::pow(y, p + 1);
+    }
+}
+
+
+Foam::scalar JohnsonJacksonFrPhi::pOverFr0
+(
+    scalar alpha,
+    scalar alphaMinFriction,
+    scalar alphaMax
+) const
+{
+    if (alpha <= alphaMinFriction)
+    {
+        return 0;
+    }
+    const scalar aStar = alphaStar(alphaMinFriction, alphaMax);
+    if (alpha <= aStar)
+    {
+        return f(alpha, alphaMinFriction, alphaMax, eta_, p_);
+    }
+    return f(aStar, alphaMinFriction, alphaMax, eta_, p_)
+         + fPrime(aStar, alphaMinFriction, alphaMax, eta_, p_)*(alpha - aStar);
+}
+
+
+Foam::scalar JohnsonJacksonFrPhi::pPrimeOverFr0
+(
+    scalar alpha,
+    scalar alphaMinFriction,
+    scalar alphaMax
+) const
+{
+    if (alpha <= alphaMinFriction)
+    {
+        return 0;
+    }
+    return fPrime(min(alpha, alphaStar(alphaMinFriction, alphaMax)),
+                  alphaMinFriction, alphaMax, eta_, p_);
+}
+
+
+Foam::tmp<Foam::volScalarField> JohnsonJacksonFrPhi::frictionalPressure
+(
+    const phaseModel& phase,
+    const dimensionedScalar& alphaMinFriction,
+    const dimensionedScalar& alphaMax
+) const
+{
+    const scalar amin = alphaMinFriction.value(), amax = alphaMax.value();
+    return Fr0_.value()*hopperfoam::pointwise
+    (
+        phase, "JohnsonJacksonFrPhi:pf", dimPressure,
+        [&](scalar a) { return pOverFr0(a, amin, amax); }
+    );
+}
+
+
+Foam::tmp<Foam::volScalarField> JohnsonJacksonFrPhi::frictionalPressurePrime
+(
+    const phaseModel& phase,
+    const dimensionedScalar& alphaMinFriction,
+    const dimensionedScalar& alphaMax
+) const
+{
+    const scalar amin = alphaMinFriction.value(), amax = alphaMax.value();
+    return Fr0_.value()*hopperfoam::pointwise
+    (
+        phase, "JohnsonJacksonFrPhi:pfPrime", dimPressure,
+        [&](scalar a) { return pPrimeOverFr0(a, amin, amax); }
+    );
+}
+
+
+Foam::tmp<Foam::volScalarField> JohnsonJacksonFrPhi::nu
+(
+    const phaseModel& phase,
+    const dimensionedScalar& alphaMinFriction,
+    const dimensionedScalar& alphaMax,
+    const volScalarField& pf,
+    const volSymmTensorField& D
+) const
+{
+    // pf is the kinematic frictional pressure p_f/rho here (m2/s2)
+    const volScalarField& alpha = phase;
+    tmp<volScalarField> td(phase.d());
+    const volScalarField& d = td();
+
+    const scalar sinPhi = sin(phi_);
+    const viscosityType visc = viscosity_;
+    const scalar mus = mus_, slope = muISlope_;
+    auto nuOf = [=](scalar pk, scalar gammaDot, scalar dp)
+    {
+        if (pk <= 0)
+        {
+            return scalar(0);
+        }
+        if (visc == viscosityType::Schaeffer)
+        {
+            return sinPhi*pk/(gammaDot + SMALL);
+        }
+        // mu(I) pk/gammaDot with I = gammaDot d/sqrt(pk): no 1/I singularity
+        return mus*pk/(gammaDot + SMALL) + slope*dp*sqrt(pk);
+    };
+
+    tmp<volScalarField> tnu
+    (
+        new volScalarField
+        (
+            IOobject
+            (
+                "JohnsonJacksonFrPhi:nu",
+                phase.mesh().time().timeName(),
+                phase.mesh(),
+                IOobject::NO_READ,
+                IOobject::NO_WRITE,
+                false
+            ),
+            phase.mesh(),
+            dimensionedScalar(dimViscosity, Zero)
+        )
+    );
+    volScalarField& nuf = tnu.ref();
+
+    const scalar amin = alphaMinFriction.value();
+    forAll(D, celli)
+    {
+        if (alpha[celli] > amin)
+        {
+            const symmTensor Dd(dev(D[celli]));
+            nuf[celli] = nuOf(pf[celli], sqrt(2.0*(Dd && Dd)), d[celli]);
+        }
+    }
+
+    const volVectorField& U = phase.U();
+    volScalarField::Boundary& nufBf = nuf.boundaryFieldRef();
+    forAll(nufBf, patchi)
+    {
+        if (!nufBf[patchi].coupled())
+        {
+            const scalarField gammaDot(mag(U.boundaryField()[patchi].snGrad()));
+            const scalarField& pfp = pf.boundaryField()[patchi];
+            const scalarField& dp = d.boundaryField()[patchi];
+            forAll(pfp, facei)
+            {
+                nufBf[patchi][facei] = nuOf(pfp[facei], gammaDot[facei], dp[facei]);
+            }
+        }
+    }
+    nuf.correctBoundaryConditions();
+
+    return tnu;
+}
+
+
+bool JohnsonJacksonFrPhi::read()
+{
+    coeffDict_ <<= dict_.optionalSubDict(typeName + "Coeffs");
+    readCoeffs();
+    return true;
+}

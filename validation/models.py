@@ -1,0 +1,115 @@
+"""Built-in (v1912) against the project's kinetic-theory models (issue 7), side by side.
+
+The flat silo (90 deg) and a steep hopper (30 deg), each with
+  - v1912:        kineticTheory (e_eff everywhere), SinclairJackson g0,
+                  JohnsonJacksonSchaeffer (constant Fr = 0.06 Pa);
+  - project:      ChialvoSundaresanKineticTheory (e_eff in the dissipation
+                  only), ChialvoSundaresan g0, JohnsonJacksonFrPhi (Fr = 0.1 phi Pa,
+                  Schaeffer viscosity)  [the default];
+  - project mu(I): the same with the mu(I) frictional viscosity.
+Per run: W, W_err, gamma, a, b, phi_c, cells, steps, CPU time.  Writes
+validation/models.{csv,md}.  Resumable: finished runs are kept.
+
+    .venv/bin/python validation/models.py [--alphas 90 30] [--level coarse] [-j 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+from pathlib import Path
+
+from hopperfoam import box, sweep
+from hopperfoam.report import RESULTS_JSON
+
+HERE = Path(__file__).resolve().parent
+SETS = {
+    "v1912": box.BUILTIN,
+    "project": {},
+    "project_muI": {"frictional_viscosity": "muI"},
+}
+FIELDS = ["alpha_deg", "models", "level", "status", "cells", "time_steps", "sim_time_s",
+          "cpu_time_s", "cost_us_per_cell_step", "W_g_s", "W_err_g_s", "gamma_integral", "a", "b",
+          "phi_c", "v_c_m_s", "W_eq7_over_measured", "commit"]
+
+
+def name(alpha: float, models: str, level: str) -> str:
+    return f"alpha{alpha:g}_{models}_{level}"
+
+
+def run(alphas, level: str, work: Path, jobs: int) -> None:
+    cases = []
+    for a in alphas:
+        for models, overrides in SETS.items():
+            extra = ["--level", level]
+            for k, v in overrides.items():
+                extra += ["--set", f"granular.{k}={v}"]
+            c = sweep.Case(a, work / name(a, models, level), work / f"{name(a, models, level)}.log",
+                           extra=extra)
+            if not (c.path / RESULTS_JSON).exists():
+                cases.append(c)
+    sweep.run_cases(cases, level, jobs)
+
+
+def rows_of(alphas, level: str, work: Path) -> list[dict]:
+    rows = []
+    for a in alphas:
+        for models in SETS:
+            p = work / name(a, models, level) / RESULTS_JSON
+            r = json.loads(p.read_text()) if p.exists() else {}
+            cells, steps = r.get("cells", 0), r.get("time_steps", 0)
+            rows.append({
+                "alpha_deg": a, "models": models, "level": level,
+                "status": "done" if r else "failed", "cells": cells, "time_steps": steps,
+                "sim_time_s": r.get("sim_time_s", math.nan),
+                "cpu_time_s": r.get("cpu_time_s", math.nan),
+                "cost_us_per_cell_step": (1e6 * r["cpu_time_s"] / (cells * steps)
+                                          if r and cells and steps else math.nan),
+                **{k: r.get(k, math.nan) for k in ("W_g_s", "W_err_g_s", "gamma_integral", "a",
+                                                   "b", "phi_c", "v_c_m_s", "W_eq7_over_measured")},
+                "commit": r.get("commit", "")})
+    return rows
+
+
+def write(rows: list[dict], out: Path, command: str) -> None:
+    sweep.write_csv(rows, out, FIELDS)
+    lines = ["# Built-in against the project's kinetic-theory models", "",
+             f"Made by `{command}`.  CPU = the solver's ExecutionTime (one core).  "
+             "v1912 = kineticTheory + SinclairJackson + JohnsonJacksonSchaeffer (Fr 0.06 Pa); "
+             "project = ChialvoSundaresanKineticTheory + ChialvoSundaresan g0 + "
+             "JohnsonJacksonFrPhi (Fr0 0.1 Pa, Schaeffer); project_muI = the same with "
+             "the mu(I) viscosity (mu_s 0.365, slope 0.827).", "",
+             "| alpha | models | W (g/s) | W / W(v1912) | gamma | a | b | phi_c | "
+             "cells | steps | CPU (s) | us/cell-step |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    base = {r["alpha_deg"]: r["W_g_s"] for r in rows if r["models"] == "v1912"}
+    for r in rows:
+        ratio = r["W_g_s"] / base.get(r["alpha_deg"], math.nan)
+        lines.append(
+            f"| {r['alpha_deg']:g} | {r['models']} | {r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | "
+            f"{ratio:.3f} | {r['gamma_integral']:.3f} | {r['a']:.3f} | {r['b']:.3f} | "
+            f"{r['phi_c']:.3f} | {r['cells']} | {r['time_steps']} | {r['cpu_time_s']:.0f} | "
+            f"{r['cost_us_per_cell_step']:.1f} |")
+    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--alphas", type=float, nargs="+", default=[90, 30])
+    ap.add_argument("--level", default="coarse")
+    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--work", type=Path, default=Path("runs/models"))
+    ap.add_argument("--out", type=Path, default=HERE / "models.csv")
+    args = ap.parse_args()
+    run(args.alphas, args.level, args.work, args.jobs)
+    rows = rows_of(args.alphas, args.level, args.work)
+    write(rows, args.out, ".venv/bin/python validation/models.py " + " ".join(sys.argv[1:]))
+    print(args.out.with_suffix(".md").read_text())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
