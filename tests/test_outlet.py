@@ -149,3 +149,22 @@ def test_everything_moving_is_mass_flow(flat):
     k = analyze_fields(flat, centres, phi, U, 0.15).keys
     assert k["flow_regime"] == "mass flow"
     assert all(math.isnan(v) for v in k["stagnant_z_range_m"])
+
+
+def test_bulk_solid_fraction_is_the_volume_mean_over_the_cylinder():
+    """phi rising linearly with r: the axisymmetric volume mean weighs r, so it is
+    phi(0) + (2/3) (phi(Rs) - phi(0)), not the plain mean of the samples."""
+    from functools import partial
+
+    from hopperfoam import outlet, sampling
+
+    scene = Scene().with_overrides(geometry={"alpha_deg": 60.0})
+    g = scene.geometry
+    r, z = flat_silo_centres(Scene())  # any dense cloud of points covering the silo
+    keep = geometry.inside(g, r, z)
+    r, z = r[keep], z[keep]
+    phi = 0.55 + 0.1 * r / g.Rs_m  # (the fill's top edge is the caller's surface_m)
+    plane = sampling.PlaneField(r, z, {"phi": phi}, inside=partial(geometry.inside, g))
+    got = outlet.bulk_solid_fraction(plane, g, g.fill_m)
+    assert got == pytest.approx(0.55 + 0.1 * 2 / 3, abs=2e-3)
+    assert math.isnan(outlet.bulk_solid_fraction(plane, g, g.hopper_height_m + 0.03))

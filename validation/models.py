@@ -33,7 +33,7 @@ SETS = {
 }
 FIELDS = ["alpha_deg", "models", "level", "status", "cells", "time_steps", "sim_time_s",
           "cpu_time_s", "cost_us_per_cell_step", "W_g_s", "W_err_g_s", "gamma_integral", "a", "b",
-          "phi_c", "v_c_m_s", "W_eq7_over_measured", "commit"]
+          "phi_c", "phi_bulk", "v_c_m_s", "W_eq7_over_measured", "commit"]
 
 
 def name(alpha: float, models: str, level: str) -> str:
@@ -69,7 +69,8 @@ def rows_of(alphas, level: str, work: Path) -> list[dict]:
                 "cost_us_per_cell_step": (1e6 * r["cpu_time_s"] / (cells * steps)
                                           if r and cells and steps else math.nan),
                 **{k: r.get(k, math.nan) for k in ("W_g_s", "W_err_g_s", "gamma_integral", "a",
-                                                   "b", "phi_c", "v_c_m_s", "W_eq7_over_measured")},
+                                                   "b", "phi_c", "phi_bulk", "v_c_m_s",
+                                                   "W_eq7_over_measured")},
                 "commit": r.get("commit", "")})
     return rows
 
@@ -82,16 +83,16 @@ def write(rows: list[dict], out: Path, command: str) -> None:
              "project = ChialvoSundaresanKineticTheory + ChialvoSundaresan g0 + "
              "JohnsonJacksonFrPhi (Fr0 0.1 Pa, Schaeffer); project_muI = the same with "
              "the mu(I) viscosity (mu_s 0.365, slope 0.827).", "",
-             "| alpha | models | W (g/s) | W / W(v1912) | gamma | a | b | phi_c | "
+             "| alpha | models | W (g/s) | W / W(v1912) | gamma | a | b | phi_c | phi_bulk | "
              "cells | steps | CPU (s) | us/cell-step |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     base = {r["alpha_deg"]: r["W_g_s"] for r in rows if r["models"] == "v1912"}
     for r in rows:
         ratio = r["W_g_s"] / base.get(r["alpha_deg"], math.nan)
         lines.append(
             f"| {r['alpha_deg']:g} | {r['models']} | {r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | "
             f"{ratio:.3f} | {r['gamma_integral']:.3f} | {r['a']:.3f} | {r['b']:.3f} | "
-            f"{r['phi_c']:.3f} | {r['cells']} | {r['time_steps']} | {r['cpu_time_s']:.0f} | "
+            f"{r['phi_c']:.3f} | {r['phi_bulk']:.3f} | {r['cells']} | {r['time_steps']} | {r['cpu_time_s']:.0f} | "
             f"{r['cost_us_per_cell_step']:.1f} |")
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
 

@@ -147,6 +147,7 @@ def analyze_fields(scene: Scene, centres_m: np.ndarray, alpha: np.ndarray, U_m_s
         "gamma_integral": gam.gamma_integral, "gamma_vc": gam.gamma_vc,
         "gamma_rel_diff": gam.rel_diff, "v_c_axis_m_s": gam.v_c_m_s,
         "bed_surface_m": surface,
+        "phi_bulk": bulk_solid_fraction(plane, geo, surface),
         "W_eq7_kg_s": W7, "W_eq7_over_measured": W7 / W_measured_kg_s,
         "W_eq7_vc_kg_s": W7_vc, "W_eq7_vc_over_measured": W7_vc / W_measured_kg_s,
         "W_sampled_kg_s": W_sampled, "W_sampled_over_measured": W_sampled / W_measured_kg_s,
@@ -158,6 +159,32 @@ def analyze_fields(scene: Scene, centres_m: np.ndarray, alpha: np.ndarray, U_m_s
                          "touching the wall (r > 0.9 wall radius) -> funnel flow",
     }
     return FlowAnalysis(keys, outlet, centre, bed, plane, stagnant)
+
+
+BULK_MARGIN_M = 0.02
+"""The bulk solid fraction is taken this far clear of the hopper top and the bed surface."""
+
+
+def bulk_solid_fraction(plane: sampling.PlaneField, geo, surface_m: float) -> float:
+    """Volume mean of the time-averaged phi in the silo's cylinder, BULK_MARGIN_M
+    clear of the hopper top and of the bed surface (what seed 002's phi_b =
+    0.62 +- 0.02 describes); NaN where the bed is too shallow for that."""
+    z0, z1 = geo.hopper_height_m + BULK_MARGIN_M, surface_m - BULK_MARGIN_M
+    if z1 <= z0:
+        return math.nan
+    n = 60
+    r, z = np.meshgrid((np.arange(n) + 0.5) / n * geo.Rs_m, np.linspace(z0, z1, n))
+    phi = plane("phi", r, z)
+    # between the outermost cell centres and the wall the interpolation has no
+    # data: carry the outermost value to the wall (zero-gradient, as the wall is)
+    for row in phi:
+        ok = np.flatnonzero(np.isfinite(row))
+        if ok.size:
+            row[ok[-1] + 1:] = row[ok[-1]]
+    ok = np.isfinite(phi)
+    if not ok.any():
+        return math.nan
+    return float(np.sum(phi[ok] * r[ok]) / np.sum(r[ok]))  # axisymmetric volume weight r
 
 
 def _disc_flux_kg_s(r, phi, v_z, rho, R, fv, fp) -> float:

@@ -121,7 +121,7 @@ def _last_progress(log: Path) -> str:
 
 PROFILE_FIELDS = ["a", "a_err", "b", "b_err", "phi_c", "phi_c_err", "v_c_m_s",
                   "gamma_integral", "gamma_vc", "W_eq7_kg_s", "W_eq7_over_measured",
-                  "W_eq7_vc_over_measured", "flow_regime"]
+                  "W_eq7_vc_over_measured", "flow_regime", "phi_bulk"]
 """The outlet analysis of each case (results.json keys), carried into the sweep table."""
 FIELDS = ["alpha_deg", "status", "W_g_s", "W_err_g_s", "W_over_W90", "W_over_W90_err",
           "brown_richards_ratio", *PROFILE_FIELDS, "level", "mesher", "cells", "time_steps",

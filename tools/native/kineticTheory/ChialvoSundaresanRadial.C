@@ -87,6 +87,23 @@ Foam::scalar ChialvoSundaresan::g0prime(scalar alpha, scalar alphaMax) const
 }
 
 
+Foam::tmp<Foam::volScalarField> ChialvoSundaresan::field
+(
+    const volScalarField& alpha,
+    const dimensionedScalar& alphaMax,
+    const word& name,
+    pointwiseFn fn
+) const
+{
+    const scalar amax = alphaMax.value();
+    return hopperfoam::pointwise
+    (
+        alpha, "ChialvoSundaresan:" + name, dimless,
+        [&](scalar a) { return (this->*fn)(a, amax); }
+    );
+}
+
+
 Foam::tmp<Foam::volScalarField> ChialvoSundaresan::g0
 (
     const volScalarField& alpha,
@@ -94,12 +111,7 @@ Foam::tmp<Foam::volScalarField> ChialvoSundaresan::g0
     const dimensionedScalar& alphaMax
 ) const
 {
-    const scalar amax = alphaMax.value();
-    return hopperfoam::pointwise
-    (
-        alpha, "ChialvoSundaresan:g0", dimless,
-        [&](scalar a) { return g0(a, amax); }
-    );
+    return field(alpha, alphaMax, "g0", &ChialvoSundaresan::g0);
 }
 
 
@@ -110,12 +122,7 @@ Foam::tmp<Foam::volScalarField> ChialvoSundaresan::g0prime
     const dimensionedScalar& alphaMax
 ) const
 {
-    const scalar amax = alphaMax.value();
-    return hopperfoam::pointwise
-    (
-        alpha, "ChialvoSundaresan:g0prime", dimless,
-        [&](scalar a) { return g0prime(a, amax); }
-    );
+    return field(alpha, alphaMax, "g0prime", &ChialvoSundaresan::g0prime);
 }
 
 

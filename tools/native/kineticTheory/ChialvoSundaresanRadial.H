@@ -42,6 +42,17 @@ class ChialvoSundaresan
     void readCoeffs();
     scalar jam(scalar alphaMax) const;
 
+    typedef scalar (ChialvoSundaresan::*pointwiseFn)(scalar, scalar) const;
+
+    //- fn(alpha) on every cell and face
+    tmp<volScalarField> field
+    (
+        const volScalarField& alpha,
+        const dimensionedScalar& alphaMax,
+        const word& name,
+        pointwiseFn fn
+    ) const;
+
 public:
 
     TypeName("ChialvoSundaresan");

@@ -158,6 +158,24 @@ Foam::scalar JohnsonJacksonFrPhi::pPrimeOverFr0
 }
 
 
+Foam::tmp<Foam::volScalarField> JohnsonJacksonFrPhi::field
+(
+    const phaseModel& phase,
+    const dimensionedScalar& alphaMinFriction,
+    const dimensionedScalar& alphaMax,
+    const word& name,
+    pointwiseFn fn
+) const
+{
+    const scalar amin = alphaMinFriction.value(), amax = alphaMax.value();
+    return Fr0_.value()*hopperfoam::pointwise
+    (
+        phase, "JohnsonJacksonFrPhi:" + name, dimPressure,
+        [&](scalar a) { return (this->*fn)(a, amin, amax); }
+    );
+}
+
+
 Foam::tmp<Foam::volScalarField> JohnsonJacksonFrPhi::frictionalPressure
 (
     const phaseModel& phase,
@@ -165,12 +183,7 @@ Foam::tmp<Foam::volScalarField> JohnsonJacksonFrPhi::frictionalPressure
     const dimensionedScalar& alphaMax
 ) const
 {
-    const scalar amin = alphaMinFriction.value(), amax = alphaMax.value();
-    return Fr0_.value()*hopperfoam::pointwise
-    (
-        phase, "JohnsonJacksonFrPhi:pf", dimPressure,
-        [&](scalar a) { return pOverFr0(a, amin, amax); }
-    );
+    return field(phase, alphaMinFriction, alphaMax, "pf", &JohnsonJacksonFrPhi::pOverFr0);
 }
 
 
@@ -181,12 +194,7 @@ Foam::tmp<Foam::volScalarField> JohnsonJacksonFrPhi::frictionalPressurePrime
     const dimensionedScalar& alphaMax
 ) const
 {
-    const scalar amin = alphaMinFriction.value(), amax = alphaMax.value();
-    return Fr0_.value()*hopperfoam::pointwise
-    (
-        phase, "JohnsonJacksonFrPhi:pfPrime", dimPressure,
-        [&](scalar a) { return pPrimeOverFr0(a, amin, amax); }
-    );
+    return field(phase, alphaMinFriction, alphaMax, "pfPrime", &JohnsonJacksonFrPhi::pPrimeOverFr0);
 }
 
 

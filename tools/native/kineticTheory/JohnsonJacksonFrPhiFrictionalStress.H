@@ -73,6 +73,18 @@ private:
     //- Where the power law ends (phi*) for this call's limits
     scalar alphaStar(scalar alphaMinFriction, scalar alphaMax) const;
 
+    typedef scalar (JohnsonJacksonFrPhi::*pointwiseFn)(scalar, scalar, scalar) const;
+
+    //- Fr0 fn(alpha) on every cell and face
+    tmp<volScalarField> field
+    (
+        const phaseModel& phase,
+        const dimensionedScalar& alphaMinFriction,
+        const dimensionedScalar& alphaMax,
+        const word& name,
+        pointwiseFn fn
+    ) const;
+
 public:
 
     TypeName("JohnsonJacksonFrPhi");
