@@ -18,7 +18,7 @@ from . import sweep as sweep_mod
 from . import foam
 from .foam import FoamError
 from .run import RunError
-from .scene import LEVELS, MESHERS, Scene, SceneError
+from .scene import LEVELS, MESHERS, Numerics, Scene, SceneError
 
 EPILOG = """examples:
   hopperfoam case --alpha 90 --level coarse --out runs/flat
@@ -48,6 +48,23 @@ def _scene_args(p: argparse.ArgumentParser) -> None:
     g.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                    help="override any scene field, e.g. --set granular.drag=none "
                         "--set run.end_time_s=1.5 (repeatable)")
+    _calibration_arg(g)
+
+
+def _calibration_arg(p) -> None:
+    p.add_argument("--calibration", default=None, metavar="FILE|none",
+                   help="calibrated parameter set, applied before --set (default "
+                        "validation/calibrated.toml when it exists; none: the literature "
+                        "defaults of tools/hopperfoam/scene.py)")
+
+
+def calibration_path(arg: str | None) -> Path | None:
+    """The calibration file an option names (None: the literature defaults)."""
+    from . import calibrate
+
+    if arg is None:
+        return calibrate.default_path()
+    return None if arg == "none" else Path(arg)
 
 
 def _out_args(p: argparse.ArgumentParser) -> None:
@@ -68,6 +85,11 @@ def scene_from_args(args: argparse.Namespace) -> Scene:
         overrides["run"] = {"n_procs": args.np}
     if args.mesh_3d:
         overrides["numerics"].update(mesh_3d=True, mesher="quads")
+    from . import calibrate
+
+    granular = calibrate.load(calibration_path(args.calibration))
+    if granular:
+        overrides["granular"] = granular
     base = Scene()
     for item in args.set:
         key, sep, value = item.partition("=")
@@ -137,6 +159,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--work", type=Path, default=Path("runs/sweep"), help="where the cases go")
     p.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                    help="scene override passed to every case")
+    _calibration_arg(p)
     p.add_argument("--csv", type=Path, default=None,
                    help="table (default validation/W_alpha.csv, or validation/flat_R.csv "
                    "with several --R; a .md with the command is written beside it)")
@@ -170,6 +193,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--md", type=Path, default=Path("validation/models_box.md"))
     p.add_argument("--gamma-dot", type=float, default=10.0, metavar="1/S",
                    help="shear rate of the box (default 10 1/s)")
+
+    p = sub.add_parser("calibrate", help="fix the open parameters on the flat silo (screening, "
+                       "then 1-D root finds for phi_b and W90) -> validation/calibrated.toml")
+    p.add_argument("--level", choices=list(LEVELS), default=Numerics().level,
+                   help=f"resolution of the runs (default {Numerics().level})")
+    p.add_argument("--parameters", nargs="+", default=None, metavar="NAME",
+                   help="parameters to screen (default: all of tools/hopperfoam/calibrate.py "
+                        "PARAMETERS)")
+    p.add_argument("-j", "--jobs", type=int, default=None, help="runs at once (default: cores)")
+    p.add_argument("--work", type=Path, default=Path("runs/calibrate"))
+    p.add_argument("--out", type=Path, default=Path("validation/calibrated.toml"))
 
     p = sub.add_parser("env", help="print the shell exports under which twoPhaseEulerFoam is "
                        "the project's corrected build: eval \"$(hopperfoam env)\"")
@@ -226,6 +260,9 @@ def _dispatch(args: argparse.Namespace) -> int:
         print(f"wrote {args.case / 'VTK'} (log: {log})")
     elif args.command == "sweep":
         extra = ["--mesher", args.mesher, "--np", str(args.np)]
+        cal = calibration_path(args.calibration)
+        extra += ["--calibration", str(cal.resolve()) if cal else "none"]
+        print(f"[sweep] calibration: {cal or 'none (literature defaults)'}", flush=True)
         extra += [a for item in args.set for a in ("--set", item)]
         t0 = time.monotonic()
         jobs = args.jobs or max(1, (os.cpu_count() or 1) // args.np)
@@ -280,6 +317,24 @@ def _dispatch(args: argparse.Namespace) -> int:
         print(args.md.read_text())
         print(f"wrote {args.md}" + ("" if ok else ": SOME CHECKS FAILED"))
         return 0 if ok else 1
+    elif args.command == "calibrate":
+        from . import calibrate
+        from .report import _commit
+
+        names = args.parameters or list(calibrate.PARAMETERS)
+        unknown = sorted(set(names) - set(calibrate.PARAMETERS))
+        if unknown:
+            raise SceneError(f"--parameters {' '.join(unknown)}: unknown; choose from "
+                             f"{', '.join(calibrate.PARAMETERS)}")
+        try:
+            record = calibrate.calibrate(args.work, args.level, names,
+                                         args.jobs or (os.cpu_count() or 1))
+        except calibrate.CalibrationError as err:
+            print(f"hopperfoam calibrate: error: {err}", file=sys.stderr)
+            return 1
+        calibrate.write_toml(record, args.out, "hopperfoam " + " ".join(sys.argv[1:]), _commit())
+        print(f"[calibrate] chosen: {record['chosen']}; W90 = {record['final']['W_g_s']:.2f} g/s, "
+              f"phi_b = {record['final']['phi_bulk']:.3f}, J = {record['J']:.2f}; wrote {args.out}")
     elif args.command == "env":
         print(foam.shell_exports(args.build), end="")
     return 0

@@ -1,0 +1,336 @@
+"""Calibration on the flat silo, then every hopper angle blind (seed 002's protocol).
+
+Only parameters the literature leaves open for this material and model are
+calibrated, each within a stated range (PARAMETERS), once, on the flat silo
+(alpha = 90 deg, R = 10 mm), against seed 002's flat-silo measurements:
+
+    W90     = 142.33 +- 0.47 g/s
+    phi_b   = 0.62 +- 0.02        (bulk solid fraction in the silo)
+
+The design is small and deliberate, not a grid:
+
+1. screening: the central set, and each parameter at both ends of its range
+   (1 + 2N runs): how strongly phi_b and W90 hang on each;
+2. phi_b -> 0.62: a bracketed 1-D root find (Illinois) on the parameter phi_b
+   depends on most;
+3. W90 -> 142.33 g/s: the same on the parameter W90 depends on most among
+   the others, the first one fixed;
+4. the chosen set, the objective and every run behind them go to
+   ``validation/calibrated.toml``; ``hopperfoam sweep`` (and case/run/all)
+   apply it by default (``--calibration none`` for the literature defaults).
+
+The objective reported is J = ((W90 - 142.33)/0.47)^2 + ((phi_b - 0.62)/0.02)^2,
+minimised one term and one parameter at a time.  Each run is a flat-silo
+case under ``work`` named after its parameter values: a second call reuses the
+finished ones (resumable), and the progress goes to stdout.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import sys
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from . import REPO, sweep
+from .report import RESULTS_JSON
+from .scene import Scene, SceneError
+
+DEFAULT_TOML = REPO / "validation" / "calibrated.toml"
+
+W90_G_S, W90_ERR_G_S = 142.33, 0.47
+"""Seed 002, flat silo at R = 10 mm: three runs 142.16, 142.86, 141.97 g/s."""
+PHI_BULK, PHI_BULK_ERR = 0.62, 0.02
+"""Seed 002: measured bulk solid fraction of the glass beads."""
+
+
+@dataclass(frozen=True)
+class Parameter:
+    name: str
+    """A field of scene.Granular."""
+    lo: float
+    hi: float
+    log: bool
+    """Search and interpolate in log(value) (ranges spanning decades)."""
+    source: str
+
+    def at(self, u: float) -> float:
+        """The value a fraction u of the way through the range."""
+        if self.log:
+            return math.exp(math.log(self.lo) + u * (math.log(self.hi) - math.log(self.lo)))
+        return self.lo + u * (self.hi - self.lo)
+
+    def u_of(self, value: float) -> float:
+        if self.log:
+            return (math.log(value) - math.log(self.lo)) / (math.log(self.hi) - math.log(self.lo))
+        return (value - self.lo) / (self.hi - self.lo)
+
+
+PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
+    Parameter("phi_min", 0.50, 0.57, False,
+              "frictional onset: seed 002 uses 0.52 (Table 2) and 0.57 (its alternative set); "
+              "Johnson & Jackson (1987) 0.50"),
+    Parameter("Fr0_Pa", 0.005, 0.5, True,
+              "Fr = Fr0 phi: seed 002 0.1 Pa (Eq. 9); Johnson & Jackson (1987) Fr = 0.05 "
+              "dyn/cm2 = 0.005 Pa; values up to 0.5 Pa are in use"),
+    Parameter("specularity", 0.01, 0.5, True,
+              "Johnson-Jackson specularity: seed 002 0.1 (Table 2) and 0.2 (alternative set); "
+              "0.0001-0.5 in the literature (e.g. Li & Benyahia 2012)"),
+    Parameter("e_wall", 0.70, 0.95, False,
+              "particle-wall restitution: seed 002 gives none; glass on perspex or steel "
+              "0.7-0.95"),
+)}
+"""What may be calibrated, with its physically defensible range and where that comes from."""
+
+STAGES = (("phi_bulk", PHI_BULK, PHI_BULK_ERR / 4), ("W_g_s", W90_G_S, None))
+"""(observable, target, tolerance) in order; None: the run's own error, at least 0.5 %."""
+
+
+class CalibrationError(RuntimeError):
+    pass
+
+
+# --- runs ---------------------------------------------------------------------
+
+def run_name(values: dict[str, float]) -> str:
+    return "flat_" + "_".join(f"{k}{values[k]:.6g}" for k in sorted(values))
+
+
+@dataclass
+class Evaluator:
+    """Runs flat-silo cases for parameter sets (at most ``jobs`` at once) and
+    remembers every result; finished cases under ``work`` are reused."""
+
+    work: Path
+    level: str
+    jobs: int = 1
+    runner: Callable = sweep.run_cases
+    """runs a list of sweep.Case (tests pass a stand-in)."""
+    out: object = sys.stdout
+    log: list[dict] = dataclasses.field(default_factory=list)
+
+    def __call__(self, sets: list[dict[str, float]], stage: str) -> list[dict]:
+        todo = []
+        for values in sets:
+            c = self._case(values)
+            if not (c.path / RESULTS_JSON).exists():
+                todo.append(c)
+        if todo:
+            print(f"[calibrate] {stage}: {len(todo)} run(s) at {self.level}: "
+                  + ", ".join(c.path.name for c in todo), file=self.out, flush=True)
+            self.runner(todo, self.level, self.jobs, out=self.out)
+        rows = []
+        for values in sets:
+            r = _read(self._case(values).path)
+            row = {"stage": stage, "name": run_name(values), **values,
+                   "W_g_s": r.get("W_g_s", math.nan), "W_err_g_s": r.get("W_err_g_s", math.nan),
+                   "phi_bulk": r.get("phi_bulk", math.nan),
+                   "gamma_integral": r.get("gamma_integral", math.nan),
+                   "cpu_time_s": r.get("cpu_time_s", math.nan),
+                   "status": "done" if r else "failed"}
+            self.log.append(row)
+            rows.append(row)
+        return rows
+
+    def _case(self, values: dict[str, float]) -> sweep.Case:
+        name = run_name(values)
+        extra = ["--calibration", "none"]
+        for k, v in values.items():
+            extra += ["--set", f"granular.{k}={v:.6g}"]
+        return sweep.Case(90.0, self.work / name, self.work / f"{name}.log", extra=extra)
+
+
+def _read(case: Path) -> dict:
+    p = case / RESULTS_JSON
+    return json.loads(p.read_text()) if p.exists() else {}
+
+
+# --- the search ---------------------------------------------------------------
+
+def illinois(f: Callable[[float], float], a: float, fa: float, b: float, fb: float,
+             tol: Callable[[float], bool], max_iter: int = 4) -> tuple[float, float, int]:
+    """Root of f in [a, b] (f(a), f(b) of opposite sign given) by the Illinois
+    variant of regula falsi: (x, f(x), evaluations).  Stops when tol(f(x))."""
+    if fa * fb > 0:
+        raise ValueError("the root is not bracketed")
+    side = 0
+    x, fx = (a, fa) if abs(fa) < abs(fb) else (b, fb)
+    for n in range(1, max_iter + 1):
+        x = (a * fb - b * fa) / (fb - fa)
+        fx = f(x)
+        if tol(fx):
+            return x, fx, n
+        if fx * fb > 0:
+            b, fb = x, fx
+            if side == -1:
+                fa /= 2
+            side = -1
+        else:
+            a, fa = x, fx
+            if side == 1:
+                fb /= 2
+            side = 1
+    return x, fx, max_iter
+
+
+def sensitivities(screen: list[dict], centre: dict[str, float]) -> dict[str, dict[str, float]]:
+    """Per parameter and observable: value at the range's high end minus the low end."""
+    out: dict[str, dict[str, float]] = {}
+    for name in centre:
+        lo = [r for r in screen if r["stage"] == f"screen {name} lo"]
+        hi = [r for r in screen if r["stage"] == f"screen {name} hi"]
+        if lo and hi:
+            out[name] = {obs: hi[0][obs] - lo[0][obs] for obs in ("phi_bulk", "W_g_s")}
+    return out
+
+
+def pick(sens: dict[str, dict[str, float]], observable: str, exclude: set[str]) -> str:
+    """The parameter the observable hangs on most (finite sensitivities only)."""
+    options = {k: abs(v[observable]) for k, v in sens.items()
+               if k not in exclude and math.isfinite(v[observable])}
+    if not options:
+        raise CalibrationError(f"no screened parameter moves {observable} (every run failed?)")
+    return max(options, key=options.get)
+
+
+def objective(W_g_s: float, phi_bulk: float) -> float:
+    return ((W_g_s - W90_G_S) / W90_ERR_G_S) ** 2 + ((phi_bulk - PHI_BULK) / PHI_BULK_ERR) ** 2
+
+
+def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
+              out=sys.stdout, runner: Callable = sweep.run_cases) -> dict:
+    """The whole design; returns the record written to the TOML file."""
+    params = [PARAMETERS[n] for n in names]
+    base = Scene().granular
+    centre = {p.name: getattr(base, p.name) for p in params}
+    for p in params:
+        if not p.lo <= centre[p.name] <= p.hi:
+            raise CalibrationError(f"the default {p.name} = {centre[p.name]} lies outside its "
+                                   f"range [{p.lo}, {p.hi}]")
+    ev = Evaluator(Path(work), level, jobs, runner, out)
+    sets = [dict(centre)]
+    for p in params:
+        sets += [{**centre, p.name: p.lo}, {**centre, p.name: p.hi}]
+    stages = ["screen centre"] + [f"screen {p.name} {e}" for p in params for e in ("lo", "hi")]
+    rows = ev(sets, "screening")
+    for row, stage in zip(rows, stages):
+        row["stage"] = stage
+    sens = sensitivities(rows, centre)
+
+    chosen, fixed, notes = dict(centre), set(), []
+    for observable, target, tol in STAGES:
+        name = pick(sens, observable, fixed)
+        p = PARAMETERS[name]
+        fixed.add(name)
+        lo_row = next(r for r in rows if r["stage"] == f"screen {name} lo")
+        hi_row = next(r for r in rows if r["stage"] == f"screen {name} hi")
+        # the ends were screened with the earlier choices at their central values:
+        # re-evaluate them with those choices when they differ
+        if any(chosen[k] != centre[k] for k in chosen if k != name):
+            lo_row, hi_row = ev([{**chosen, name: p.lo}, {**chosen, name: p.hi}],
+                                f"bracket {name}")
+
+        def g(u: float, name=name, observable=observable, target=target) -> float:
+            r = ev([{**chosen, name: p.at(u)}], f"root {name} -> {observable}")[0]
+            return r[observable] - target
+
+        def ok(fx: float, observable=observable, tol=tol) -> bool:
+            last = ev.log[-1]
+            t = tol if tol is not None else max(2 * last["W_err_g_s"], 0.005 * W90_G_S)
+            return abs(fx) <= t
+
+        fa, fb = lo_row[observable] - target, hi_row[observable] - target
+        if not (math.isfinite(fa) and math.isfinite(fb)):
+            raise CalibrationError(f"{name}: a range-end run failed ({lo_row['status']}, "
+                                   f"{hi_row['status']}): see {ev.work}")
+        if fa * fb > 0:  # not reachable inside the range: the nearer end, said so
+            u = 0.0 if abs(fa) < abs(fb) else 1.0
+            notes.append(f"{observable} = {target:g} is out of reach of {name} in "
+                         f"[{p.lo:g}, {p.hi:g}]: {name} = {p.at(u):.4g} (the nearer end), "
+                         f"{observable} = {target + (fa if u == 0 else fb):.4g}")
+        else:
+            u, fu, n = illinois(g, 0.0, fa, 1.0, fb, ok)
+            notes.append(f"{observable} -> {target:g} on {name}: {name} = {p.at(u):.4g} after "
+                         f"{n} run(s), {observable} - target = {fu:+.4g}")
+        chosen[name] = float(f"{p.at(u):.4g}")
+        print(f"[calibrate] {notes[-1]}", file=out, flush=True)
+
+    final = ev([chosen], "final")[0]
+    if final["status"] != "done":
+        raise CalibrationError(f"the run with the chosen set failed: see {ev.work / final['name']}")
+    return {"level": level, "parameters": names, "chosen": chosen, "final": final,
+            "sensitivities": sens, "notes": notes, "runs": ev.log,
+            "J": objective(final["W_g_s"], final["phi_bulk"])}
+
+
+# --- the file -----------------------------------------------------------------
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return "nan" if isinstance(v, float) and math.isnan(v) else f"{v:.6g}"
+    return json.dumps(str(v))
+
+
+def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
+    lines = [
+        "# The calibrated parameter set (issue 8), written by `hopperfoam calibrate`:",
+        "# fixed on the flat silo (alpha 90 deg, R 10 mm) against seed 002's W90 and bulk",
+        "# solid fraction, then used unchanged at every angle (`hopperfoam sweep` applies",
+        "# [granular] by default; `--calibration none` for the literature defaults).",
+        "",
+        "[calibration]",
+        f"command = {_toml_value(command)}",
+        f"commit = {_toml_value(commit)}",
+        f"level = {_toml_value(record['level'])}",
+        f"objective = {_toml_value('J = ((W90 - 142.33)/0.47)^2 + ((phi_b - 0.62)/0.02)^2, one term per parameter (screening, then 1-D root finds)')}",
+        f"J = {_toml_value(record['J'])}",
+        f"W90_g_s = {_toml_value(record['final']['W_g_s'])}",
+        f"W90_err_g_s = {_toml_value(record['final']['W_err_g_s'])}",
+        f"phi_bulk = {_toml_value(record['final']['phi_bulk'])}",
+        f"gamma = {_toml_value(record['final']['gamma_integral'])}",
+        "notes = [" + ", ".join(_toml_value(n) for n in record["notes"]) + "]",
+        "",
+        "[granular]",
+        *(f"{k} = {_toml_value(v)}" for k, v in record["chosen"].items()),
+        "",
+    ]
+    for name in record["parameters"]:
+        p = PARAMETERS[name]
+        lines += [f"[ranges.{name}]", f"lo = {_toml_value(p.lo)}", f"hi = {_toml_value(p.hi)}",
+                  f"source = {_toml_value(p.source)}", ""]
+    for name, s in record["sensitivities"].items():
+        lines += [f"[sensitivity.{name}]", "# change from the low to the high end of the range",
+                  f"phi_bulk = {_toml_value(s['phi_bulk'])}", f"W_g_s = {_toml_value(s['W_g_s'])}", ""]
+    keys = ["stage", "name", *record["parameters"], "W_g_s", "W_err_g_s", "phi_bulk",
+            "gamma_integral", "cpu_time_s", "status"]
+    for run in record["runs"]:
+        lines += ["[[runs]]", *(f"{k} = {_toml_value(run[k])}" for k in keys if k in run), ""]
+    Path(path).write_text("\n".join(lines))
+
+
+def load(path: Path | None) -> dict[str, float]:
+    """The [granular] overrides of a calibration file ({} for None)."""
+    if path is None:
+        return {}
+    path = Path(path)
+    if not path.exists():
+        raise SceneError(f"--calibration {path}: no such file (run `hopperfoam calibrate`, "
+                         "or pass --calibration none)")
+    with open(path, "rb") as fh:
+        data = tomllib.load(fh)
+    granular = data.get("granular", {})
+    unknown = sorted(set(granular) - {f.name for f in dataclasses.fields(Scene().granular)})
+    if unknown:
+        raise SceneError(f"{path}: [granular] has unknown fields {', '.join(unknown)}")
+    return dict(granular)
+
+
+def default_path() -> Path | None:
+    """validation/calibrated.toml when it exists, else None (literature defaults)."""
+    return DEFAULT_TOML if DEFAULT_TOML.exists() else None
