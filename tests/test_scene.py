@@ -91,9 +91,9 @@ def test_scene_round_trip_and_overrides():
     s = Scene().with_overrides(geometry={"alpha_deg": 40}, granular={"drag": "none"})
     assert s.geometry.alpha_deg == 40 and s.granular.drag == "none"
     assert Scene.from_dict(s.to_dict()) == s
-    assert s.name == "alpha40_R10mm_coarse"
+    assert s.name == "alpha40_R10mm_fine"
     assert s.with_overrides(numerics={"mesher": "quads", "mesh_3d": True}).name == \
-        "alpha40_R10mm_coarse_3d"
+        "alpha40_R10mm_fine_3d"
 
 
 def test_invalid_override_raises():

@@ -147,17 +147,21 @@ def write(rows: list[dict], out: Path, command: str) -> None:
                 f"{ok[0]['level']}, maxCo {ok[0]['max_co']:g} ({ok[0]['cpu_time_s']:.0f} s CPU, "
                 f"{100 * ok[0]['rel_error']:.1f} %)" if ok else "none measured"))
         lines.append(f"- {a:g} deg: " + "; ".join(found))
-    lines += ["", "Cheapest setting within 5 % / 2 % of the reference at every angle:", ""]
+    lines += ["", "Cheapest setting within 5 % / 2 % at every angle where its error is measured "
+              "(the sweep's default is the one within 5 %):", ""]
+    measured = [r for r in rows if math.isfinite(r["rel_error"]) and r["level"] not in
+                {q["level"] for q in rows if q["alpha_deg"] == r["alpha_deg"] and _is_reference(q)}]
     for tol in (0.05, 0.02):
         ok = {}
-        for level, co in LADDER:
-            errs = [r["rel_error"] for r in rows if r["level"] == level and r["max_co"] == co]
-            walls = [r["cpu_time_s"] for r in rows if r["level"] == level and r["max_co"] == co]
-            if errs and all(math.isfinite(e) and e <= tol for e in errs):
-                ok[(level, co)] = sum(walls)
-        best = min(ok, key=ok.get) if ok else None
-        lines.append(f"- within {100 * tol:g} %: " + (f"{best[0]}, maxCo {best[1]:g} "
-                     f"({ok[best]:.0f} s of CPU for all angles)" if best else "none of the ladder"))
+        for key in LADDER + [FINE]:
+            mine = [r for r in measured if (r["level"], r["max_co"]) == key]
+            if mine and all(r["rel_error"] <= tol for r in mine):
+                ok[key] = mine
+        best = min(ok, key=lambda k: sum(r["cpu_time_s"] for r in ok[k]) / len(ok[k])) if ok else None
+        lines.append(f"- within {100 * tol:g} %: " + (
+            f"{best[0]}, maxCo {best[1]:g}: " + ", ".join(
+                f"{r['alpha_deg']:g} deg {100 * r['rel_error']:.1f} %" for r in ok[best])
+            if best else "none"))
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     plot(rows, out.with_suffix(".png"))
 
@@ -182,17 +186,19 @@ def plot(rows: list[dict], path: Path) -> None:
         mine.sort(key=lambda r: r["cpu_time_s"])
         ax.plot([r["cpu_time_s"] for r in mine], [r["rel_error"] for r in mine], "-",
                 color=f"C{i}", lw=0.8)
+        ref_levels = {r["level"] for r in rows if r["alpha_deg"] == a and _is_reference(r)}
         for r in mine:
             ax.plot(r["cpu_time_s"], r["rel_error"], marks[(r["level"], r["max_co"])],
-                    color=f"C{i}", label=f"{a:g} deg" if r is mine[0] else None)
+                    color=f"C{i}", label=f"{a:g} deg" if r is mine[0] else None,
+                    mfc="none" if r["level"] in ref_levels else f"C{i}")
     ax.axhline(0.05, color="0.6", ls=":")
     ax.axhline(0.02, color="0.6", ls="--")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("solver CPU time [s] (one core)")
     ax.set_ylabel("|W - W_ref| / W_ref")
-    ax.set_title("o smoke, s coarse, ^ medium, v fine (maxCo 0.3); D coarse maxCo 0.15",
-                 fontsize=9)
+    ax.set_title("o smoke, s coarse, ^ medium, v fine (maxCo 0.3); D coarse maxCo 0.15\n"
+                 "hollow: on the reference's own mesh (time-step error only)", fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)

@@ -31,9 +31,11 @@ def _scene_args(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("scene (defaults: seed 002, see tools/hopperfoam/scene.py)")
     g.add_argument("--alpha", type=float, default=90.0, metavar="DEG",
                    help="hopper half-angle from the vertical, 10..90 deg (90 = flat bottom; default 90)")
-    g.add_argument("--level", choices=list(LEVELS), default="coarse",
+    g.add_argument("--level", choices=list(LEVELS), default=Numerics().level,
                    help="mesh resolution: cell size at the orifice = "
-                        + ", ".join(f"{k} R*{v:g}" for k, v in LEVELS.items()) + " (default coarse)")
+                        + ", ".join(f"{k} R*{v:g}" for k, v in LEVELS.items())
+                        + f" (default {Numerics().level}: the cheapest within 5 %% of the "
+                        "converged W, validation/error_vs_runtime.md)")
     g.add_argument("--mesher", choices=list(MESHERS), default=None,
                    help="profile mesh: quads (unstructured quad-dominant, any angle 10..90; the "
                         "default) or blocks (transfinite, orthogonal at 90 deg, fails checkMesh "
@@ -146,8 +148,8 @@ def build_parser() -> argparse.ArgumentParser:
                        "W(alpha)/W90 against Brown-Richards -> CSV + PNG")
     p.add_argument("--alpha", type=float, nargs="+", default=list(sweep_mod.ANGLES_DEG),
                    metavar="DEG", help="angles (default: 90 80 ... 10)")
-    p.add_argument("--level", choices=list(LEVELS), default="coarse",
-                   help="mesh resolution level of every case (default coarse)")
+    p.add_argument("--level", choices=list(LEVELS), default=Numerics().level,
+                   help=f"mesh resolution level of every case (default {Numerics().level})")
     p.add_argument("--mesher", choices=list(MESHERS), default="quads",
                    help="profile mesh for every angle (default quads: one method at all angles)")
     p.add_argument("--R", type=float, nargs="+", default=None, metavar="M",

@@ -310,8 +310,11 @@ LEVELS: dict[str, float] = {
 
 @dataclass(frozen=True)
 class Numerics:
-    level: str = "coarse"
-    """Mesh resolution level, one of LEVELS (cell size at the orifice / R)."""
+    level: str = "fine"
+    """Mesh resolution level, one of LEVELS (cell size at the orifice / R).  fine: the
+    cheapest level within 5 % of the mesh-converged W wherever that was measured
+    (60 deg 1.0 %, 30 deg 3.0 %; medium is 4.1 and 7.4 % off, coarse 17 and 18 %:
+    validation/error_vs_runtime.md).  coarse or smoke for a quick look."""
     mesher: str = "quads"
     """Profile mesh: 'quads' (unstructured quad-dominant, every angle 10-90 deg: the
     default, so all angles share one method) or 'blocks' (three transfinite quad
