@@ -198,8 +198,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("calibrate", help="fix the open parameters on the flat silo (screening, "
                        "then 1-D root finds for phi_b and W90) -> validation/calibrated.toml")
-    p.add_argument("--level", choices=list(LEVELS), default=Numerics().level,
-                   help=f"resolution of the runs (default {Numerics().level})")
+    p.add_argument("--level", choices=list(LEVELS), default="medium",
+                   help="resolution of the flat-silo runs (default medium: at 90 deg it is "
+                        "0.1 %% from the mesh-converged W, coarse 1.1 %%, "
+                        "validation/error_vs_runtime.md; the sweep's fine level is needed "
+                        "for the cones)")
     p.add_argument("--parameters", nargs="+", default=None, metavar="NAME",
                    help="parameters to screen (default: all of tools/hopperfoam/calibrate.py "
                         "PARAMETERS)")
