@@ -301,11 +301,7 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "stability":
         from . import stability
 
-        names = args.cases or list(stability.NAMES)
-        unknown = sorted(set(names) - set(stability.NAMES))
-        if unknown:
-            raise SceneError(f"--cases {' '.join(unknown)}: unknown; choose from "
-                             f"{', '.join(stability.NAMES)}")
+        names = _known("--cases", args.cases, stability.NAMES)
         rows = stability.run(args.level, args.end_time, args.work,
                              args.jobs or (os.cpu_count() or 1), names)
         args.csv.parent.mkdir(parents=True, exist_ok=True)
@@ -326,11 +322,7 @@ def _dispatch(args: argparse.Namespace) -> int:
         from . import calibrate
         from .report import _commit
 
-        names = args.parameters or list(calibrate.PARAMETERS)
-        unknown = sorted(set(names) - set(calibrate.PARAMETERS))
-        if unknown:
-            raise SceneError(f"--parameters {' '.join(unknown)}: unknown; choose from "
-                             f"{', '.join(calibrate.PARAMETERS)}")
+        names = _known("--parameters", args.parameters, calibrate.PARAMETERS)
         try:
             record = calibrate.calibrate(args.work, args.level, names,
                                          args.jobs or (os.cpu_count() or 1))
@@ -343,6 +335,15 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "env":
         print(foam.shell_exports(args.build), end="")
     return 0
+
+
+def _known(option: str, given: list[str] | None, choices) -> list[str]:
+    """The names an option gives (all of ``choices`` when none), unknown ones refused."""
+    names = given or list(choices)
+    unknown = sorted(set(names) - set(choices))
+    if unknown:
+        raise SceneError(f"{option} {' '.join(unknown)}: unknown; choose from {', '.join(choices)}")
+    return names
 
 
 def _angle_report(rows: list[dict], csv_path: Path, png: Path, total_wall_s: float,
