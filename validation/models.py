@@ -60,10 +60,15 @@ def rows_of(alphas, level: str, work: Path) -> list[dict]:
         for models in SETS:
             p = work / name(a, models, level) / RESULTS_JSON
             r = json.loads(p.read_text()) if p.exists() else {}
+            verdict = p.with_name("verdict.json")
+            why = (json.loads(verdict.read_text()).get("verdict", "") + " at t = "
+                   + f"{json.loads(verdict.read_text()).get('time_s', math.nan):.3g} s"
+                   if not r and verdict.exists() else "")
             cells, steps = r.get("cells", 0), r.get("time_steps", 0)
             rows.append({
                 "alpha_deg": a, "models": models, "level": level,
-                "status": "done" if r else "failed", "cells": cells, "time_steps": steps,
+                "status": "done" if r else f"failed {why}".strip(), "cells": cells,
+                "time_steps": steps,
                 "sim_time_s": r.get("sim_time_s", math.nan),
                 "cpu_time_s": r.get("cpu_time_s", math.nan),
                 "cost_us_per_cell_step": (1e6 * r["cpu_time_s"] / (cells * steps)
@@ -89,6 +94,10 @@ def write(rows: list[dict], out: Path, command: str) -> None:
     base = {r["alpha_deg"]: r["W_g_s"] for r in rows if r["models"] == "v1912"}
     for r in rows:
         ratio = r["W_g_s"] / base.get(r["alpha_deg"], math.nan)
+        if r["status"] != "done":
+            lines.append(f"| {r['alpha_deg']:g} | {r['models']} | {r['status']} |"
+                         + " |" * 10)
+            continue
         lines.append(
             f"| {r['alpha_deg']:g} | {r['models']} | {r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | "
             f"{ratio:.3f} | {r['gamma_integral']:.3f} | {r['a']:.3f} | {r['b']:.3f} | "
@@ -104,8 +113,14 @@ def main() -> int:
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--work", type=Path, default=Path("runs/models"))
     ap.add_argument("--out", type=Path, default=HERE / "models.csv")
+    ap.add_argument("--sets", nargs="+", default=list(SETS), choices=list(SETS))
+    ap.add_argument("--report-only", action="store_true",
+                    help="tabulate the finished runs, run nothing")
     args = ap.parse_args()
-    run(args.alphas, args.level, args.work, args.jobs)
+    for name in set(SETS) - set(args.sets):
+        del SETS[name]
+    if not args.report_only:
+        run(args.alphas, args.level, args.work, args.jobs)
     rows = rows_of(args.alphas, args.level, args.work)
     write(rows, args.out, ".venv/bin/python validation/models.py " + " ".join(sys.argv[1:]))
     print(args.out.with_suffix(".md").read_text())
