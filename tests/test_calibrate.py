@@ -51,7 +51,7 @@ def response(values):
     return W, phi_b
 
 
-def fake_runner(cases, level, jobs, out=None):
+def fake_runner(cases, level, jobs, out=None, resume=False):
     for c in cases:
         values = {}
         it = iter(c.extra)

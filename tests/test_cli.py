@@ -52,3 +52,24 @@ def test_every_option_has_help(cmd):
     for action in subparsers.choices[cmd]._actions:
         if action.dest != "help":
             assert action.help, f"{cmd} {action.option_strings or action.dest} has no help"
+
+
+def test_all_resumes_only_an_unfinished_run_of_the_same_scene(tmp_path):
+    import json
+
+    from hopperfoam.case import SCENE_JSON
+    from hopperfoam.cli import _resumable
+    from hopperfoam.scene import Scene
+
+    scene = Scene().with_overrides(numerics={"level": "smoke"})
+    case = tmp_path / "c"
+    assert not _resumable(case, scene)  # nothing there
+    (case / "0").mkdir(parents=True)
+    (case / "0" / "U.particles").write_text("x")
+    (case / SCENE_JSON).write_text(json.dumps(scene.to_dict()))
+    assert not _resumable(case, scene)  # no time after 0 yet
+    (case / "0.1").mkdir()
+    (case / "0.1" / "U.particles").write_text("x")
+    assert _resumable(case, scene)
+    other = scene.with_overrides(granular={"specularity": 0.2})
+    assert not _resumable(case, other)  # another scene: start again

@@ -122,7 +122,8 @@ class Evaluator:
         if todo:
             print(f"[calibrate] {stage}: {len(todo)} run(s) at {self.level}: "
                   + ", ".join(c.path.name for c in todo), file=self.out, flush=True)
-            self.runner(todo, self.level, self.jobs, out=self.out)
+            # a run cut short (a session's end, a kill) goes on from its last complete time
+            self.runner(todo, self.level, self.jobs, out=self.out, resume=True)
         rows = []
         for values in sets:
             r = _read(self._case(values).path)

@@ -218,6 +218,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("all", help="case + run + analyze in one go")
     _scene_args(p)
     _out_args(p)
+    p.add_argument("--resume", action="store_true",
+                   help="if --out holds an unfinished run of the same scene, continue it "
+                        "from its latest complete time instead of starting again")
 
     return parser
 
@@ -245,6 +248,11 @@ def _dispatch(args: argparse.Namespace) -> int:
         scene = scene_from_args(args)
         if args.out is None:
             args.out = Path("runs") / scene.name
+        if args.command == "all" and args.resume and _resumable(args.out, scene):
+            print(f"case {args.out} ({scene.name}): resuming its unfinished run")
+            run_mod.resume(args.out)
+            _analyze(args.out, time.monotonic() - t0)
+            return 0
         if args.force and (args.out / case_mod.SCENE_JSON).exists():
             shutil.rmtree(args.out)
         rep = case_mod.write(scene, args.out)
@@ -335,6 +343,15 @@ def _dispatch(args: argparse.Namespace) -> int:
     elif args.command == "env":
         print(foam.shell_exports(args.build), end="")
     return 0
+
+
+def _resumable(case: Path, scene: Scene) -> bool:
+    """``case`` holds a run of exactly ``scene`` with a complete time to go on from."""
+    if not (case / case_mod.SCENE_JSON).exists():
+        return False
+    same = json.loads((case / case_mod.SCENE_JSON).read_text()) == \
+        json.loads(json.dumps(scene.to_dict()))
+    return same and run_mod.latest_complete_time(case, scene.run.n_procs > 1) is not None
 
 
 def _known(option: str, given: list[str] | None, choices) -> list[str]:

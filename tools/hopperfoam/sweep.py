@@ -59,9 +59,10 @@ def run(alphas: list[float], level: str, work: Path, jobs: int = 1, extra_args: 
 
 
 def run_cases(cases: list[Case], level: str, jobs: int = 1, extra_args: list[str] = (),
-              report_s: float = 30.0, out=sys.stdout) -> list[Case]:
+              report_s: float = 30.0, out=sys.stdout, resume: bool = False) -> list[Case]:
     """Run prepared cases (at most ``jobs`` at once), a status line per case;
-    never raises for a failed case."""
+    never raises for a failed case.  ``resume``: a case whose folder holds an
+    unfinished run of the same scene continues it (`hopperfoam all --resume`)."""
     exe = str(Path(sys.executable).with_name("hopperfoam"))
     for c in cases:
         c.path.parent.mkdir(parents=True, exist_ok=True)
@@ -73,7 +74,8 @@ def run_cases(cases: list[Case], level: str, jobs: int = 1, extra_args: list[str
         while queue and len(running) < jobs:
             c = queue.pop(0)
             cmd = [exe, "all", "--alpha", f"{c.alpha_deg:g}", "--level", level,
-                   "--out", str(c.path), "--force", *extra_args, *c.extra]
+                   "--out", str(c.path), "--force", *(["--resume"] if resume else []),
+                   *extra_args, *c.extra]
             if c.R_m is not None:
                 cmd += ["--R", f"{c.R_m:g}"]
             c.log.write_text(" ".join(cmd) + "\n")
