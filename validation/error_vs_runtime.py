@@ -52,7 +52,7 @@ def run(alphas, work: Path, jobs: int) -> list[sweep.Case]:
             if not (c.path / RESULTS_JSON).exists():  # resumable: finished rungs are kept
                 cases.append(c)
     # the level given to run_cases is overridden per case by its own --level
-    sweep.run_cases(cases, "coarse", jobs)
+    sweep.run_cases(cases, "coarse", jobs, resume=True)
     return cases
 
 

@@ -51,7 +51,7 @@ def run(alphas, level: str, work: Path, jobs: int) -> None:
                            extra=extra)
             if not (c.path / RESULTS_JSON).exists():
                 cases.append(c)
-    sweep.run_cases(cases, level, jobs)
+    sweep.run_cases(cases, level, jobs, resume=True)
 
 
 def rows_of(alphas, level: str, work: Path) -> list[dict]:
