@@ -280,7 +280,7 @@ def suite(work: Path, md: Path | None, gamma_dot_1_s: float = 10.0) -> bool:
     all_ok = True
     for name, overrides in MODEL_SETS.items():
         scene = Scene().with_overrides(granular=overrides)
-        case = work / name.replace(" ", "_").replace(",", "").replace("(", "").replace(")", "")
+        case = work / re.sub(r"\W+", "_", name).strip("_")
         if case.exists():
             shutil.rmtree(case)
         b = write(scene, case, gamma_dot_1_s=gamma_dot_1_s)
