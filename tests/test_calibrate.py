@@ -124,3 +124,25 @@ def test_cli_applies_a_calibration_before_set(tmp_path):
         scene_from_args(build_parser().parse_args(["case", "--calibration", str(bad)]))
     with pytest.raises(SceneError, match="no such file"):
         scene_from_args(build_parser().parse_args(["case", "--calibration", str(tmp_path / "x")]))
+
+
+def test_a_range_end_that_does_not_run_narrows_the_bracket(tmp_path):
+    """phi_min above 0.555 'crashes' (no results): phi_b -> 0.62 needs 0.5533, so the
+    bracket is halved until its upper end runs, and the root is still found."""
+    fake_runner.count = 0
+
+    def runner(cases, level, jobs, out=None, resume=False):
+        ok = []
+        for c in cases:
+            vals = dict(a.split("=") for a in c.extra if a.startswith("granular."))
+            if float(vals.get("granular.phi_min", 0.52)) > 0.555:
+                c.path.mkdir(parents=True, exist_ok=True)  # a crashed run: no results
+                continue
+            ok.append(c)
+        fake_runner(ok, level, jobs)
+
+    rec = calibrate.calibrate(tmp_path, "coarse", ["phi_min", "specularity"], runner=runner,
+                              out=open("/dev/null", "w"))
+    assert any("does not run" in n and "limited to" in n for n in rec["notes"])
+    assert rec["final"]["phi_bulk"] == pytest.approx(0.62, abs=0.005)
+    assert rec["chosen"]["phi_min"] < 0.555

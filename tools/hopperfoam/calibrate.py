@@ -90,8 +90,21 @@ STAGES = (("phi_bulk", PHI_BULK, PHI_BULK_ERR / 4), ("W_g_s", W90_G_S, None))
 """(observable, target, tolerance) in order; None: the run's own error, at least 0.5 %."""
 
 
+MAX_NARROWING = 3
+"""Bisections for the last value that runs, when one end of a range does not."""
+
+
 class CalibrationError(RuntimeError):
     pass
+
+
+def _why(case: Path) -> str:
+    """The run monitor's verdict of a failed case, in a few words."""
+    v = case / "verdict.json"
+    if not v.exists():
+        return "no verdict"
+    d = json.loads(v.read_text())
+    return f"{d.get('verdict', '?')} at t = {d.get('time_s', math.nan):.3g} s: {d.get('reason', '')[:120]}"
 
 
 # --- runs ---------------------------------------------------------------------
@@ -179,13 +192,22 @@ def illinois(f: Callable[[float], float], a: float, fa: float, b: float, fb: flo
 
 
 def sensitivities(screen: list[dict], centre: dict[str, float]) -> dict[str, dict[str, float]]:
-    """Per parameter and observable: value at the range's high end minus the low end."""
+    """Per parameter and observable: value at the range's high end minus the low end
+    (where one end did not run: the other end against the centre, scaled to the range)."""
+    def ok(stage: str) -> dict | None:
+        rows = [r for r in screen if r["stage"] == stage and r["status"] == "done"]
+        return rows[0] if rows else None
+
     out: dict[str, dict[str, float]] = {}
+    c = ok("screen centre")
     for name in centre:
-        lo = [r for r in screen if r["stage"] == f"screen {name} lo"]
-        hi = [r for r in screen if r["stage"] == f"screen {name} hi"]
+        lo, hi = ok(f"screen {name} lo"), ok(f"screen {name} hi")
+        uc = PARAMETERS[name].u_of(centre[name])
         if lo and hi:
-            out[name] = {obs: hi[0][obs] - lo[0][obs] for obs in ("phi_bulk", "W_g_s")}
+            out[name] = {obs: hi[obs] - lo[obs] for obs in ("phi_bulk", "W_g_s")}
+        elif c and (lo or hi) and (uc > 0 if lo else uc < 1):
+            end, du = (lo, -uc) if lo else (hi, 1 - uc)
+            out[name] = {obs: (end[obs] - c[obs]) / du for obs in ("phi_bulk", "W_g_s")}
     return out
 
 
@@ -235,8 +257,42 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
             lo_row, hi_row = ev([{**chosen, name: p.lo}, {**chosen, name: p.hi}],
                                 f"bracket {name}")
 
+        # a range end where the model does not run (e.g. too weak a frictional
+        # pressure to hold the bed) limits the range: bisect for the last value
+        # that runs between it and the other end
+        ua, ub = 0.0, 1.0
+        if lo_row["status"] != "done" and hi_row["status"] != "done":
+            raise CalibrationError(f"{name}: neither end of its range runs: see {ev.work}")
+        for which in ("lo", "hi"):
+            row = lo_row if which == "lo" else hi_row
+            if row["status"] == "done":
+                continue
+            bad, good, best = (ua, ub, None) if which == "lo" else (ub, ua, None)
+            for _ in range(MAX_NARROWING):
+                mid = 0.5 * (good + bad)
+                r = ev([{**chosen, name: p.at(mid)}], f"narrow {name}")[0]
+                if r["status"] == "done":
+                    good, best = mid, r
+                else:
+                    bad = mid
+            if best is None:
+                raise CalibrationError(f"{name}: no value between {p.at(bad):.4g} and the other "
+                                       f"end runs: see {ev.work}")
+            if which == "lo":
+                ua, lo_row = good, best
+            else:
+                ub, hi_row = good, best
+            notes.append(f"{name} = {row[name]:.4g} does not run ({_why(ev.work / row['name'])}); "
+                         f"after {MAX_NARROWING} bisections {name} is limited to "
+                         f"[{p.at(ua):.4g}, {p.at(ub):.4g}] (the first value that failed: "
+                         f"{p.at(bad):.4g})")
+            print(f"[calibrate] {notes[-1]}", file=out, flush=True)
+
         def g(u: float, name=name, observable=observable, target=target) -> float:
             r = ev([{**chosen, name: p.at(u)}], f"root {name} -> {observable}")[0]
+            if r["status"] != "done":
+                raise CalibrationError(f"{name} = {p.at(u):.4g} inside the bracket does not run "
+                                       f"({_why(ev.work / r['name'])})")
             return r[observable] - target
 
         def ok(fx: float, observable=observable, tol=tol) -> bool:
@@ -246,15 +302,15 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
 
         fa, fb = lo_row[observable] - target, hi_row[observable] - target
         if not (math.isfinite(fa) and math.isfinite(fb)):
-            raise CalibrationError(f"{name}: a range-end run failed ({lo_row['status']}, "
-                                   f"{hi_row['status']}): see {ev.work}")
+            raise CalibrationError(f"{name}: a bracketing run has no {observable} "
+                                   f"({lo_row['status']}, {hi_row['status']}): see {ev.work}")
         if fa * fb > 0:  # not reachable inside the range: the nearer end, said so
-            u = 0.0 if abs(fa) < abs(fb) else 1.0
+            u = ua if abs(fa) < abs(fb) else ub
             notes.append(f"{observable} = {target:g} is out of reach of {name} in "
-                         f"[{p.lo:g}, {p.hi:g}]: {name} = {p.at(u):.4g} (the nearer end), "
-                         f"{observable} = {target + (fa if u == 0 else fb):.4g}")
+                         f"[{p.at(ua):.4g}, {p.at(ub):.4g}]: {name} = {p.at(u):.4g} (the nearer "
+                         f"end), {observable} = {target + (fa if u == ua else fb):.4g}")
         else:
-            u, fu, n = illinois(g, 0.0, fa, 1.0, fb, ok)
+            u, fu, n = illinois(g, ua, fa, ub, fb, ok)
             notes.append(f"{observable} -> {target:g} on {name}: {name} = {p.at(u):.4g} after "
                          f"{n} run(s), {observable} - target = {fu:+.4g}")
         chosen[name] = float(f"{p.at(u):.4g}")
