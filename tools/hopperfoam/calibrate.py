@@ -284,7 +284,7 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
                 ub, hi_row = good, best
             notes.append(f"{name} = {row[name]:.4g} does not run ({_why(ev.work / row['name'])}); "
                          f"after {MAX_NARROWING} bisections {name} is limited to "
-                         f"[{p.at(ua):.4g}, {p.at(ub):.4g}] (the first value that failed: "
+                         f"[{p.at(ua):.4g}, {p.at(ub):.4g}] (the nearest value that failed: "
                          f"{p.at(bad):.4g})")
             print(f"[calibrate] {notes[-1]}", file=out, flush=True)
 
