@@ -131,18 +131,27 @@ def test_a_range_end_that_does_not_run_narrows_the_bracket(tmp_path):
     bracket is halved until its upper end runs, and the root is still found."""
     fake_runner.count = 0
 
-    def runner(cases, level, jobs, out=None, resume=False):
+    def runner(cases, level, jobs, out=None, resume=False):  # noqa: E306
         ok = []
         for c in cases:
             vals = dict(a.split("=") for a in c.extra if a.startswith("granular."))
             if float(vals.get("granular.phi_min", 0.52)) > 0.555:
                 c.path.mkdir(parents=True, exist_ok=True)  # a crashed run: no results
+                (c.path / "verdict.json").write_text(json.dumps(
+                    {"verdict": "crashed", "time_s": 0.04, "reason": "alpha.particles > 0.64"}))
+                runner.crashed += 1
                 continue
             ok.append(c)
         fake_runner(ok, level, jobs)
 
+    runner.crashed = 0
     rec = calibrate.calibrate(tmp_path, "coarse", ["phi_min", "specularity"], runner=runner,
                               out=open("/dev/null", "w"))
     assert any("does not run" in n and "limited to" in n for n in rec["notes"])
+    assert "alpha.particles > 0.64" in " ".join(rec["notes"])
+    crashed = runner.crashed
+    calibrate.calibrate(tmp_path, "coarse", ["phi_min", "specularity"], runner=runner,
+                        out=open("/dev/null", "w"))
+    assert runner.crashed == crashed  # a run that failed for a reason is not run again
     assert rec["final"]["phi_bulk"] == pytest.approx(0.62, abs=0.005)
     assert rec["chosen"]["phi_min"] < 0.555

@@ -98,6 +98,13 @@ class CalibrationError(RuntimeError):
     pass
 
 
+def _failed(case: Path) -> bool:
+    """The run monitor stopped this case (diverged or crashed); a run that was only
+    interrupted (killed with its monitor, a session's end) has no such verdict."""
+    v = case / "verdict.json"
+    return v.exists() and json.loads(v.read_text()).get("verdict") in ("diverged", "crashed")
+
+
 def _why(case: Path) -> str:
     """The run monitor's verdict of a failed case, in a few words."""
     v = case / "verdict.json"
@@ -130,7 +137,8 @@ class Evaluator:
         todo = []
         for values in sets:
             c = self._case(values)
-            if not (c.path / RESULTS_JSON).exists():
+            # finished, or failed for a physical reason (the monitor's verdict): not again
+            if not (c.path / RESULTS_JSON).exists() and not _failed(c.path):
                 todo.append(c)
         if todo:
             print(f"[calibrate] {stage}: {len(todo)} run(s) at {self.level}: "
