@@ -41,6 +41,9 @@ def test_every_default_lies_in_its_range():
         assert p.lo <= getattr(g, p.name) <= p.hi, p.name
 
 
+DRAG_SHIFT = 3.0
+
+
 def response(values):
     """phi_b rises with phi_min and falls with log Fr0; W rises with specularity's
     log and falls with phi_min; e_wall does nothing."""
@@ -48,6 +51,8 @@ def response(values):
     values = {"phi_min": g.phi_min, "Fr0_Pa": g.Fr0_Pa, "specularity": g.specularity, **values}
     phi_b = 0.58 + 1.2 * (values["phi_min"] - 0.52) - 0.01 * math.log10(values["Fr0_Pa"] / 0.1)
     W = 150.0 - 200.0 * (values["phi_min"] - 0.52) + 6.0 * math.log10(values["specularity"] / 0.1)
+    if values.get("drag") == "none":
+        W += DRAG_SHIFT  # +3: off the target once the set is calibrated, drag stays on
     return W, phi_b
 
 
@@ -58,13 +63,13 @@ def fake_runner(cases, level, jobs, out=None, resume=False):
         for a in it:
             if a == "--set":
                 k, v = next(it).split("=")
-                values[k.removeprefix("granular.")] = float(v)
+                values[k.removeprefix("granular.")] = v if k == "granular.drag" else float(v)
         W, phi_b = response(values)
         c.path.mkdir(parents=True, exist_ok=True)
         (c.path / RESULTS_JSON).write_text(json.dumps(
             {"W_g_s": W, "W_err_g_s": 0.3, "phi_bulk": phi_b, "gamma_integral": 1.1,
              "cpu_time_s": 1.0}))
-        fake_runner.count += 1
+        fake_runner.count = getattr(fake_runner, "count", 0) + 1
 
 
 def test_calibration_hits_both_targets_and_resumes(tmp_path):
@@ -80,6 +85,9 @@ def test_calibration_hits_both_targets_and_resumes(tmp_path):
     assert rec["chosen"]["e_wall"] == Scene().granular.e_wall
     assert rec["chosen"]["Fr0_Pa"] == Scene().granular.Fr0_Pa
     assert rec["J"] < 3
+    # the drag switch was tried on the calibrated set and rejected (W 3 g/s off)
+    assert rec["switches"]["drag"]["W_g_s"] == pytest.approx(3.0)
+    assert "drag" not in rec["chosen"] and any("drag = none" in n for n in rec["notes"])
     # a second call reuses every finished run
     calibrate.calibrate(tmp_path, "coarse", names, runner=fake_runner, out=open("/dev/null", "w"))
     assert fake_runner.count == first
@@ -100,6 +108,7 @@ def test_the_toml_round_trips_into_a_scene(tmp_path):
     path = tmp_path / "calibrated.toml"
     calibrate.write_toml(rec, path, "hopperfoam calibrate", "abc123")
     data = tomllib.loads(path.read_text())
+    assert data["switch"]["drag"]["W_g_s"] == pytest.approx(3.0)
     assert data["calibration"]["level"] == "coarse" and len(data["runs"]) == len(rec["runs"])
     granular = calibrate.load(path)
     assert set(granular) == set(names)
@@ -155,3 +164,17 @@ def test_a_range_end_that_does_not_run_narrows_the_bracket(tmp_path):
     assert runner.crashed == crashed  # a run that failed for a reason is not run again
     assert rec["final"]["phi_bulk"] == pytest.approx(0.62, abs=0.005)
     assert rec["chosen"]["phi_min"] < 0.555
+
+
+def test_the_drag_switch_is_kept_when_it_brings_the_set_closer(tmp_path, monkeypatch):
+    """Only phi_b calibrated (phi_min 0.553): W is left at 143.3 g/s, 2 standard errors
+    high; without drag it is 142.3 and J drops, so no drag is kept."""
+    import sys
+
+    monkeypatch.setattr(sys.modules[__name__], "DRAG_SHIFT", -1.0)
+    monkeypatch.setattr(calibrate, "STAGES", (("phi_bulk", 0.62, 0.005),))
+    fake_runner.count = 0
+    rec = calibrate.calibrate(tmp_path, "coarse", ["phi_min", "Fr0_Pa"], runner=fake_runner,
+                              out=open("/dev/null", "w"))
+    assert rec["chosen"]["drag"] == "none" and "none kept" in rec["notes"][-1]
+    assert rec["final"]["W_g_s"] == pytest.approx(rec["runs"][-2]["W_g_s"] - 1.0)

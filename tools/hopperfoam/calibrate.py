@@ -15,7 +15,9 @@ The design is small and deliberate, not a grid:
    depends on most;
 3. W90 -> 142.33 g/s: the same on the parameter W90 depends on most among
    the others, the first one fixed;
-4. the chosen set, the objective and every run behind them go to
+4. each two-valued choice (SWITCHES: air drag on or off) is tried once on
+   that set and kept if it lowers the objective;
+5. the chosen set, the objective and every run behind them go to
    ``validation/calibrated.toml``; ``hopperfoam sweep`` (and case/run/all)
    apply it by default (``--calibration none`` for the literature defaults).
 
@@ -86,6 +88,13 @@ PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
 )}
 """What may be calibrated, with its physically defensible range and where that comes from."""
 
+SWITCHES: dict[str, tuple[str, str]] = {
+    "drag": ("GidaspowErgunWenYu", "none"),
+}
+"""Two-valued choices (default, alternative): "whether air drag is on" (seed 002
+decoupled the phases; the default keeps Gidaspow's drag).  Tried once on the
+calibrated set; the alternative is kept if it lowers J."""
+
 STAGES = (("phi_bulk", PHI_BULK, PHI_BULK_ERR / 4), ("W_g_s", W90_G_S, None))
 """(observable, target, tolerance) in order; None: the run's own error, at least 0.5 %."""
 
@@ -116,8 +125,12 @@ def _why(case: Path) -> str:
 
 # --- runs ---------------------------------------------------------------------
 
-def run_name(values: dict[str, float]) -> str:
-    return "flat_" + "_".join(f"{k}{values[k]:.6g}" for k in sorted(values))
+def _fmt(v) -> str:
+    return v if isinstance(v, str) else f"{v:.6g}"
+
+
+def run_name(values: dict) -> str:
+    return "flat_" + "_".join(f"{k}{_fmt(values[k])}" for k in sorted(values))
 
 
 @dataclass
@@ -162,7 +175,7 @@ class Evaluator:
         name = run_name(values)
         extra = ["--calibration", "none"]
         for k, v in values.items():
-            extra += ["--set", f"granular.{k}={v:.6g}"]
+            extra += ["--set", f"granular.{k}={_fmt(v)}"]
         return sweep.Case(90.0, self.work / name, self.work / f"{name}.log", extra=extra)
 
 
@@ -233,7 +246,8 @@ def objective(W_g_s: float, phi_bulk: float) -> float:
 
 
 def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
-              out=sys.stdout, runner: Callable = sweep.run_cases) -> dict:
+              out=sys.stdout, runner: Callable = sweep.run_cases,
+              switches: tuple[str, ...] = tuple(SWITCHES)) -> dict:
     """The whole design; returns the record written to the TOML file."""
     params = [PARAMETERS[n] for n in names]
     base = Scene().granular
@@ -327,8 +341,23 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
     final = ev([chosen], "final")[0]
     if final["status"] != "done":
         raise CalibrationError(f"the run with the chosen set failed: see {ev.work / final['name']}")
+    switched = {}
+    for sw in switches:
+        default, alt = SWITCHES[sw]
+        r = ev([{**chosen, sw: alt}], f"switch {sw}")[0]
+        J0 = objective(final["W_g_s"], final["phi_bulk"])
+        J1 = objective(r["W_g_s"], r["phi_bulk"]) if r["status"] == "done" else math.inf
+        switched[sw] = {"W_g_s": r["W_g_s"] - final["W_g_s"],
+                        "phi_bulk": r["phi_bulk"] - final["phi_bulk"]}
+        keep = J1 < J0
+        notes.append(f"{sw} = {alt} on the calibrated set: W90 = {r['W_g_s']:.4g} g/s, phi_b = "
+                     f"{r['phi_bulk']:.4g}, J = {J1:.4g} against {J0:.4g} with {default}"
+                     + (f": {alt} kept" if keep else f": {default} kept"))
+        print(f"[calibrate] {notes[-1]}", file=out, flush=True)
+        if keep:
+            chosen, final = {**chosen, sw: alt}, r
     return {"level": level, "parameters": names, "chosen": chosen, "final": final,
-            "sensitivities": sens, "notes": notes, "runs": ev.log,
+            "sensitivities": sens, "switches": switched, "notes": notes, "runs": ev.log,
             "J": objective(final["W_g_s"], final["phi_bulk"])}
 
 
@@ -372,7 +401,11 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
     for name, s in record["sensitivities"].items():
         lines += [f"[sensitivity.{name}]", "# change from the low to the high end of the range",
                   f"phi_bulk = {_toml_value(s['phi_bulk'])}", f"W_g_s = {_toml_value(s['W_g_s'])}", ""]
-    keys = ["stage", "name", *record["parameters"], "W_g_s", "W_err_g_s", "phi_bulk",
+    for name, s in record.get("switches", {}).items():
+        lines += [f"[switch.{name}]", f"# change when {name} = {SWITCHES[name][1]!r}",
+                  f"phi_bulk = {_toml_value(s['phi_bulk'])}", f"W_g_s = {_toml_value(s['W_g_s'])}", ""]
+    keys = ["stage", "name", *record["parameters"], *record.get("switches", {}),
+            "W_g_s", "W_err_g_s", "phi_bulk",
             "gamma_integral", "cpu_time_s", "status"]
     for run in record["runs"]:
         lines += ["[[runs]]", *(f"{k} = {_toml_value(run[k])}" for k in keys if k in run), ""]
