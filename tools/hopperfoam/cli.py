@@ -286,8 +286,10 @@ def _dispatch(args: argparse.Namespace) -> int:
         if by_size:
             return _orifice_report(cases, args, f"flat silo, {args.level}")
         rows = sweep_mod.table(cases)
+        cal_name = str(cal) if cal else "none (literature defaults)"
         _angle_report(rows, args.csv, args.png, time.monotonic() - t0,
-                      f"{args.level}, {args.mesher}")
+                      f"{args.level}, {args.mesher}, calibration {cal.name if cal else 'none'}",
+                      cal_name)
         for r in rows:
             print(f"  alpha {r['alpha_deg']:4g}: {r['status']:6s} W = {r['W_g_s']:7.1f} +- "
                   f"{r['W_err_g_s']:4.1f} g/s  W/W90 = {r['W_over_W90']:.3f}  "
@@ -364,12 +366,14 @@ def _known(option: str, given: list[str] | None, choices) -> list[str]:
 
 
 def _angle_report(rows: list[dict], csv_path: Path, png: Path, total_wall_s: float,
-                  title: str) -> None:
+                  title: str, calibration: str | None = None) -> None:
     """W(alpha) table (CSV + markdown with the command) and the two figures."""
     csv_path.parent.mkdir(parents=True, exist_ok=True)
     sweep_mod.write_csv(rows, csv_path)
-    sweep_mod.write_markdown(rows, csv_path.with_suffix(".md"),
-                             "hopperfoam " + " ".join(sys.argv[1:]), total_wall_s)
+    command = "hopperfoam " + " ".join(sys.argv[1:])
+    if calibration is not None:
+        command += f"` with the calibration `{calibration}"
+    sweep_mod.write_markdown(rows, csv_path.with_suffix(".md"), command, total_wall_s)
     profiles_png = png.with_name(png.stem + "_profiles.png")
     sweep_mod.plot(rows, png, f"W(alpha)/W90, {title}")
     sweep_mod.plot_profiles(rows, profiles_png, f"outlet analysis, {title}")
