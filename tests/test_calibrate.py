@@ -65,6 +65,9 @@ def fake_runner(cases, level, jobs, out=None, resume=False):
                 k, v = next(it).split("=")
                 values[k.removeprefix("granular.")] = v if k == "granular.drag" else float(v)
         W, phi_b = response(values)
+        if c.R_m is not None:  # Beverloo with C = 0.6, k = 1.5 d, scaled to W(10 mm)
+            bev = lambda R: (2 * R - 1.5e-3) ** 2.5
+            W *= bev(c.R_m) / bev(0.010)
         c.path.mkdir(parents=True, exist_ok=True)
         (c.path / RESULTS_JSON).write_text(json.dumps(
             {"W_g_s": W, "W_err_g_s": 0.3, "phi_bulk": phi_b, "gamma_integral": 1.1,
@@ -85,6 +88,9 @@ def test_calibration_hits_both_targets_and_resumes(tmp_path):
     assert rec["chosen"]["e_wall"] == Scene().granular.e_wall
     assert rec["chosen"]["Fr0_Pa"] == Scene().granular.Fr0_Pa
     assert rec["J"] < 3
+    # the check over R recovers the stand-in's Beverloo k = 1.5 d
+    assert rec["check"]["beverloo_k_over_d"] == pytest.approx(1.5, abs=0.05)
+    assert rec["check"]["R_mm"] == [6, 8, 10, 12, 15]
     # the drag switch was tried on the calibrated set and rejected (W 3 g/s off)
     assert rec["switches"]["drag"]["W_g_s"] == pytest.approx(3.0)
     assert "drag" not in rec["chosen"] and any("drag = none" in n for n in rec["notes"])

@@ -17,7 +17,9 @@ The design is small and deliberate, not a grid:
    the others, the first one fixed;
 4. each two-valued choice (SWITCHES: air drag on or off) is tried once on
    that set and kept if it lowers the objective;
-5. the chosen set, the objective and every run behind them go to
+5. a check, not a fit: the chosen set at R = 6, 8, 12 and 15 mm, against
+   Beverloo (k of order 1-2 d) and gamma(R) (seed 002: ~1.2);
+6. the chosen set, the objective and every run behind them go to
    ``validation/calibrated.toml``; ``hopperfoam sweep`` (and case/run/all)
    apply it by default (``--calibration none`` for the literature defaults).
 
@@ -95,6 +97,9 @@ SWITCHES: dict[str, tuple[str, str]] = {
 decoupled the phases; the default keeps Gidaspow's drag).  Tried once on the
 calibrated set; the alternative is kept if it lowers J."""
 
+CHECK_RADII_M = (0.006, 0.008, 0.012, 0.015)
+"""Orifice radii of the check (with the 10 mm runs): Beverloo's k and gamma(R)."""
+
 STAGES = (("phi_bulk", PHI_BULK, PHI_BULK_ERR / 4), ("W_g_s", W90_G_S, None))
 """(observable, target, tolerance) in order; None: the run's own error, at least 0.5 %."""
 
@@ -171,12 +176,25 @@ class Evaluator:
             rows.append(row)
         return rows
 
-    def _case(self, values: dict[str, float]) -> sweep.Case:
-        name = run_name(values)
+    def _case(self, values: dict[str, float], R_m: float | None = None) -> sweep.Case:
+        name = run_name(values) if R_m is None else f"R{R_m * 1e3:g}mm_{run_name(values)}"
         extra = ["--calibration", "none"]
         for k, v in values.items():
             extra += ["--set", f"granular.{k}={_fmt(v)}"]
-        return sweep.Case(90.0, self.work / name, self.work / f"{name}.log", extra=extra)
+        return sweep.Case(90.0, self.work / name, self.work / f"{name}.log", R_m=R_m, extra=extra)
+
+    def radii(self, values: dict, radii_m: tuple[float, ...]) -> list[sweep.Case]:
+        """The flat silo with ``values`` at other orifice radii (finished ones reused)."""
+        cases = [self._case(values, R) for R in radii_m]
+        todo = [c for c in cases if not (c.path / RESULTS_JSON).exists() and not _failed(c.path)]
+        if todo:
+            print(f"[calibrate] check over R: {len(todo)} run(s) at {self.level}: "
+                  + ", ".join(c.path.name for c in todo), file=self.out, flush=True)
+            self.runner(todo, self.level, self.jobs, out=self.out, resume=True)
+        for c in cases:
+            c.results = _read(c.path)
+            c.status = "done" if c.results else "failed"
+        return cases
 
 
 def _read(case: Path) -> dict:
@@ -247,7 +265,8 @@ def objective(W_g_s: float, phi_bulk: float) -> float:
 
 def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
               out=sys.stdout, runner: Callable = sweep.run_cases,
-              switches: tuple[str, ...] = tuple(SWITCHES)) -> dict:
+              switches: tuple[str, ...] = tuple(SWITCHES),
+              radii_m: tuple[float, ...] = CHECK_RADII_M) -> dict:
     """The whole design; returns the record written to the TOML file."""
     params = [PARAMETERS[n] for n in names]
     base = Scene().granular
@@ -356,9 +375,33 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
         print(f"[calibrate] {notes[-1]}", file=out, flush=True)
         if keep:
             chosen, final = {**chosen, sw: alt}, r
+    check = check_radii(ev, chosen, final, radii_m) if radii_m else {}
     return {"level": level, "parameters": names, "chosen": chosen, "final": final,
-            "sensitivities": sens, "switches": switched, "notes": notes, "runs": ev.log,
-            "J": objective(final["W_g_s"], final["phi_bulk"])}
+            "sensitivities": sens, "switches": switched, "check": check, "notes": notes,
+            "runs": ev.log, "J": objective(final["W_g_s"], final["phi_bulk"])}
+
+
+def check_radii(ev: Evaluator, chosen: dict, final: dict, radii_m: tuple[float, ...]) -> dict:
+    """Not fitted, checked: W(R) of the calibrated flat silo against Beverloo (k of
+    order 1-2 d) and gamma(R) (seed 002: ~1.2 at every R)."""
+    from . import orifice
+    from .scene import Material
+
+    cases = ev.radii(chosen, radii_m)
+    at_10mm = sweep.Case(90.0, ev.work / final["name"], ev.work / f"{final['name']}.log",
+                         R_m=Scene().geometry.R_m, status="done",
+                         results=_read(ev.work / final["name"]))
+    rows = orifice.table([*cases, at_10mm])
+    mat = Material()
+    fit = orifice.fits(rows, mat.d_p_m, mat.rho_p_kg_m3)
+    return {"R_mm": [r["R_mm"] for r in rows], "W_g_s": [r["W_g_s"] for r in rows],
+            "gamma": [r["gamma_integral"] for r in rows],
+            "status": [r["status"] for r in rows],
+            # orifice.fits gives k in particle diameters
+            "beverloo_k_over_d": fit.get("beverloo_k", math.nan),
+            "beverloo_k_over_d_err": fit.get("beverloo_k_err", math.nan),
+            **{k: fit[k] for k in ("beverloo_C", "beverloo_C_err", "gamma_mean", "gamma_sd",
+                                   "error") if k in fit}}
 
 
 # --- the file -----------------------------------------------------------------
@@ -401,6 +444,15 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
     for name, s in record["sensitivities"].items():
         lines += [f"[sensitivity.{name}]", "# change from the low to the high end of the range",
                   f"phi_bulk = {_toml_value(s['phi_bulk'])}", f"W_g_s = {_toml_value(s['W_g_s'])}", ""]
+    check = record.get("check", {})
+    if check:
+        lines += ["[check]", "# not fitted: the calibrated flat silo at other orifice radii"]
+        for k, v in check.items():
+            if isinstance(v, list):
+                lines.append(f"{k} = [" + ", ".join(_toml_value(x) for x in v) + "]")
+            else:
+                lines.append(f"{k} = {_toml_value(v)}")
+        lines.append("")
     for name, s in record.get("switches", {}).items():
         lines += [f"[switch.{name}]", f"# change when {name} = {SWITCHES[name][1]!r}",
                   f"phi_bulk = {_toml_value(s['phi_bulk'])}", f"W_g_s = {_toml_value(s['W_g_s'])}", ""]
