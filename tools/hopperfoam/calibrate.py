@@ -152,17 +152,7 @@ class Evaluator:
     log: list[dict] = dataclasses.field(default_factory=list)
 
     def __call__(self, sets: list[dict[str, float]], stage: str) -> list[dict]:
-        todo = []
-        for values in sets:
-            c = self._case(values)
-            # finished, or failed for a physical reason (the monitor's verdict): not again
-            if not (c.path / RESULTS_JSON).exists() and not _failed(c.path):
-                todo.append(c)
-        if todo:
-            print(f"[calibrate] {stage}: {len(todo)} run(s) at {self.level}: "
-                  + ", ".join(c.path.name for c in todo), file=self.out, flush=True)
-            # a run cut short (a session's end, a kill) goes on from its last complete time
-            self.runner(todo, self.level, self.jobs, out=self.out, resume=True)
+        self._run([self._case(values) for values in sets], stage)
         rows = []
         for values in sets:
             r = _read(self._case(values).path)
@@ -176,25 +166,31 @@ class Evaluator:
             rows.append(row)
         return rows
 
+    def radii(self, values: dict, radii_m: tuple[float, ...]) -> list[sweep.Case]:
+        """The flat silo with ``values`` at other orifice radii (finished ones reused)."""
+        cases = [self._case(values, R) for R in radii_m]
+        self._run(cases, "check over R")
+        for c in cases:
+            c.results = _read(c.path)
+            c.status = "done" if c.results else "failed"
+        return cases
+
+    def _run(self, cases: list[sweep.Case], stage: str) -> None:
+        """Run the cases not yet finished; one that failed for a physical reason
+        (the monitor's verdict) is not run again, one cut short (a session's end,
+        a kill) goes on from its last complete time."""
+        todo = [c for c in cases if not (c.path / RESULTS_JSON).exists() and not _failed(c.path)]
+        if todo:
+            print(f"[calibrate] {stage}: {len(todo)} run(s) at {self.level}: "
+                  + ", ".join(c.path.name for c in todo), file=self.out, flush=True)
+            self.runner(todo, self.level, self.jobs, out=self.out, resume=True)
+
     def _case(self, values: dict[str, float], R_m: float | None = None) -> sweep.Case:
         name = run_name(values) if R_m is None else f"R{R_m * 1e3:g}mm_{run_name(values)}"
         extra = ["--calibration", "none"]
         for k, v in values.items():
             extra += ["--set", f"granular.{k}={_fmt(v)}"]
         return sweep.Case(90.0, self.work / name, self.work / f"{name}.log", R_m=R_m, extra=extra)
-
-    def radii(self, values: dict, radii_m: tuple[float, ...]) -> list[sweep.Case]:
-        """The flat silo with ``values`` at other orifice radii (finished ones reused)."""
-        cases = [self._case(values, R) for R in radii_m]
-        todo = [c for c in cases if not (c.path / RESULTS_JSON).exists() and not _failed(c.path)]
-        if todo:
-            print(f"[calibrate] check over R: {len(todo)} run(s) at {self.level}: "
-                  + ", ".join(c.path.name for c in todo), file=self.out, flush=True)
-            self.runner(todo, self.level, self.jobs, out=self.out, resume=True)
-        for c in cases:
-            c.results = _read(c.path)
-            c.status = "done" if c.results else "failed"
-        return cases
 
 
 def _read(case: Path) -> dict:
