@@ -1,0 +1,121 @@
+"""Which knob the angle dependence hangs on (issue 8): W(alpha)/W90 at 30 and 60 deg
+with each calibrated parameter moved to either end of its range.
+
+For the calibrated set (validation/calibrated.toml) and for each parameter it
+calibrated: the flat silo, 60 and 30 deg with that parameter at the low and at
+the high end of its range (calibrate.PARAMETERS), the others as calibrated;
+plus the calibrated set itself.  Per angle W/W90 (both from the same set) and
+its change against the calibrated set.  Writes validation/sensitivity.{csv,md}.
+Resumable (finished runs are kept; cut-short ones go on).
+
+    .venv/bin/python validation/sensitivity.py [--level fine] [-j 2] [--report-only]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+from pathlib import Path
+
+from hopperfoam import calibrate, sweep
+from hopperfoam.report import RESULTS_JSON
+from hopperfoam.scene import Numerics
+
+HERE = Path(__file__).resolve().parent
+ANGLES = (90.0, 60.0, 30.0)
+FIELDS = ["set", "parameter", "value", "alpha_deg", "W_g_s", "W_err_g_s", "W_over_W90",
+          "W_over_W90_err", "change_vs_calibrated", "status"]
+
+
+def sets_of(chosen: dict) -> dict[str, dict]:
+    """'calibrated' and '<parameter> lo/hi' -> full granular values."""
+    out = {"calibrated": dict(chosen)}
+    for name in chosen:
+        p = calibrate.PARAMETERS.get(name)
+        if p is None:  # a switch (drag): its effect is in calibrated.toml [switch]
+            continue
+        out[f"{name} lo"] = {**chosen, name: p.lo}
+        out[f"{name} hi"] = {**chosen, name: p.hi}
+    return out
+
+
+def case_of(work: Path, label: str, values: dict, alpha: float) -> sweep.Case:
+    name = f"alpha{alpha:g}_" + calibrate.run_name(values).removeprefix("flat_")
+    extra = ["--calibration", "none"]
+    for k, v in values.items():
+        extra += ["--set", f"granular.{k}={calibrate._fmt(v)}"]
+    return sweep.Case(alpha, work / name, work / f"{name}.log", extra=extra)
+
+
+def rows_of(sets: dict[str, dict], work: Path) -> list[dict]:
+    """W/W90 per set and angle, and its change against the calibrated set."""
+    res = {}
+    for label, values in sets.items():
+        for a in ANGLES:
+            p = case_of(work, label, values, a).path / RESULTS_JSON
+            res[label, a] = json.loads(p.read_text()) if p.exists() else {}
+    rows = []
+    for label, values in sets.items():
+        W90 = res[label, 90.0].get("W_g_s", math.nan)
+        e90 = res[label, 90.0].get("W_err_g_s", math.nan)
+        for a in ANGLES:
+            r = res[label, a]
+            W, e = r.get("W_g_s", math.nan), r.get("W_err_g_s", math.nan)
+            ratio = W / W90
+            err = ratio * math.hypot(e / W, e90 / W90) if a != 90.0 else 0.0
+            name, _, end = label.partition(" ")
+            rows.append({"set": label, "parameter": name if end else "",
+                         "value": values.get(name, math.nan) if end else math.nan,
+                         "alpha_deg": a, "W_g_s": W, "W_err_g_s": e, "W_over_W90": ratio,
+                         "W_over_W90_err": err, "status": "done" if r else "failed"})
+    base = {r["alpha_deg"]: r["W_over_W90"] for r in rows if r["set"] == "calibrated"}
+    for r in rows:
+        r["change_vs_calibrated"] = r["W_over_W90"] - base[r["alpha_deg"]]
+    return rows
+
+
+def write(rows: list[dict], out: Path, command: str, level: str) -> None:
+    sweep.write_csv(rows, out, FIELDS)
+    lines = ["# Sensitivity of W(alpha)/W90 to the calibrated parameters", "",
+             f"Made by `{command}` at the {level} level; each parameter at the ends of its "
+             "range (tools/hopperfoam/calibrate.py PARAMETERS), the others as calibrated "
+             "(validation/calibrated.toml).", "",
+             "| set | W30/W90 | change | W60/W90 | change |", "|---|---|---|---|---|"]
+    by = {(r["set"], r["alpha_deg"]): r for r in rows}
+    for label in dict.fromkeys(r["set"] for r in rows):
+        cells = []
+        for a in (30.0, 60.0):
+            r = by[label, a]
+            cells += [f"{r['W_over_W90']:.3f} +- {r['W_over_W90_err']:.3f}",
+                      f"{r['change_vs_calibrated']:+.3f}"]
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--calibration", type=Path, default=calibrate.DEFAULT_TOML)
+    ap.add_argument("--level", default=Numerics().level)
+    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--work", type=Path, default=Path("runs/sensitivity"))
+    ap.add_argument("--out", type=Path, default=HERE / "sensitivity.csv")
+    ap.add_argument("--report-only", action="store_true")
+    args = ap.parse_args()
+    sets = sets_of(calibrate.load(args.calibration))
+    if not args.report_only:
+        cases = [case_of(args.work, label, values, a) for label, values in sets.items()
+                 for a in ANGLES]
+        sweep.run_cases([c for c in cases if not (c.path / RESULTS_JSON).exists()],
+                        args.level, args.jobs, resume=True)
+    rows = rows_of(sets, args.work)
+    write(rows, args.out, ".venv/bin/python validation/sensitivity.py " + " ".join(sys.argv[1:]),
+          args.level)
+    print(args.out.with_suffix(".md").read_text())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
