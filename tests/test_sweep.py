@@ -34,3 +34,15 @@ def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
     assert float(got[30.0]["brown_richards_ratio"]) == pytest.approx(1.098, abs=1e-3)
     sweep.plot(rows, tmp_path / "W_alpha.png", "test")
     assert (tmp_path / "W_alpha.png").stat().st_size > 10_000
+
+
+def test_set_args_and_unfinished(tmp_path):
+    from hopperfoam import sweep
+    from hopperfoam.report import RESULTS_JSON
+
+    assert sweep.set_args("granular", {"drag": "none", "Fr0_Pa": 0.1234567}) == \
+        ["--set", "granular.drag=none", "--set", "granular.Fr0_Pa=0.123457"]
+    done, todo = (sweep.Case(90.0, tmp_path / n, tmp_path / f"{n}.log") for n in ("a", "b"))
+    done.path.mkdir()
+    (done.path / RESULTS_JSON).write_text("{}")
+    assert sweep.unfinished([done, todo]) == [todo]

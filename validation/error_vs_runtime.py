@@ -46,13 +46,12 @@ def run(alphas, work: Path, jobs: int) -> list[sweep.Case]:
     cases = []
     for a in alphas:
         for level, co in LADDER:
-            c = sweep.Case(a, work / name(a, level, co), work / f"{name(a, level, co)}.log",
-                           extra=["--level", level, "--set", f"numerics.max_co={co}",
-                                  "--set", f"numerics.max_alpha_co={co}"])
-            if not (c.path / RESULTS_JSON).exists():  # resumable: finished rungs are kept
-                cases.append(c)
-    # the level given to run_cases is overridden per case by its own --level
-    sweep.run_cases(cases, "coarse", jobs, resume=True)
+            cases.append(sweep.Case(a, work / name(a, level, co), work / f"{name(a, level, co)}.log",
+                                    extra=["--level", level, *sweep.set_args(
+                                        "numerics", {"max_co": co, "max_alpha_co": co})]))
+    # resumable: finished rungs are kept; the level given to run_cases is overridden
+    # per case by its own --level
+    sweep.run_cases(sweep.unfinished(cases), "coarse", jobs, resume=True)
     return cases
 
 

@@ -44,14 +44,10 @@ def run(alphas, level: str, work: Path, jobs: int) -> None:
     cases = []
     for a in alphas:
         for models, overrides in SETS.items():
-            extra = ["--level", level]
-            for k, v in overrides.items():
-                extra += ["--set", f"granular.{k}={v}"]
-            c = sweep.Case(a, work / name(a, models, level), work / f"{name(a, models, level)}.log",
-                           extra=extra)
-            if not (c.path / RESULTS_JSON).exists():
-                cases.append(c)
-    sweep.run_cases(cases, level, jobs, resume=True)
+            cases.append(sweep.Case(a, work / name(a, models, level),
+                                    work / f"{name(a, models, level)}.log",
+                                    extra=["--level", level, *sweep.set_args("granular", overrides)]))
+    sweep.run_cases(sweep.unfinished(cases), level, jobs, resume=True)
 
 
 def rows_of(alphas, level: str, work: Path) -> list[dict]:

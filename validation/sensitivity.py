@@ -44,9 +44,7 @@ def sets_of(chosen: dict) -> dict[str, dict]:
 
 def case_of(work: Path, label: str, values: dict, alpha: float) -> sweep.Case:
     name = f"alpha{alpha:g}_" + calibrate.run_name(values).removeprefix("flat_")
-    extra = ["--calibration", "none"]
-    for k, v in values.items():
-        extra += ["--set", f"granular.{k}={calibrate._fmt(v)}"]
+    extra = ["--calibration", "none", *sweep.set_args("granular", values)]
     return sweep.Case(alpha, work / name, work / f"{name}.log", extra=extra)
 
 
@@ -108,8 +106,7 @@ def main() -> int:
     if not args.report_only:
         cases = [case_of(args.work, label, values, a) for label, values in sets.items()
                  for a in ANGLES]
-        sweep.run_cases([c for c in cases if not (c.path / RESULTS_JSON).exists()],
-                        args.level, args.jobs, resume=True)
+        sweep.run_cases(sweep.unfinished(cases), args.level, args.jobs, resume=True)
     rows = rows_of(sets, args.work)
     write(rows, args.out, ".venv/bin/python validation/sensitivity.py " + " ".join(sys.argv[1:]),
           args.level)

@@ -28,7 +28,7 @@ import numpy as np
 from . import CASE_TEMPLATE, REPO, closures, foam
 from .case import SCENE_JSON, scene_dict_text
 from .scene import Scene
-from .series import read_field
+from .series import read_field, time_dirs
 
 BOX_TEMPLATE = REPO / "cases" / "box"
 DT_S = 1.0e-9
@@ -131,7 +131,7 @@ FIELDS = ("Theta", "nut", "nuFric", "gs0", "g0prime", "pf", "pfPrime")
 def run(box: Box) -> dict[str, np.ndarray]:
     """One solver step; the particle closure fields written at DT_S (those the model has)."""
     foam.run_step(box.case, ["twoPhaseEulerFoam"])
-    times = [p for p in box.case.iterdir() if p.is_dir() and _is_time(p.name) and float(p.name) > 0]
+    times = [p for p in time_dirs(box.case) if float(p.name) > 0]
     if not times:
         raise foam.FoamError(f"{box.case}: the solver wrote no time directory (log.twoPhaseEulerFoam)")
     t = times[0].name
@@ -141,14 +141,6 @@ def run(box: Box) -> dict[str, np.ndarray]:
         if path.exists():
             out[name] = read_field(box.case, t, f"{name}.particles")
     return out
-
-
-def _is_time(name: str) -> bool:
-    try:
-        float(name)
-        return True
-    except ValueError:
-        return False
 
 
 def expected(scene: Scene, phi: np.ndarray, gamma_dot_1_s: float) -> dict[str, np.ndarray]:

@@ -179,7 +179,7 @@ class Evaluator:
         """Run the cases not yet finished; one that failed for a physical reason
         (the monitor's verdict) is not run again, one cut short (a session's end,
         a kill) goes on from its last complete time."""
-        todo = [c for c in cases if not (c.path / RESULTS_JSON).exists() and not _failed(c.path)]
+        todo = [c for c in sweep.unfinished(cases) if not _failed(c.path)]
         if todo:
             print(f"[calibrate] {stage}: {len(todo)} run(s) at {self.level}: "
                   + ", ".join(c.path.name for c in todo), file=self.out, flush=True)
@@ -187,9 +187,7 @@ class Evaluator:
 
     def _case(self, values: dict[str, float], R_m: float | None = None) -> sweep.Case:
         name = run_name(values) if R_m is None else f"R{R_m * 1e3:g}mm_{run_name(values)}"
-        extra = ["--calibration", "none"]
-        for k, v in values.items():
-            extra += ["--set", f"granular.{k}={_fmt(v)}"]
+        extra = ["--calibration", "none", *sweep.set_args("granular", values)]
         return sweep.Case(90.0, self.work / name, self.work / f"{name}.log", R_m=R_m, extra=extra)
 
 

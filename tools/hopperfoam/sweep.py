@@ -42,6 +42,19 @@ class Case:
     """`hopperfoam all` options of this case alone (after the sweep's common ones)."""
 
 
+def set_args(group: str, values: dict) -> list[str]:
+    """`--set GROUP.FIELD=VALUE` options for a case's ``extra`` (floats to 6 digits)."""
+    out = []
+    for k, v in values.items():
+        out += ["--set", f"{group}.{k}={v if isinstance(v, str) else format(v, '.6g')}"]
+    return out
+
+
+def unfinished(cases: list[Case]) -> list[Case]:
+    """The cases without a results.json: what a resumable driver still has to run."""
+    return [c for c in cases if not (c.path / RESULTS_JSON).exists()]
+
+
 def case_name(alpha_deg: float, level: str, R_m: float | None = None) -> str:
     if R_m is None:
         return f"alpha{alpha_deg:g}_{level}"
