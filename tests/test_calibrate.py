@@ -3,6 +3,7 @@ solver: a smooth synthetic response W(params), phi_b(params)."""
 
 import json
 import math
+import sys
 import tomllib
 
 import pytest
@@ -10,20 +11,6 @@ import pytest
 from hopperfoam import calibrate
 from hopperfoam.report import RESULTS_JSON
 from hopperfoam.scene import Scene, SceneError
-
-
-def test_illinois_finds_a_bracketed_root_in_few_evaluations():
-    calls = []
-
-    def f(x):
-        calls.append(x)
-        return math.exp(3 * x) - 5.0
-
-    x, fx, n = calibrate.illinois(f, 0.0, f(0.0), 1.0, f(1.0), lambda v: abs(v) < 1e-3,
-                                  max_iter=12)
-    assert x == pytest.approx(math.log(5) / 3, abs=1e-3) and n <= 8
-    with pytest.raises(ValueError, match="not bracketed"):
-        calibrate.illinois(f, 0.0, 1.0, 1.0, 2.0, lambda v: True)
 
 
 def test_parameter_scales_round_trip():
@@ -42,9 +29,11 @@ def test_every_default_lies_in_its_range():
 
 
 DRAG_SHIFT = 3.0
+LEVEL_SHIFT = {"medium": 0.0, "fine": -4.0}
+"""W of the stand-in at each level: the finer mesh drains 4 g/s slower."""
 
 
-def response(values):
+def response(values, level="medium"):
     """phi_b rises with phi_min and falls with log Fr0; W rises with specularity's
     log and falls with phi_min; e_wall does nothing."""
     g = Scene().granular
@@ -52,19 +41,22 @@ def response(values):
     phi_b = 0.58 + 1.2 * (values["phi_min"] - 0.52) - 0.01 * math.log10(values["Fr0_Pa"] / 0.1)
     W = 150.0 - 200.0 * (values["phi_min"] - 0.52) + 6.0 * math.log10(values["specularity"] / 0.1)
     if values.get("drag") == "none":
-        W += DRAG_SHIFT  # +3: off the target once the set is calibrated, drag stays on
-    return W, phi_b
+        W += DRAG_SHIFT
+    return W + LEVEL_SHIFT.get(level, 0.0), phi_b
+
+
+def _values(case):
+    values, it = {}, iter(case.extra)
+    for a in it:
+        if a == "--set":
+            k, v = next(it).split("=")
+            values[k.removeprefix("granular.")] = v if k == "granular.drag" else float(v)
+    return values
 
 
 def fake_runner(cases, level, jobs, out=None, resume=False):
     for c in cases:
-        values = {}
-        it = iter(c.extra)
-        for a in it:
-            if a == "--set":
-                k, v = next(it).split("=")
-                values[k.removeprefix("granular.")] = v if k == "granular.drag" else float(v)
-        W, phi_b = response(values)
+        W, phi_b = response(_values(c), level)
         if c.R_m is not None:  # Beverloo with C = 0.6, k = 1.5 d, scaled to W(10 mm)
             bev = lambda R: (2 * R - 1.5e-3) ** 2.5
             W *= bev(c.R_m) / bev(0.010)
@@ -73,38 +65,79 @@ def fake_runner(cases, level, jobs, out=None, resume=False):
             {"W_g_s": W, "W_err_g_s": 0.3, "phi_bulk": phi_b, "gamma_integral": 1.1,
              "cpu_time_s": 1.0}))
         fake_runner.count = getattr(fake_runner, "count", 0) + 1
+        fake_runner.levels = getattr(fake_runner, "levels", []) + [level]
 
 
-def test_calibration_hits_both_targets_and_resumes(tmp_path):
-    fake_runner.count = 0
+def test_the_surrogate_passes_through_the_screening_and_is_linear_between():
+    params = [calibrate.PARAMETERS["phi_min"], calibrate.PARAMETERS["specularity"]]
+    centre = {"phi_min": 0.52, "specularity": 0.1}
+    row = lambda stage, W, phi: {"stage": stage, "status": "done", "W_g_s": W, "phi_bulk": phi}
+    screen = [row("screen centre", 134.0, 0.585), row("screen phi_min lo", 135.0, 0.58),
+              row("screen phi_min hi", 130.0, 0.60), row("screen specularity lo", 133.0, 0.585),
+              {"stage": "screen specularity hi", "status": "failed"},
+              row("screen drag", 140.0, 0.585)]
+    sur = calibrate.surrogate(screen, params, centre, ("drag",))
+    uc = params[0].u_of(0.52)
+    assert sur({"phi_min": 1.0, "specularity": sur.centre["specularity"]})["W_g_s"] == \
+        pytest.approx(130.0)
+    mid = sur({"phi_min": 0.5 * (uc + 1.0), "specularity": 0.0})
+    assert mid["W_g_s"] == pytest.approx(134.0 - 2.0 - 1.0)  # halfway to 130, and spec lo
+    assert mid["phi_bulk"] == pytest.approx(0.5925)
+    assert sur(dict(sur.centre), ("drag",))["W_g_s"] == pytest.approx(140.0)
+    # the end that did not run bounds the search at the centre
+    assert sur.bounds("specularity") == (0.0, pytest.approx(sur.centre["specularity"]))
+    u, switched, J = calibrate.minimise(sur)
+    assert u["specularity"] <= sur.centre["specularity"] + 1e-12
+
+
+def test_calibration_corrects_the_level_offset_and_resumes(tmp_path):
+    """Screened at medium, calibrated at fine, where W is 4 g/s lower: the first run
+    at fine misses, the corrected surrogate's minimum hits both targets."""
+    fake_runner.count, fake_runner.levels = 0, []
     names = ["phi_min", "Fr0_Pa", "specularity", "e_wall"]
-    rec = calibrate.calibrate(tmp_path, "coarse", names, runner=fake_runner, out=open("/dev/null", "w"))
+    rec = calibrate.calibrate(tmp_path, "fine", names, runner=fake_runner,
+                              out=open("/dev/null", "w"), screen_level="medium")
     first = fake_runner.count
-    assert first >= 1 + 2 * len(names)
-    # phi_b hangs most on phi_min (0.084 over its range, against 0.02 for Fr0), then W,
-    # phi_min fixed, most on specularity
-    assert rec["final"]["phi_bulk"] == pytest.approx(0.62, abs=0.005)
-    assert rec["final"]["W_g_s"] == pytest.approx(142.33, abs=0.75)
-    assert rec["chosen"]["e_wall"] == Scene().granular.e_wall
-    assert rec["chosen"]["Fr0_Pa"] == Scene().granular.Fr0_Pa
-    assert rec["J"] < 3
-    # the check over R recovers the stand-in's Beverloo k = 1.5 d
+    assert fake_runner.levels.count("medium") == 2 + 2 * len(names)
+    # the centre, then 1 + at most MAX_CORRECTIONS minima; 4: the check over R
+    assert 2 <= fake_runner.levels.count("fine") - 4 <= 2 + calibrate.MAX_CORRECTIONS
+    assert rec["final"]["phi_bulk"] == pytest.approx(0.62, abs=0.01)
+    assert rec["final"]["W_g_s"] == pytest.approx(142.33, abs=0.6)
+    assert rec["J"] < 2 and rec["level"] == "fine" and rec["screen_level"] == "medium"
+    # the final run is a fine run: its W is the stand-in's fine response at the chosen set
+    W_fine, _ = response(rec["chosen"], "fine")
+    assert rec["final"]["W_g_s"] == pytest.approx(W_fine)
+    assert any("centre at fine" in n and "offset from medium -4.00 g/s" in n for n in rec["notes"])
+    # the check over R (at fine) recovers the stand-in's Beverloo k = 1.5 d
     assert rec["check"]["beverloo_k_over_d"] == pytest.approx(1.5, abs=0.05)
     assert rec["check"]["R_mm"] == [6, 8, 10, 12, 15]
-    # the drag switch was tried on the calibrated set and rejected (W 3 g/s off)
-    assert rec["switches"]["drag"]["W_g_s"] == pytest.approx(3.0)
-    assert "drag" not in rec["chosen"] and any("drag = none" in n for n in rec["notes"])
+    assert rec["switches"]["drag"]["W_g_s"] == pytest.approx(DRAG_SHIFT)
     # a second call reuses every finished run
-    calibrate.calibrate(tmp_path, "coarse", names, runner=fake_runner, out=open("/dev/null", "w"))
+    calibrate.calibrate(tmp_path, "fine", names, runner=fake_runner, out=open("/dev/null", "w"),
+                        screen_level="medium")
     assert fake_runner.count == first
 
 
-def test_an_unreachable_target_takes_the_nearer_end_and_says_so(tmp_path, monkeypatch):
-    monkeypatch.setattr(calibrate, "STAGES", (("phi_bulk", 0.70, 0.005),))
-    rec = calibrate.calibrate(tmp_path, "coarse", ["phi_min", "e_wall"], runner=fake_runner,
-                              out=open("/dev/null", "w"))
-    assert rec["chosen"]["phi_min"] == pytest.approx(0.57)
-    assert "out of reach" in rec["notes"][0]
+def test_an_unreachable_target_leaves_the_parameter_at_its_end_and_says_so(tmp_path, monkeypatch):
+    """W90 far above anything the stand-in reaches: phi_min to its low end (W up),
+    and a note."""
+    monkeypatch.setattr(calibrate, "W90_G_S", 200.0)
+    rec = calibrate.calibrate(tmp_path, "medium", ["phi_min", "e_wall"], runner=fake_runner,
+                              out=open("/dev/null", "w"), switches=(), radii_m=())
+    assert rec["chosen"]["phi_min"] == pytest.approx(0.50)
+    assert any("phi_min = 0.5 is at the end of its range" in n for n in rec["notes"])
+
+
+def test_the_drag_switch_is_chosen_when_it_brings_w90_to_the_target(tmp_path, monkeypatch):
+    """W reachable only with the drag shift: at the centre W = 150 - 4 (fine) and only
+    specularity (down) and phi_min move it; with +10 from drag off it is still
+    reachable, so both choices compete on J; W90 = 156 needs drag off."""
+    monkeypatch.setattr(sys.modules[__name__], "DRAG_SHIFT", 10.0)
+    monkeypatch.setattr(calibrate, "W90_G_S", 157.0)
+    rec = calibrate.calibrate(tmp_path, "medium", ["specularity"], runner=fake_runner,
+                              out=open("/dev/null", "w"), radii_m=())
+    assert rec["chosen"]["drag"] == "none"
+    assert rec["final"]["W_g_s"] == pytest.approx(157.0, abs=0.6)
 
 
 def test_the_toml_round_trips_into_a_scene(tmp_path):
@@ -141,16 +174,14 @@ def test_cli_applies_a_calibration_before_set(tmp_path):
         scene_from_args(build_parser().parse_args(["case", "--calibration", str(tmp_path / "x")]))
 
 
-def test_a_range_end_that_does_not_run_narrows_the_bracket(tmp_path):
-    """phi_min above 0.555 'crashes' (no results): phi_b -> 0.62 needs 0.5533, so the
-    bracket is halved until its upper end runs, and the root is still found."""
-    fake_runner.count = 0
-
+def test_a_set_that_does_not_run_steps_back_toward_the_centre(tmp_path):
+    """phi_min above 0.545 'crashes' at fine (no results, a verdict): the surrogate's
+    minimum (phi_min ~0.553 for phi_b 0.62) fails, the set halfway back to the centre
+    runs and is the calibrated one; a failed run is not run again."""
     def runner(cases, level, jobs, out=None, resume=False):  # noqa: E306
         ok = []
         for c in cases:
-            vals = dict(a.split("=") for a in c.extra if a.startswith("granular."))
-            if float(vals.get("granular.phi_min", 0.52)) > 0.555:
+            if level == "fine" and _values(c).get("phi_min", 0.52) > 0.545:
                 c.path.mkdir(parents=True, exist_ok=True)  # a crashed run: no results
                 (c.path / "verdict.json").write_text(json.dumps(
                     {"verdict": "crashed", "time_s": 0.04, "reason": "alpha.particles > 0.64"}))
@@ -160,27 +191,12 @@ def test_a_range_end_that_does_not_run_narrows_the_bracket(tmp_path):
         fake_runner(ok, level, jobs)
 
     runner.crashed = 0
-    rec = calibrate.calibrate(tmp_path, "coarse", ["phi_min", "specularity"], runner=runner,
-                              out=open("/dev/null", "w"))
-    assert any("does not run" in n and "limited to" in n for n in rec["notes"])
+    kw = dict(runner=runner, out=open("/dev/null", "w"), screen_level="medium", radii_m=(),
+              switches=())
+    rec = calibrate.calibrate(tmp_path, "fine", ["phi_min", "specularity"], **kw)
+    assert any("does not run" in n and "halfway back" in n for n in rec["notes"])
     assert "alpha.particles > 0.64" in " ".join(rec["notes"])
+    assert 0.52 < rec["chosen"]["phi_min"] <= 0.545
     crashed = runner.crashed
-    calibrate.calibrate(tmp_path, "coarse", ["phi_min", "specularity"], runner=runner,
-                        out=open("/dev/null", "w"))
+    calibrate.calibrate(tmp_path, "fine", ["phi_min", "specularity"], **kw)
     assert runner.crashed == crashed  # a run that failed for a reason is not run again
-    assert rec["final"]["phi_bulk"] == pytest.approx(0.62, abs=0.005)
-    assert rec["chosen"]["phi_min"] < 0.555
-
-
-def test_the_drag_switch_is_kept_when_it_brings_the_set_closer(tmp_path, monkeypatch):
-    """Only phi_b calibrated (phi_min 0.553): W is left at 143.3 g/s, 2 standard errors
-    high; without drag it is 142.3 and J drops, so no drag is kept."""
-    import sys
-
-    monkeypatch.setattr(sys.modules[__name__], "DRAG_SHIFT", -1.0)
-    monkeypatch.setattr(calibrate, "STAGES", (("phi_bulk", 0.62, 0.005),))
-    fake_runner.count = 0
-    rec = calibrate.calibrate(tmp_path, "coarse", ["phi_min", "Fr0_Pa"], runner=fake_runner,
-                              out=open("/dev/null", "w"))
-    assert rec["chosen"]["drag"] == "none" and "none kept" in rec["notes"][-1]
-    assert rec["final"]["W_g_s"] == pytest.approx(rec["runs"][-2]["W_g_s"] - 1.0)

@@ -7,24 +7,33 @@ calibrated, each within a stated range (PARAMETERS), once, on the flat silo
     W90     = 142.33 +- 0.47 g/s
     phi_b   = 0.62 +- 0.02        (bulk solid fraction in the silo)
 
-The design is small and deliberate, not a grid:
+The objective minimised is
 
-1. screening: the central set, and each parameter at both ends of its range
-   (1 + 2N runs): how strongly phi_b and W90 hang on each;
-2. phi_b -> 0.62: a bracketed 1-D root find (Illinois) on the parameter phi_b
-   depends on most;
-3. W90 -> 142.33 g/s: the same on the parameter W90 depends on most among
-   the others, the first one fixed;
-4. each two-valued choice (SWITCHES: air drag on or off) is tried once on
-   that set and kept if it lowers the objective;
-5. a check, not a fit: the chosen set at R = 6, 8, 12 and 15 mm, against
+    J = ((W90 - 142.33)/0.47)^2 + ((phi_b - 0.62)/0.02)^2
+
+(each term in units of the measurement's own uncertainty).  The design is small
+and deliberate, not a grid:
+
+1. screening, at ``screen_level`` (a cheaper mesh may do: it only has to rank
+   the parameters): the central set, each parameter at both ends of its range,
+   and each two-valued choice (SWITCHES: air drag off) at the centre
+   (2 + 2N runs);
+2. a surrogate: the sum of the one-parameter responses, piecewise linear in
+   each parameter through its three screened points; its J is minimised on a
+   grid over the ranges (a range end that does not run is not searched);
+3. the centre is run at the calibration level (when the screening used another):
+   the offset from the surrogate, the coarser level's mesh error, is added to
+   it; its minimum is run at the calibration level, the offset measured there
+   (now also the interactions the sum leaves out) replaces the last, and the
+   new minimum is run, until it stops moving (at most MAX_CORRECTIONS more
+   runs).  The run with the lowest J is the calibrated set;
+4. a check, not a fit: the chosen set at R = 6, 8, 12 and 15 mm, against
    Beverloo (k of order 1-2 d) and gamma(R) (seed 002: ~1.2);
-6. the chosen set, the objective and every run behind them go to
+5. the chosen set, the objective and every run behind them go to
    ``validation/calibrated.toml``; ``hopperfoam sweep`` (and case/run/all)
    apply it by default (``--calibration none`` for the literature defaults).
 
-The objective reported is J = ((W90 - 142.33)/0.47)^2 + ((phi_b - 0.62)/0.02)^2,
-minimised one term and one parameter at a time.  Each run is a flat-silo
+Each run is a flat-silo
 case under ``work`` named after its parameter values: a second call reuses the
 finished ones (resumable), and the progress goes to stdout.
 """
@@ -32,6 +41,7 @@ finished ones (resumable), and the progress goes to stdout.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import json
 import math
 import sys
@@ -39,6 +49,8 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
+
+import numpy as np
 
 from . import REPO, sweep
 from .report import RESULTS_JSON
@@ -94,18 +106,22 @@ SWITCHES: dict[str, tuple[str, str]] = {
     "drag": ("GidaspowErgunWenYu", "none"),
 }
 """Two-valued choices (default, alternative): "whether air drag is on" (seed 002
-decoupled the phases; the default keeps Gidaspow's drag).  Tried once on the
-calibrated set; the alternative is kept if it lowers J."""
+decoupled the phases; the default keeps Gidaspow's drag).  Screened at the centre;
+the surrogate adds the measured shift when the alternative is chosen."""
 
 CHECK_RADII_M = (0.006, 0.008, 0.012, 0.015)
 """Orifice radii of the check (with the 10 mm runs): Beverloo's k and gamma(R)."""
 
-STAGES = (("phi_bulk", PHI_BULK, PHI_BULK_ERR / 4), ("W_g_s", W90_G_S, None))
-"""(observable, target, tolerance) in order; None: the run's own error, at least 0.5 %."""
+GRID_POINTS = 21
+"""Values per parameter (over its runnable range) where the surrogate's J is evaluated."""
 
+SWITCH_MARGIN = 1.0
+"""A switch's alternative is chosen only if it lowers the surrogate's J by more
+than this (one unit: one standard error squared); otherwise the default stays."""
 
-MAX_NARROWING = 3
-"""Bisections for the last value that runs, when one end of a range does not."""
+MAX_CORRECTIONS = 2
+"""Runs at the calibration level after the first, each at the surrogate's minimum
+corrected by the offset the previous one measured."""
 
 
 class CalibrationError(RuntimeError):
@@ -156,7 +172,7 @@ class Evaluator:
         rows = []
         for values in sets:
             r = _read(self._case(values).path)
-            row = {"stage": stage, "name": run_name(values), **values,
+            row = {"stage": stage, "level": self.level, "name": run_name(values), **values,
                    "W_g_s": r.get("W_g_s", math.nan), "W_err_g_s": r.get("W_err_g_s", math.nan),
                    "phi_bulk": r.get("phi_bulk", math.nan),
                    "gamma_integral": r.get("gamma_integral", math.nan),
@@ -198,30 +214,89 @@ def _read(case: Path) -> dict:
 
 # --- the search ---------------------------------------------------------------
 
-def illinois(f: Callable[[float], float], a: float, fa: float, b: float, fb: float,
-             tol: Callable[[float], bool], max_iter: int = 4) -> tuple[float, float, int]:
-    """Root of f in [a, b] (f(a), f(b) of opposite sign given) by the Illinois
-    variant of regula falsi: (x, f(x), evaluations).  Stops when tol(f(x))."""
-    if fa * fb > 0:
-        raise ValueError("the root is not bracketed")
-    side = 0
-    x, fx = (a, fa) if abs(fa) < abs(fb) else (b, fb)
-    for n in range(1, max_iter + 1):
-        x = (a * fb - b * fa) / (fb - fa)
-        fx = f(x)
-        if tol(fx):
-            return x, fx, n
-        if fx * fb > 0:
-            b, fb = x, fx
-            if side == -1:
-                fa /= 2
-            side = -1
-        else:
-            a, fa = x, fx
-            if side == 1:
-                fb /= 2
-            side = 1
-    return x, fx, max_iter
+@dataclass
+class Surrogate:
+    """W90 and phi_b as a sum of one-parameter responses, piecewise linear in each
+    parameter's u (its fraction of the range) through the screening runs: the centre
+    and the two range ends.  A range end that did not run limits that side of the
+    range to the centre.  Each switch adds its screened shift."""
+
+    centre: dict[str, float]
+    """u of each parameter at the centre."""
+    at_centre: dict[str, float]
+    """observable -> value of the centre run."""
+    ends: dict[str, dict[float, dict[str, float]]]
+    """parameter -> {u of a range end that ran: {observable: value}}."""
+    shifts: dict[str, dict[str, float]]
+    """switch -> {observable: change with its alternative}."""
+
+    def bounds(self, name: str) -> tuple[float, float]:
+        us = [self.centre[name], *self.ends[name]]
+        return min(us), max(us)
+
+    def __call__(self, u: dict[str, float], switched: tuple[str, ...] = ()) -> dict[str, float]:
+        out = {}
+        for obs, c in self.at_centre.items():
+            v = c
+            for name, uc in self.centre.items():
+                x = u[name]
+                # the range end on x's side of the centre (only ends that ran exist)
+                side = [(ue, row[obs]) for ue, row in self.ends[name].items()
+                        if (ue - uc) * (x - uc) > 0]
+                if side:
+                    ue, ve = side[0]
+                    v += (ve - c) * (x - uc) / (ue - uc)
+            out[obs] = v + sum(self.shifts[s][obs] for s in switched)
+        return out
+
+
+def surrogate(screen: list[dict], params: list[Parameter], centre: dict[str, float],
+              switches: tuple[str, ...]) -> Surrogate:
+    rows = {r["stage"]: r for r in screen if r["status"] == "done"}
+    c = rows.get("screen centre")
+    if c is None:
+        raise CalibrationError("the centre run of the screening failed: nothing to calibrate from")
+    obs = ("W_g_s", "phi_bulk")
+    ends = {p.name: {u: {o: rows[f"screen {p.name} {e}"][o] for o in obs}
+                     for e, u in (("lo", 0.0), ("hi", 1.0)) if f"screen {p.name} {e}" in rows}
+            for p in params}
+    shifts = {s: {o: rows[f"screen {s}"][o] - c[o] for o in obs}
+              for s in switches if f"screen {s}" in rows}
+    return Surrogate({p.name: p.u_of(centre[p.name]) for p in params}, {o: c[o] for o in obs},
+                     ends, shifts)
+
+
+def minimise(sur: Surrogate, offset: dict[str, float] | None = None,
+             points: int = GRID_POINTS) -> tuple[dict[str, float], tuple[str, ...], float]:
+    """(u, switches, J) of the smallest J of the surrogate (plus a measured offset)
+    on a grid of ``points`` values per parameter over its runnable range (and the
+    centre), every combination of the screened switches.  The surrogate is a sum,
+    so the grid is the outer sum of each parameter's own responses."""
+    offset = offset or {"W_g_s": 0.0, "phi_bulk": 0.0}
+    names = list(sur.centre)
+    axes = []
+    for n in names:
+        lo, hi = sur.bounds(n)
+        axes.append(np.unique(np.append(np.linspace(lo, hi, points), sur.centre[n])))
+    best = (dict(sur.centre), (), math.inf)
+    for k in range(len(sur.shifts) + 1):
+        for switched in itertools.combinations(sur.shifts, k):
+            at_centre = sur(dict(sur.centre), switched)
+            total = {o: np.full((1,) * len(names), at_centre[o] + offset[o]) for o in offset}
+            for i, n in enumerate(names):
+                shape = [1] * len(names)
+                shape[i] = -1
+                for o in total:
+                    own = np.array([sur({**sur.centre, n: x})[o] for x in axes[i]]) \
+                        - sur(dict(sur.centre))[o]
+                    total[o] = total[o] + own.reshape(shape)
+            J = objective(total["W_g_s"], total["phi_bulk"])
+            k_min = np.unravel_index(np.argmin(J), J.shape)
+            # parsimony: a switch away from the default has to earn its place
+            if J[k_min] < best[2] - (SWITCH_MARGIN if switched else 1e-12):
+                best = ({n: float(axes[i][k_min[i]]) for i, n in enumerate(names)}, switched,
+                        float(J[k_min]))
+    return best
 
 
 def sensitivities(screen: list[dict], centre: dict[str, float]) -> dict[str, dict[str, float]]:
@@ -244,23 +319,21 @@ def sensitivities(screen: list[dict], centre: dict[str, float]) -> dict[str, dic
     return out
 
 
-def pick(sens: dict[str, dict[str, float]], observable: str, exclude: set[str]) -> str:
-    """The parameter the observable hangs on most (finite sensitivities only)."""
-    options = {k: abs(v[observable]) for k, v in sens.items()
-               if k not in exclude and math.isfinite(v[observable])}
-    if not options:
-        raise CalibrationError(f"no screened parameter moves {observable} (every run failed?)")
-    return max(options, key=options.get)
-
-
 def objective(W_g_s: float, phi_bulk: float) -> float:
     return ((W_g_s - W90_G_S) / W90_ERR_G_S) ** 2 + ((phi_bulk - PHI_BULK) / PHI_BULK_ERR) ** 2
+
+
+def _values(params: list[Parameter], u: dict[str, float], switched: tuple[str, ...]) -> dict:
+    """The scene values of a point of the search (rounded: they name the runs)."""
+    return {**{p.name: float(f"{p.at(u[p.name]):.4g}") for p in params},
+            **{s: SWITCHES[s][1] for s in switched}}
 
 
 def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
               out=sys.stdout, runner: Callable = sweep.run_cases,
               switches: tuple[str, ...] = tuple(SWITCHES),
-              radii_m: tuple[float, ...] = CHECK_RADII_M) -> dict:
+              radii_m: tuple[float, ...] = CHECK_RADII_M,
+              screen_level: str | None = None) -> dict:
     """The whole design; returns the record written to the TOML file."""
     params = [PARAMETERS[n] for n in names]
     base = Scene().granular
@@ -269,110 +342,81 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
         if not p.lo <= centre[p.name] <= p.hi:
             raise CalibrationError(f"the default {p.name} = {centre[p.name]} lies outside its "
                                    f"range [{p.lo}, {p.hi}]")
-    ev = Evaluator(Path(work), level, jobs, runner, out)
-    sets = [dict(centre)]
+    screen_level = screen_level or level
+    screen_ev = Evaluator(Path(work), screen_level, jobs, runner, out)
+    ev = screen_ev if screen_level == level else Evaluator(Path(work) / level, level, jobs,
+                                                           runner, out, screen_ev.log)
+    # 1. screening: the centre, each parameter at both ends, each switch at the centre
+    sets, stages = [dict(centre)], ["screen centre"]
     for p in params:
         sets += [{**centre, p.name: p.lo}, {**centre, p.name: p.hi}]
-    stages = ["screen centre"] + [f"screen {p.name} {e}" for p in params for e in ("lo", "hi")]
-    rows = ev(sets, "screening")
+        stages += [f"screen {p.name} lo", f"screen {p.name} hi"]
+    for s in switches:
+        sets.append({**centre, s: SWITCHES[s][1]})
+        stages.append(f"screen {s}")
+    rows = screen_ev(sets, f"screening at {screen_level}")
     for row, stage in zip(rows, stages):
         row["stage"] = stage
+    notes = [f"{r['stage'].removeprefix('screen ')} does not run at {screen_level} "
+             f"({_why(screen_ev.work / r['name'])}): that side of its range is not searched"
+             for r in rows if r["status"] != "done"]
     sens = sensitivities(rows, centre)
+    sur = surrogate(rows, params, centre, switches)
 
-    chosen, fixed, notes = dict(centre), set(), []
-    for observable, target, tol in STAGES:
-        name = pick(sens, observable, fixed)
-        p = PARAMETERS[name]
-        fixed.add(name)
-        lo_row = next(r for r in rows if r["stage"] == f"screen {name} lo")
-        hi_row = next(r for r in rows if r["stage"] == f"screen {name} hi")
-        # the ends were screened with the earlier choices at their central values:
-        # re-evaluate them with those choices when they differ
-        if any(chosen[k] != centre[k] for k in chosen if k != name):
-            lo_row, hi_row = ev([{**chosen, name: p.lo}, {**chosen, name: p.hi}],
-                                f"bracket {name}")
-
-        # a range end where the model does not run (e.g. too weak a frictional
-        # pressure to hold the bed) limits the range: bisect for the last value
-        # that runs between it and the other end
-        ua, ub = 0.0, 1.0
-        if lo_row["status"] != "done" and hi_row["status"] != "done":
-            raise CalibrationError(f"{name}: neither end of its range runs: see {ev.work}")
-        for which in ("lo", "hi"):
-            row = lo_row if which == "lo" else hi_row
-            if row["status"] == "done":
-                continue
-            bad, good, best = (ua, ub, None) if which == "lo" else (ub, ua, None)
-            for _ in range(MAX_NARROWING):
-                mid = 0.5 * (good + bad)
-                r = ev([{**chosen, name: p.at(mid)}], f"narrow {name}")[0]
-                if r["status"] == "done":
-                    good, best = mid, r
-                else:
-                    bad = mid
-            if best is None:
-                raise CalibrationError(f"{name}: no value between {p.at(bad):.4g} and the other "
-                                       f"end runs: see {ev.work}")
-            if which == "lo":
-                ua, lo_row = good, best
-            else:
-                ub, hi_row = good, best
-            notes.append(f"{name} = {row[name]:.4g} does not run ({_why(ev.work / row['name'])}); "
-                         f"after {MAX_NARROWING} bisections {name} is limited to "
-                         f"[{p.at(ua):.4g}, {p.at(ub):.4g}] (the nearest value that failed: "
-                         f"{p.at(bad):.4g})")
+    # 2. the surrogate's minimum of J, run at the calibration level; the measured
+    # offset from the surrogate (the level's own error, the interactions) corrects
+    # it, and the corrected minimum is run again until it stops moving
+    offset, tried, level_runs = None, [], []
+    if ev is not screen_ev:  # the centre at the level: the level's own offset, measured
+        r = ev([dict(centre)], f"centre at {level}")[0]
+        if r["status"] == "done":
+            offset = {o: r[o] - sur.at_centre[o] for o in sur.at_centre}
+            level_runs.append((dict(centre), r))
+            tried.append(dict(centre))
+            notes.append(f"centre at {level}: W90 = {r['W_g_s']:.2f} g/s, phi_b = "
+                         f"{r['phi_bulk']:.4f}; offset from {screen_level} "
+                         f"{offset['W_g_s']:+.2f} g/s, {offset['phi_bulk']:+.4f}")
             print(f"[calibrate] {notes[-1]}", file=out, flush=True)
-
-        def g(u: float, name=name, observable=observable, target=target) -> float:
-            r = ev([{**chosen, name: p.at(u)}], f"root {name} -> {observable}")[0]
-            if r["status"] != "done":
-                raise CalibrationError(f"{name} = {p.at(u):.4g} inside the bracket does not run "
-                                       f"({_why(ev.work / r['name'])})")
-            return r[observable] - target
-
-        def ok(fx: float, observable=observable, tol=tol) -> bool:
-            last = ev.log[-1]
-            t = tol if tol is not None else max(2 * last["W_err_g_s"], 0.005 * W90_G_S)
-            return abs(fx) <= t
-
-        fa, fb = lo_row[observable] - target, hi_row[observable] - target
-        if not (math.isfinite(fa) and math.isfinite(fb)):
-            raise CalibrationError(f"{name}: a bracketing run has no {observable} "
-                                   f"({lo_row['status']}, {hi_row['status']}): see {ev.work}")
-        if fa * fb > 0:  # not reachable inside the range: the nearer end, said so
-            u = ua if abs(fa) < abs(fb) else ub
-            notes.append(f"{observable} = {target:g} is out of reach of {name} in "
-                         f"[{p.at(ua):.4g}, {p.at(ub):.4g}]: {name} = {p.at(u):.4g} (the nearer "
-                         f"end), {observable} = {target + (fa if u == ua else fb):.4g}")
-        else:
-            u, fu, n = illinois(g, ua, fa, ub, fb, ok)
-            notes.append(f"{observable} -> {target:g} on {name}: {name} = {p.at(u):.4g} after "
-                         f"{n} run(s), {observable} - target = {fu:+.4g}")
-        chosen[name] = float(f"{p.at(u):.4g}")
+    for it in range(MAX_CORRECTIONS + 1):
+        u, switched, J_sur = minimise(sur, offset)
+        values = _values(params, u, switched)
+        if values in tried:
+            break
+        tried.append(values)
+        r = ev([values], f"surrogate minimum {it + 1} at {level}")[0]
+        # a combination that does not run: halfway back to the centre, up to twice
+        back = 0
+        while r["status"] != "done" and back < 2:
+            back += 1
+            notes.append(f"{run_name(values)} does not run ({_why(ev.work / r['name'])}); "
+                         "halfway back to the centre")
+            u = {n: 0.5 * (u[n] + sur.centre[n]) for n in u}
+            values = _values(params, u, switched)
+            tried.append(values)
+            r = ev([values], f"back toward the centre at {level}")[0]
+        if r["status"] != "done":
+            break
+        level_runs.append((values, r))
+        pred = sur(u, switched)
+        offset = {o: r[o] - pred[o] for o in pred}
+        notes.append(f"surrogate minimum {it + 1}: J = {J_sur:.3g} predicted, run at {level}: "
+                     f"W90 = {r['W_g_s']:.2f} g/s, phi_b = {r['phi_bulk']:.4f}, J = "
+                     f"{objective(r['W_g_s'], r['phi_bulk']):.3g}; offset from the surrogate "
+                     f"{offset['W_g_s']:+.2f} g/s, {offset['phi_bulk']:+.4f}")
         print(f"[calibrate] {notes[-1]}", file=out, flush=True)
-
-    final = ev([chosen], "final")[0]
-    if final["status"] != "done":
-        raise CalibrationError(f"the run with the chosen set failed: see {ev.work / final['name']}")
-    switched = {}
-    for sw in switches:
-        default, alt = SWITCHES[sw]
-        r = ev([{**chosen, sw: alt}], f"switch {sw}")[0]
-        J0 = objective(final["W_g_s"], final["phi_bulk"])
-        J1 = objective(r["W_g_s"], r["phi_bulk"]) if r["status"] == "done" else math.inf
-        switched[sw] = {"W_g_s": r["W_g_s"] - final["W_g_s"],
-                        "phi_bulk": r["phi_bulk"] - final["phi_bulk"]}
-        keep = J1 < J0
-        notes.append(f"{sw} = {alt} on the calibrated set: W90 = {r['W_g_s']:.4g} g/s, phi_b = "
-                     f"{r['phi_bulk']:.4g}, J = {J1:.4g} against {J0:.4g} with {default}"
-                     + (f": {alt} kept" if keep else f": {default} kept"))
-        print(f"[calibrate] {notes[-1]}", file=out, flush=True)
-        if keep:
-            chosen, final = {**chosen, sw: alt}, r
+    if not level_runs:
+        raise CalibrationError(f"no run with a chosen set finished at {level}: see {ev.work}")
+    chosen, final = min(level_runs, key=lambda vr: objective(vr[1]["W_g_s"], vr[1]["phi_bulk"]))
+    for p in params:
+        if chosen[p.name] in (p.lo, p.hi):
+            notes.append(f"{p.name} = {chosen[p.name]:g} is at the end of its range "
+                         f"[{p.lo:g}, {p.hi:g}]: the targets pull beyond it")
+    final = {**final, "stage": "final"}
     check = check_radii(ev, chosen, final, radii_m) if radii_m else {}
-    return {"level": level, "parameters": names, "chosen": chosen, "final": final,
-            "sensitivities": sens, "switches": switched, "check": check, "notes": notes,
-            "runs": ev.log, "J": objective(final["W_g_s"], final["phi_bulk"])}
+    return {"level": level, "screen_level": screen_level, "parameters": names,
+            "chosen": chosen, "final": final, "sensitivities": sens,
+            "switches": {s: sur.shifts[s] for s in sur.shifts}, "check": check,
+            "notes": notes, "runs": ev.log, "J": objective(final["W_g_s"], final["phi_bulk"])}
 
 
 def check_radii(ev: Evaluator, chosen: dict, final: dict, radii_m: tuple[float, ...]) -> dict:
@@ -419,7 +463,8 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
         f"command = {_toml_value(command)}",
         f"commit = {_toml_value(commit)}",
         f"level = {_toml_value(record['level'])}",
-        f"objective = {_toml_value('J = ((W90 - 142.33)/0.47)^2 + ((phi_b - 0.62)/0.02)^2, one term per parameter (screening, then 1-D root finds)')}",
+        f"objective = {_toml_value('J = ((W90 - 142.33)/0.47)^2 + ((phi_b - 0.62)/0.02)^2, minimised on a screened surrogate, corrected by the runs at the level')}",
+        f"screen_level = {_toml_value(record['screen_level'])}",
         f"J = {_toml_value(record['J'])}",
         f"W90_g_s = {_toml_value(record['final']['W_g_s'])}",
         f"W90_err_g_s = {_toml_value(record['final']['W_err_g_s'])}",
@@ -450,7 +495,7 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
     for name, s in record.get("switches", {}).items():
         lines += [f"[switch.{name}]", f"# change when {name} = {SWITCHES[name][1]!r}",
                   f"phi_bulk = {_toml_value(s['phi_bulk'])}", f"W_g_s = {_toml_value(s['W_g_s'])}", ""]
-    keys = ["stage", "name", *record["parameters"], *record.get("switches", {}),
+    keys = ["stage", "level", "name", *record["parameters"], *SWITCHES,
             "W_g_s", "W_err_g_s", "phi_bulk",
             "gamma_integral", "cpu_time_s", "status"]
     for run in record["runs"]:

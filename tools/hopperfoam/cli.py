@@ -197,12 +197,14 @@ def build_parser() -> argparse.ArgumentParser:
                    help="shear rate of the box (default 10 1/s)")
 
     p = sub.add_parser("calibrate", help="fix the open parameters on the flat silo (screening, "
-                       "then 1-D root finds for phi_b and W90) -> validation/calibrated.toml")
-    p.add_argument("--level", choices=list(LEVELS), default="medium",
-                   help="resolution of the flat-silo runs (default medium: at 90 deg it is "
-                        "0.1 %% from the mesh-converged W, coarse 1.1 %%, "
-                        "validation/error_vs_runtime.md; the sweep's fine level is needed "
-                        "for the cones)")
+                       "then the minimum of J on a screened surrogate, run and corrected at "
+                       "--level) -> validation/calibrated.toml")
+    p.add_argument("--level", choices=list(LEVELS), default=Numerics().level,
+                   help="resolution of the calibrated runs and the check over R (default: "
+                        "the sweep's level, %(default)s, from validation/error_vs_runtime.md)")
+    p.add_argument("--screen-level", choices=list(LEVELS), default="medium",
+                   help="resolution of the screening runs, which only rank the parameters "
+                        "and shape the surrogate (default %(default)s)")
     p.add_argument("--parameters", nargs="+", default=None, metavar="NAME",
                    help="parameters to screen (default: all of tools/hopperfoam/calibrate.py "
                         "PARAMETERS)")
@@ -335,7 +337,8 @@ def _dispatch(args: argparse.Namespace) -> int:
         names = _known("--parameters", args.parameters, calibrate.PARAMETERS)
         try:
             record = calibrate.calibrate(args.work, args.level, names,
-                                         args.jobs or (os.cpu_count() or 1))
+                                         args.jobs or (os.cpu_count() or 1),
+                                         screen_level=args.screen_level)
         except calibrate.CalibrationError as err:
             print(f"hopperfoam calibrate: error: {err}", file=sys.stderr)
             return 1
