@@ -73,3 +73,25 @@ def test_all_resumes_only_an_unfinished_run_of_the_same_scene(tmp_path):
     assert _resumable(case, scene)
     other = scene.with_overrides(granular={"specularity": 0.2})
     assert not _resumable(case, other)  # another scene: start again
+
+
+def test_all_resume_keeps_a_finished_run_of_the_same_scene_only(tmp_path, capsys):
+    import json
+
+    from hopperfoam.case import SCENE_JSON
+    from hopperfoam.cli import _finished
+    from hopperfoam.report import RESULTS_JSON
+    from hopperfoam.scene import Scene
+
+    scene = Scene().with_overrides(numerics={"level": "smoke"})
+    case = tmp_path / "c"
+    case.mkdir()
+    (case / SCENE_JSON).write_text(json.dumps(scene.to_dict()))
+    assert not _finished(case, scene)  # not analysed yet
+    (case / RESULTS_JSON).write_text("{}")
+    assert _finished(case, scene)
+    assert not _finished(case, scene.with_overrides(granular={"specularity": 0.2}))
+    # the sweep's --resume passes through `all --resume`: nothing is run again
+    assert main(["all", "--level", "smoke", "--calibration", "none", "--resume",
+                 "--out", str(case)]) == 0
+    assert "finished run of this scene: kept" in capsys.readouterr().out

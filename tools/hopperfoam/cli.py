@@ -162,6 +162,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                    help="scene override passed to every case")
     _calibration_arg(p)
+    p.add_argument("--resume", action="store_true",
+                   help="keep a case whose folder holds a finished run of the same scene, "
+                        "continue one cut short (a session's end), run the others")
     p.add_argument("--csv", type=Path, default=None,
                    help="table (default validation/W_alpha.csv, or validation/flat_R.csv "
                    "with several --R; a .md with the command is written beside it)")
@@ -250,6 +253,9 @@ def _dispatch(args: argparse.Namespace) -> int:
         scene = scene_from_args(args)
         if args.out is None:
             args.out = Path("runs") / scene.name
+        if args.command == "all" and args.resume and _finished(args.out, scene):
+            print(f"case {args.out} ({scene.name}): a finished run of this scene: kept")
+            return 0
         if args.command == "all" and args.resume and _resumable(args.out, scene):
             print(f"case {args.out} ({scene.name}): resuming its unfinished run")
             run_mod.resume(args.out)
@@ -284,7 +290,8 @@ def _dispatch(args: argparse.Namespace) -> int:
         by_size = args.R is not None and len(args.R) > 1
         args.csv = args.csv or Path("validation/flat_R.csv" if by_size else "validation/W_alpha.csv")
         args.png = args.png or args.csv.with_suffix(".png")
-        cases = sweep_mod.run(args.alpha, args.level, args.work, jobs, extra, radii_m=args.R)
+        cases = sweep_mod.run(args.alpha, args.level, args.work, jobs, extra, radii_m=args.R,
+                              resume=args.resume)
         if by_size:
             return _orifice_report(cases, args, f"flat silo, {args.level}")
         rows = sweep_mod.table(cases)
@@ -350,13 +357,20 @@ def _dispatch(args: argparse.Namespace) -> int:
     return 0
 
 
+def _same_scene(case: Path, scene: Scene) -> bool:
+    return (case / case_mod.SCENE_JSON).exists() and \
+        json.loads((case / case_mod.SCENE_JSON).read_text()) == json.loads(json.dumps(scene.to_dict()))
+
+
+def _finished(case: Path, scene: Scene) -> bool:
+    """``case`` holds a finished and analysed run of exactly ``scene``."""
+    return (case / report.RESULTS_JSON).exists() and _same_scene(case, scene)
+
+
 def _resumable(case: Path, scene: Scene) -> bool:
     """``case`` holds a run of exactly ``scene`` with a complete time to go on from."""
-    if not (case / case_mod.SCENE_JSON).exists():
-        return False
-    same = json.loads((case / case_mod.SCENE_JSON).read_text()) == \
-        json.loads(json.dumps(scene.to_dict()))
-    return same and run_mod.latest_complete_time(case, scene.run.n_procs > 1) is not None
+    return _same_scene(case, scene) and \
+        run_mod.latest_complete_time(case, scene.run.n_procs > 1) is not None
 
 
 def _known(option: str, given: list[str] | None, choices) -> list[str]:

@@ -62,13 +62,15 @@ def case_name(alpha_deg: float, level: str, R_m: float | None = None) -> str:
 
 
 def run(alphas: list[float], level: str, work: Path, jobs: int = 1, extra_args: list[str] = (),
-        report_s: float = 30.0, out=sys.stdout, radii_m: list[float] | None = None) -> list[Case]:
+        report_s: float = 30.0, out=sys.stdout, radii_m: list[float] | None = None,
+        resume: bool = False) -> list[Case]:
     """Run one case per angle (and orifice radius, if ``radii_m`` is given; at
-    most ``jobs`` at once); never raises for a failed case."""
+    most ``jobs`` at once); never raises for a failed case.  ``resume``: keep the
+    finished runs of the same scene, continue the ones cut short."""
     work = Path(work)
     cases = [Case(a, work / case_name(a, level, R), work / f"{case_name(a, level, R)}.log", R_m=R)
              for a in alphas for R in (radii_m or [None])]
-    return run_cases(cases, level, jobs, extra_args, report_s, out)
+    return run_cases(cases, level, jobs, extra_args, report_s, out, resume=resume)
 
 
 def run_cases(cases: list[Case], level: str, jobs: int = 1, extra_args: list[str] = (),
