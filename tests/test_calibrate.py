@@ -96,7 +96,8 @@ def test_calibration_corrects_the_level_offset_and_resumes(tmp_path):
     fake_runner.count, fake_runner.levels = 0, []
     names = ["phi_min", "Fr0_Pa", "specularity", "e_wall"]
     rec = calibrate.calibrate(tmp_path, "fine", names, runner=fake_runner,
-                              out=open("/dev/null", "w"), screen_level="medium")
+                              out=open("/dev/null", "w"), screen_level="medium",
+                              switches=("drag",))
     first = fake_runner.count
     assert fake_runner.levels.count("medium") == 2 + 2 * len(names)
     # the centre, then 1 + at most MAX_CORRECTIONS minima; 4: the check over R
@@ -114,7 +115,7 @@ def test_calibration_corrects_the_level_offset_and_resumes(tmp_path):
     assert rec["switches"]["drag"]["W_g_s"] == pytest.approx(DRAG_SHIFT)
     # a second call reuses every finished run
     calibrate.calibrate(tmp_path, "fine", names, runner=fake_runner, out=open("/dev/null", "w"),
-                        screen_level="medium")
+                        screen_level="medium", switches=("drag",))
     assert fake_runner.count == first
 
 
@@ -135,7 +136,7 @@ def test_the_drag_switch_is_chosen_when_it_brings_w90_to_the_target(tmp_path, mo
     monkeypatch.setattr(sys.modules[__name__], "DRAG_SHIFT", 10.0)
     monkeypatch.setattr(calibrate, "W90_G_S", 157.0)
     rec = calibrate.calibrate(tmp_path, "medium", ["specularity"], runner=fake_runner,
-                              out=open("/dev/null", "w"), radii_m=())
+                              out=open("/dev/null", "w"), radii_m=(), switches=("drag",))
     assert rec["chosen"]["drag"] == "none"
     assert rec["final"]["W_g_s"] == pytest.approx(157.0, abs=0.6)
 
@@ -143,7 +144,7 @@ def test_the_drag_switch_is_chosen_when_it_brings_w90_to_the_target(tmp_path, mo
 def test_the_toml_round_trips_into_a_scene(tmp_path):
     names = ["phi_min", "specularity"]
     rec = calibrate.calibrate(tmp_path / "w", "coarse", names, runner=fake_runner,
-                              out=open("/dev/null", "w"))
+                              out=open("/dev/null", "w"), switches=("drag",))
     path = tmp_path / "calibrated.toml"
     calibrate.write_toml(rec, path, "hopperfoam calibrate", "abc123")
     data = tomllib.loads(path.read_text())

@@ -105,9 +105,13 @@ PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
 SWITCHES: dict[str, tuple[str, str]] = {
     "drag": ("GidaspowErgunWenYu", "none"),
 }
-"""Two-valued choices (default, alternative): "whether air drag is on" (seed 002
-decoupled the phases; the default keeps Gidaspow's drag).  Screened at the centre;
-the surrogate adds the measured shift when the alternative is chosen."""
+"""Two-valued choices (default, alternative) that ``--switches`` screens at the
+centre; the surrogate adds the measured shift when the alternative is chosen.
+"Whether air drag is on" (seed 002 decoupled the phases) is not screened by
+default: at the centre, medium, drag off drains at 198-218 g/s over t = 0.25-0.37 s
+(40-50 % above W90, so J > 1e4 against ~3e2 with drag) with a time step 10x
+smaller (1.4e-5 s), an hour and a half of a core for one run (runs/drag,
+`hopperfoam all --alpha 90 --level medium --calibration none --set granular.drag=none`)."""
 
 CHECK_RADII_M = (0.006, 0.008, 0.012, 0.015)
 """Orifice radii of the check (with the 10 mm runs): Beverloo's k and gamma(R)."""
@@ -331,7 +335,7 @@ def _values(params: list[Parameter], u: dict[str, float], switched: tuple[str, .
 
 def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
               out=sys.stdout, runner: Callable = sweep.run_cases,
-              switches: tuple[str, ...] = tuple(SWITCHES),
+              switches: tuple[str, ...] = (),
               radii_m: tuple[float, ...] = CHECK_RADII_M,
               screen_level: str | None = None) -> dict:
     """The whole design; returns the record written to the TOML file."""

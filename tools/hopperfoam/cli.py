@@ -211,6 +211,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--parameters", nargs="+", default=None, metavar="NAME",
                    help="parameters to screen (default: all of tools/hopperfoam/calibrate.py "
                         "PARAMETERS)")
+    p.add_argument("--switches", nargs="+", default=[], metavar="NAME",
+                   help="two-valued choices to screen as well (of tools/hopperfoam/calibrate.py "
+                        "SWITCHES: drag; default none, see there why)")
     p.add_argument("-j", "--jobs", type=int, default=None, help="runs at once (default: cores)")
     p.add_argument("--work", type=Path, default=Path("runs/calibrate"))
     p.add_argument("--out", type=Path, default=Path("validation/calibrated.toml"))
@@ -345,7 +348,10 @@ def _dispatch(args: argparse.Namespace) -> int:
         try:
             record = calibrate.calibrate(args.work, args.level, names,
                                          args.jobs or (os.cpu_count() or 1),
-                                         screen_level=args.screen_level)
+                                         screen_level=args.screen_level,
+                                         switches=tuple(_known("--switches", args.switches,
+                                                               calibrate.SWITCHES)
+                                                        if args.switches else ()))
         except calibrate.CalibrationError as err:
             print(f"hopperfoam calibrate: error: {err}", file=sys.stderr)
             return 1
