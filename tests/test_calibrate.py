@@ -95,10 +95,13 @@ def test_calibration_corrects_the_level_offset_and_resumes(tmp_path):
     at fine misses, the corrected surrogate's minimum hits both targets."""
     fake_runner.count, fake_runner.levels = 0, []
     names = ["phi_min", "Fr0_Pa", "specularity", "e_wall"]
+    early = []
     rec = calibrate.calibrate(tmp_path, "fine", names, runner=fake_runner,
                               out=open("/dev/null", "w"), screen_level="medium",
-                              switches=("drag",))
+                              switches=("drag",), on_chosen=lambda r: early.append(dict(r)))
     first = fake_runner.count
+    # the chosen set was handed out before the check over R ran
+    assert len(early) == 1 and early[0]["check"] == {} and early[0]["chosen"] == rec["chosen"]
     assert fake_runner.levels.count("medium") == 2 + 2 * len(names)
     # the centre, then 1 + at most MAX_CORRECTIONS minima; 4: the check over R
     assert 2 <= fake_runner.levels.count("fine") - 4 <= 2 + calibrate.MAX_CORRECTIONS

@@ -337,8 +337,10 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
               out=sys.stdout, runner: Callable = sweep.run_cases,
               switches: tuple[str, ...] = (),
               radii_m: tuple[float, ...] = CHECK_RADII_M,
-              screen_level: str | None = None) -> dict:
-    """The whole design; returns the record written to the TOML file."""
+              screen_level: str | None = None,
+              on_chosen: Callable[[dict], None] | None = None) -> dict:
+    """The whole design; returns the record written to the TOML file.  ``on_chosen``
+    gets the record once the set is chosen, before the check over R."""
     params = [PARAMETERS[n] for n in names]
     base = Scene().granular
     centre = {p.name: getattr(base, p.name) for p in params}
@@ -416,11 +418,15 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
             notes.append(f"{p.name} = {chosen[p.name]:g} is at the end of its range "
                          f"[{p.lo:g}, {p.hi:g}]: the targets pull beyond it")
     final = {**final, "stage": "final"}
-    check = check_radii(ev, chosen, final, radii_m) if radii_m else {}
-    return {"level": level, "screen_level": screen_level, "parameters": names,
-            "chosen": chosen, "final": final, "sensitivities": sens,
-            "switches": {s: sur.shifts[s] for s in sur.shifts}, "check": check,
-            "notes": notes, "runs": ev.log, "J": objective(final["W_g_s"], final["phi_bulk"])}
+    record = {"level": level, "screen_level": screen_level, "parameters": names,
+              "chosen": chosen, "final": final, "sensitivities": sens,
+              "switches": {s: sur.shifts[s] for s in sur.shifts}, "check": {},
+              "notes": notes, "runs": ev.log, "J": objective(final["W_g_s"], final["phi_bulk"])}
+    if on_chosen is not None:  # the set is known: the sweep may start before the check ends
+        on_chosen(record)
+    if radii_m:
+        record["check"] = check_radii(ev, chosen, final, radii_m)
+    return record
 
 
 def check_radii(ev: Evaluator, chosen: dict, final: dict, radii_m: tuple[float, ...]) -> dict:
@@ -488,6 +494,8 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
         lines += [f"[sensitivity.{name}]", "# change from the low to the high end of the range",
                   f"phi_bulk = {_toml_value(s['phi_bulk'])}", f"W_g_s = {_toml_value(s['W_g_s'])}", ""]
     check = record.get("check", {})
+    if not check:
+        lines += ["# [check] over R: not run yet (hopperfoam calibrate writes it when it is)", ""]
     if check:
         lines += ["[check]", "# not fitted: the calibrated flat silo at other orifice radii"]
         for k, v in check.items():

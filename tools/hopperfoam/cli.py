@@ -345,19 +345,27 @@ def _dispatch(args: argparse.Namespace) -> int:
         from .report import _commit
 
         names = _known("--parameters", args.parameters, calibrate.PARAMETERS)
+        command = "hopperfoam " + " ".join(sys.argv[1:])
+
+        def write(record: dict) -> None:
+            calibrate.write_toml(record, args.out, command, _commit())
+            print(f"[calibrate] wrote {args.out}" + ("" if record["check"] else
+                  " (the check over R still to come)"), flush=True)
+
         try:
             record = calibrate.calibrate(args.work, args.level, names,
                                          args.jobs or (os.cpu_count() or 1),
                                          screen_level=args.screen_level,
                                          switches=tuple(_known("--switches", args.switches,
                                                                calibrate.SWITCHES)
-                                                        if args.switches else ()))
+                                                        if args.switches else ()),
+                                         on_chosen=write)
         except calibrate.CalibrationError as err:
             print(f"hopperfoam calibrate: error: {err}", file=sys.stderr)
             return 1
-        calibrate.write_toml(record, args.out, "hopperfoam " + " ".join(sys.argv[1:]), _commit())
+        write(record)
         print(f"[calibrate] chosen: {record['chosen']}; W90 = {record['final']['W_g_s']:.2f} g/s, "
-              f"phi_b = {record['final']['phi_bulk']:.3f}, J = {record['J']:.2f}; wrote {args.out}")
+              f"phi_b = {record['final']['phi_bulk']:.3f}, J = {record['J']:.2f}")
     elif args.command == "env":
         print(foam.shell_exports(args.build), end="")
     return 0
