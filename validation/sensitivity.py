@@ -31,29 +31,37 @@ FIELDS = ["set", "parameter", "value", "alpha_deg", "W_g_s", "W_err_g_s", "W_ove
 
 
 def sets_of(chosen: dict) -> dict[str, dict]:
-    """'calibrated' and '<parameter> lo/hi' -> full granular values."""
+    """'calibrated' and '<parameter> lo/hi' -> full granular values (an end the
+    calibration chose is the calibrated set itself, not repeated)."""
     out = {"calibrated": dict(chosen)}
     for name in chosen:
         p = calibrate.PARAMETERS.get(name)
         if p is None:  # a switch (drag): its effect is in calibrated.toml [switch]
             continue
-        out[f"{name} lo"] = {**chosen, name: p.lo}
-        out[f"{name} hi"] = {**chosen, name: p.hi}
+        for end, value in (("lo", p.lo), ("hi", p.hi)):
+            if value != chosen[name]:
+                out[f"{name} {end}"] = {**chosen, name: value}
     return out
 
 
-def case_of(work: Path, label: str, values: dict, alpha: float) -> sweep.Case:
-    name = f"alpha{alpha:g}_" + calibrate.run_name(values).removeprefix("flat_")
+def case_of(work: Path, label: str, values: dict, alpha: float, level: str,
+            sweep_work: Path) -> sweep.Case:
+    """The case of a set at an angle; the calibrated set's are the sweep's own
+    (`hopperfoam sweep --resume` runs them once for both)."""
     extra = ["--calibration", "none", *sweep.set_args("granular", values)]
+    if label == "calibrated":
+        name, work = sweep.case_name(alpha, level), sweep_work
+    else:
+        name = f"alpha{alpha:g}_" + calibrate.run_name(values).removeprefix("flat_")
     return sweep.Case(alpha, work / name, work / f"{name}.log", extra=extra)
 
 
-def rows_of(sets: dict[str, dict], work: Path) -> list[dict]:
+def rows_of(sets: dict[str, dict], work: Path, level: str, sweep_work: Path) -> list[dict]:
     """W/W90 per set and angle, and its change against the calibrated set."""
     res = {}
     for label, values in sets.items():
         for a in ANGLES:
-            p = case_of(work, label, values, a).path / RESULTS_JSON
+            p = case_of(work, label, values, a, level, sweep_work).path / RESULTS_JSON
             res[label, a] = json.loads(p.read_text()) if p.exists() else {}
     rows = []
     for label, values in sets.items():
@@ -99,15 +107,17 @@ def main() -> int:
     ap.add_argument("--level", default=Numerics().level)
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--work", type=Path, default=Path("runs/sensitivity"))
+    ap.add_argument("--sweep-work", type=Path, default=Path("runs/sweep"),
+                    help="the sweep's folder: the calibrated set's cases (default %(default)s)")
     ap.add_argument("--out", type=Path, default=HERE / "sensitivity.csv")
     ap.add_argument("--report-only", action="store_true")
     args = ap.parse_args()
     sets = sets_of(calibrate.load(args.calibration))
     if not args.report_only:
-        cases = [case_of(args.work, label, values, a) for label, values in sets.items()
-                 for a in ANGLES]
+        cases = [case_of(args.work, label, values, a, args.level, args.sweep_work)
+                 for label, values in sets.items() for a in ANGLES]
         sweep.run_cases(sweep.unfinished(cases), args.level, args.jobs, resume=True)
-    rows = rows_of(sets, args.work)
+    rows = rows_of(sets, args.work, args.level, args.sweep_work)
     write(rows, args.out, ".venv/bin/python validation/sensitivity.py " + " ".join(sys.argv[1:]),
           args.level)
     print(args.out.with_suffix(".md").read_text())
