@@ -151,6 +151,10 @@ def test_the_toml_round_trips_into_a_scene(tmp_path):
     path = tmp_path / "calibrated.toml"
     calibrate.write_toml(rec, path, "hopperfoam calibrate", "abc123")
     data = tomllib.loads(path.read_text())
+    calibrate.write_markdown(rec, tmp_path / "calibrated.md", "hopperfoam calibrate")
+    md = (tmp_path / "calibrated.md").read_text()
+    assert "**Chosen**: phi_min = " in md and "| screen centre | coarse |" in md
+    assert "Beverloo fit: C = " in md and f"J = {rec['J']:.4g}" in md
     assert data["switch"]["drag"]["W_g_s"] == pytest.approx(3.0)
     assert data["calibration"]["level"] == "coarse" and len(data["runs"]) == len(rec["runs"])
     granular = calibrate.load(path)

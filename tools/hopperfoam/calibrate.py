@@ -515,6 +515,48 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
     Path(path).write_text("\n".join(lines))
 
 
+def write_markdown(record: dict, path: Path, command: str) -> None:
+    """The same record for a person: the chosen set, J, every run, the notes, the check."""
+    names = record["parameters"]
+    f = record["final"]
+    lines = ["# Calibration on the flat silo (issue 8)", "",
+             f"Made by `{command}`: screening at {record['screen_level']}, calibrated runs at "
+             f"{record['level']}.  Objective J = ((W90 - {W90_G_S})/{W90_ERR_G_S})^2 + "
+             f"((phi_b - {PHI_BULK})/{PHI_BULK_ERR})^2 (seed 002's flat silo, R = 10 mm).", "",
+             "**Chosen**: " + ", ".join(f"{k} = {_fmt(v)}" for k, v in record["chosen"].items())
+             + f": W90 = {f['W_g_s']:.2f} +- {f['W_err_g_s']:.2f} g/s (measured {W90_G_S} +- "
+             f"{W90_ERR_G_S}), phi_b = {f['phi_bulk']:.4f} (measured {PHI_BULK} +- {PHI_BULK_ERR}), "
+             f"gamma = {f['gamma_integral']:.3f}, J = {record['J']:.4g}.", "",
+             "| parameter | range | source |", "|---|---|---|",
+             *(f"| {n} | {PARAMETERS[n].lo:g} - {PARAMETERS[n].hi:g}"
+               f"{' (log)' if PARAMETERS[n].log else ''} | {PARAMETERS[n].source} |" for n in names),
+             "", "| stage | level | " + " | ".join(names) + " | W90 (g/s) | phi_b | gamma | J | CPU (s) |",
+             "|" + "---|" * (len(names) + 8)]
+    for r in record["runs"]:
+        J = objective(r["W_g_s"], r["phi_bulk"])
+        lines.append(f"| {r['stage']} | {r['level']} | " + " | ".join(_fmt(r[n]) for n in names)
+                     + f" | {r['W_g_s']:.2f} +- {r['W_err_g_s']:.2f} | {r['phi_bulk']:.4f} | "
+                     f"{r['gamma_integral']:.3f} | {J:.4g} | {r['cpu_time_s']:.0f} |"
+                     if r["status"] == "done" else
+                     f"| {r['stage']} | {r['level']} | " + " | ".join(_fmt(r[n]) for n in names)
+                     + " | failed | | | | |")
+    lines += ["", "Notes:", "", *(f"- {n}" for n in record["notes"]), ""]
+    c = record.get("check") or {}
+    if c:
+        lines += ["Check over R (not fitted; the chosen set at other orifice radii):", "",
+                  "| R (mm) | W (g/s) | gamma | status |", "|---|---|---|---|",
+                  *(f"| {R:g} | {W:.2f} | {g:.3f} | {st} |"
+                    for R, W, g, st in zip(c["R_mm"], c["W_g_s"], c["gamma"], c["status"])),
+                  "", f"Beverloo fit: C = {c.get('beverloo_C', math.nan):.3f} +- "
+                  f"{c.get('beverloo_C_err', math.nan):.3f}, k = {c['beverloo_k_over_d']:.2f} +- "
+                  f"{c['beverloo_k_over_d_err']:.2f} d (seed 002: C ~ 0.58, k ~ 1.5 d); gamma "
+                  f"{c.get('gamma_mean', math.nan):.3f} +- {c.get('gamma_sd', math.nan):.3f} "
+                  "(seed 002: ~1.2).", ""]
+    else:
+        lines += ["Check over R: not run yet.", ""]
+    Path(path).write_text("\n".join(lines))
+
+
 def load(path: Path | None) -> dict[str, float]:
     """The [granular] overrides of a calibration file ({} for None)."""
     if path is None:

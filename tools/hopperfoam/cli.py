@@ -349,7 +349,9 @@ def _dispatch(args: argparse.Namespace) -> int:
 
         def write(record: dict) -> None:
             calibrate.write_toml(record, args.out, command, _commit())
-            print(f"[calibrate] wrote {args.out}" + ("" if record["check"] else
+            calibrate.write_markdown(record, args.out.with_suffix(".md"), command)
+            print(f"[calibrate] wrote {args.out}, {args.out.with_suffix('.md')}"
+                  + ("" if record["check"] else
                   " (the check over R still to come)"), flush=True)
 
         try:
