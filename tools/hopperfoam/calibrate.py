@@ -416,7 +416,7 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
     for p in params:
         if chosen[p.name] in (p.lo, p.hi):
             notes.append(f"{p.name} = {chosen[p.name]:g} is at the end of its range "
-                         f"[{p.lo:g}, {p.hi:g}]: the targets pull beyond it")
+                         f"[{p.lo:g}, {p.hi:g}]: the objective pulls beyond it")
     final = {**final, "stage": "final"}
     record = {"level": level, "screen_level": screen_level, "parameters": names,
               "chosen": chosen, "final": final, "sensitivities": sens,
@@ -531,7 +531,7 @@ def write_markdown(record: dict, path: Path, command: str) -> None:
              *(f"| {n} | {PARAMETERS[n].lo:g} - {PARAMETERS[n].hi:g}"
                f"{' (log)' if PARAMETERS[n].log else ''} | {PARAMETERS[n].source} |" for n in names),
              "", "| stage | level | " + " | ".join(names) + " | W90 (g/s) | phi_b | gamma | J | CPU (s) |",
-             "|" + "---|" * (len(names) + 8)]
+             "|" + "---|" * (len(names) + 7)]
     for r in record["runs"]:
         J = objective(r["W_g_s"], r["phi_bulk"])
         lines.append(f"| {r['stage']} | {r['level']} | " + " | ".join(_fmt(r[n]) for n in names)

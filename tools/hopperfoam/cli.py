@@ -211,6 +211,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--parameters", nargs="+", default=None, metavar="NAME",
                    help="parameters to screen (default: all of tools/hopperfoam/calibrate.py "
                         "PARAMETERS)")
+    p.add_argument("--check-R", type=float, nargs="*", default=None, metavar="M",
+                   help="orifice radii in m of the check over R (default 0.006 0.008 0.012 "
+                        "0.015; none given: skip it, e.g. to rewrite the files from finished runs)")
     p.add_argument("--switches", nargs="+", default=[], metavar="NAME",
                    help="two-valued choices to screen as well (of tools/hopperfoam/calibrate.py "
                         "SWITCHES: drag; default none, see there why)")
@@ -361,11 +364,14 @@ def _dispatch(args: argparse.Namespace) -> int:
                                          switches=tuple(_known("--switches", args.switches,
                                                                calibrate.SWITCHES)
                                                         if args.switches else ()),
-                                         on_chosen=write)
+                                         on_chosen=write,
+                                         radii_m=calibrate.CHECK_RADII_M if args.check_R is None
+                                         else tuple(args.check_R))
         except calibrate.CalibrationError as err:
             print(f"hopperfoam calibrate: error: {err}", file=sys.stderr)
             return 1
-        write(record)
+        if record["check"]:
+            write(record)
         print(f"[calibrate] chosen: {record['chosen']}; W90 = {record['final']['W_g_s']:.2f} g/s, "
               f"phi_b = {record['final']['phi_bulk']:.3f}, J = {record['J']:.2f}")
     elif args.command == "env":
