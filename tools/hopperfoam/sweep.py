@@ -142,7 +142,7 @@ PROFILE_FIELDS = ["a", "a_err", "b", "b_err", "phi_c", "phi_c_err", "v_c_m_s",
 """The outlet analysis of each case (results.json keys), carried into the sweep table."""
 FIELDS = ["alpha_deg", "status", "W_g_s", "W_err_g_s", "W_over_W90", "W_over_W90_err",
           "brown_richards_ratio", *PROFILE_FIELDS, "level", "mesher", "cells", "time_steps",
-          "wall_time_s", "case_wall_time_s", "commit", "reason"]
+          "wall_time_s", "cpu_time_s", "case_wall_time_s", "commit", "reason"]
 
 
 def collect(work: Path) -> list[Case]:
@@ -178,6 +178,7 @@ def table(cases: list[Case]) -> list[dict]:
             **{k: r.get(k, math.nan if k != "flow_regime" else "") for k in PROFILE_FIELDS},
             "level": r.get("level", ""), "mesher": r.get("mesher", ""), "cells": r.get("cells", ""),
             "time_steps": r.get("time_steps", ""), "wall_time_s": r.get("wall_time_s", math.nan),
+            "cpu_time_s": r.get("cpu_time_s", math.nan),
             "case_wall_time_s": c.wall_s, "commit": r.get("commit", ""), "reason": c.reason,
         })
     return rows
@@ -227,18 +228,21 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
     lines = [
         "# W(alpha) against Brown-Richards",
         "",
-        f"Made by `{command}` (cases run at commit {commit}); total wall time "
-        f"{total_wall_s:.0f} s. "
+        f"Made by `{command}` (cases run at commit {commit}); wall time of this "
+        f"invocation {total_wall_s:.0f} s (a resumed sweep keeps its finished cases; each "
+        "case's own solver wall and CPU time, summed over its restarts, are in the table). "
         "W90 from the same sweep; errors are the batch-means standard errors (statistical only).",
         "",
-        "| alpha (deg) | status | W (g/s) | W/W90 | Brown-Richards | cells | steps | wall time (s) |",
-        "|---|---|---|---|---|---|---|---|",
+        "| alpha (deg) | status | W (g/s) | W/W90 | Brown-Richards | phi_b | level | cells | steps "
+        "| wall time (s) | CPU (s) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r['alpha_deg']:g} | {r['status']} | {r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | "
             f"{r['W_over_W90']:.3f} +- {r['W_over_W90_err']:.3f} | {r['brown_richards_ratio']:.3f} | "
-            f"{r['cells']} | {r['time_steps']} | {r['case_wall_time_s']:.0f} |")
+            f"{r.get('phi_bulk', math.nan):.3f} | {r['level']} | {r['cells']} | {r['time_steps']} | "
+            f"{r['wall_time_s']:.0f} | {r.get('cpu_time_s', math.nan):.0f} |")
     lines += [
         "",
         "Outlet analysis over each steady window (`hopperfoam analyze`; seed 002 flat silo: "
