@@ -32,6 +32,11 @@ def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
     assert got[90.0]["status"] == "done" and float(got[90.0]["W_over_W90"]) == 1.0
     assert got[30.0]["status"] == "failed" and math.isnan(float(got[30.0]["W_g_s"]))
     assert float(got[30.0]["brown_richards_ratio"]) == pytest.approx(1.098, abs=1e-3)
+    sweep.write_markdown(rows, tmp_path / "W_alpha.md", "hopperfoam sweep", 1.0)
+    md = (tmp_path / "W_alpha.md").read_text()
+    row90 = next(line for line in md.splitlines() if line.startswith("| 90 | done |"))
+    assert "| smoke |" in row90 and float(row90.split("|")[-2]) > 0  # the run's CPU seconds
+    assert "alpha = 30 failed: " in md
     sweep.plot(rows, tmp_path / "W_alpha.png", "test")
     assert (tmp_path / "W_alpha.png").stat().st_size > 10_000
 
