@@ -16,8 +16,8 @@ and deliberate, not a grid:
 
 1. screening, at ``screen_level`` (a cheaper mesh may do: it only has to rank
    the parameters): the central set, each parameter at both ends of its range,
-   and each two-valued choice (SWITCHES: air drag off) at the centre
-   (2 + 2N runs);
+   and each two-valued choice asked for (SWITCHES: air drag off) at the centre
+   (1 + 2N runs, plus one per switch);
 2. a surrogate: the sum of the one-parameter responses, piecewise linear in
    each parameter through its three screened points; its J is minimised on a
    grid over the ranges (a range end that does not run is not searched);
@@ -108,9 +108,10 @@ SWITCHES: dict[str, tuple[str, str]] = {
 """Two-valued choices (default, alternative) that ``--switches`` screens at the
 centre; the surrogate adds the measured shift when the alternative is chosen.
 "Whether air drag is on" (seed 002 decoupled the phases) is not screened by
-default: at the centre, medium, drag off drains at 198-218 g/s over t = 0.25-0.37 s
-(40-50 % above W90, so J > 1e4 against ~3e2 with drag) with a time step 10x
-smaller (1.4e-5 s), an hour and a half of a core for one run (runs/drag,
+default: at the centre, medium, drag off drains at 198-218 g/s over t = 0.25-0.65 s
+(40-50 % above W90, so J > 1e4 against ~3e2 with drag), the air running away
+(-12 m/s through the orifice), with a time step 10x smaller (1.0e-5 s): over two
+hours of a core for one run (runs/drag,
 `hopperfoam all --alpha 90 --level medium --calibration none --set granular.drag=none`)."""
 
 CHECK_RADII_M = (0.006, 0.008, 0.012, 0.015)
@@ -282,18 +283,16 @@ def minimise(sur: Surrogate, offset: dict[str, float] | None = None,
     for n in names:
         lo, hi = sur.bounds(n)
         axes.append(np.unique(np.append(np.linspace(lo, hi, points), sur.centre[n])))
+    # each parameter's own response along its axis, shaped to broadcast over the grid
+    base = sur(dict(sur.centre))
+    own = {o: [np.array([sur({**sur.centre, n: x})[o] - base[o] for x in ax]).reshape(
+                   [-1 if j == i else 1 for j in range(len(names))])
+               for i, (n, ax) in enumerate(zip(names, axes))] for o in offset}
     best = (dict(sur.centre), (), math.inf)
     for k in range(len(sur.shifts) + 1):
         for switched in itertools.combinations(sur.shifts, k):
             at_centre = sur(dict(sur.centre), switched)
-            total = {o: np.full((1,) * len(names), at_centre[o] + offset[o]) for o in offset}
-            for i, n in enumerate(names):
-                shape = [1] * len(names)
-                shape[i] = -1
-                for o in total:
-                    own = np.array([sur({**sur.centre, n: x})[o] for x in axes[i]]) \
-                        - sur(dict(sur.centre))[o]
-                    total[o] = total[o] + own.reshape(shape)
+            total = {o: at_centre[o] + offset[o] + sum(own[o]) for o in offset}
             J = objective(total["W_g_s"], total["phi_bulk"])
             k_min = np.unravel_index(np.argmin(J), J.shape)
             # parsimony: a switch away from the default has to earn its place
