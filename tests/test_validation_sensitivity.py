@@ -39,3 +39,10 @@ def test_ratios_and_changes_come_from_each_sets_own_flat_silo(tmp_path):
     assert rows["phi_min hi", 90.0]["W_over_W90_err"] == 0.0
     assert math.isclose(rows["calibrated", 30.0]["W_over_W90_err"],
                         1.1 * math.hypot(1 / 143, 1 / 130))
+
+
+def test_a_run_at_another_level_is_another_case(tmp_path):
+    values = {"phi_min": 0.57}
+    cases = [sensitivity.case_of(tmp_path, "phi_min hi", values, 30.0, level, tmp_path / "sweep")
+             for level in ("medium", "fine")]
+    assert cases[0].path != cases[1].path

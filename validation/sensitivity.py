@@ -52,7 +52,8 @@ def case_of(work: Path, label: str, values: dict, alpha: float, level: str,
     if label == "calibrated":
         name, work = sweep.case_name(alpha, level), sweep_work
     else:
-        name = f"alpha{alpha:g}_" + calibrate.run_name(values).removeprefix("flat_")
+        # the level in the name: a run at another level is another case
+        name = f"alpha{alpha:g}_{level}_" + calibrate.run_name(values).removeprefix("flat_")
     return sweep.Case(alpha, work / name, work / f"{name}.log", extra=extra)
 
 
