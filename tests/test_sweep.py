@@ -7,12 +7,12 @@ import pytest
 from conftest import needs_openfoam
 from hopperfoam import sweep
 
-pytestmark = [needs_openfoam, pytest.mark.solver]
-
 SHORT = ["--set", "run.end_time_s=0.2", "--set", "run.write_interval_s=0.1",
          "--set", "run.stop_when_steady=false", "--set", "run.steady_min_window_s=0.1"]
 
 
+@needs_openfoam
+@pytest.mark.solver
 def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
     # the block mesher cannot mesh a 30 deg cone (checkMesh fails): a broken case
     out = io.StringIO()
@@ -37,6 +37,7 @@ def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
     row90 = next(line for line in md.splitlines() if line.startswith("| 90 | done |"))
     assert "| smoke |" in row90 and float(row90.split("|")[-2]) > 0  # the run's CPU seconds
     assert "alpha = 30 failed: " in md
+    assert "| 90 | 1.000 | 1.000 | 1.000 | 1.000 | 1.000 |" in md  # the Eq. 7 split
     sweep.plot(rows, tmp_path / "W_alpha.png", "test")
     assert (tmp_path / "W_alpha.png").stat().st_size > 10_000
 
@@ -51,3 +52,17 @@ def test_set_args_and_unfinished(tmp_path):
     done.path.mkdir()
     (done.path / RESULTS_JSON).write_text("{}")
     assert sweep.unfinished([done, todo]) == [todo]
+
+
+def test_eq7_factors_multiply_to_the_eq7_ratio_and_name_the_carrier():
+    flat = {"v_c_m_s": 0.50, "phi_c": 0.50, "a": 0.50, "b": 0.02}
+    cone = {"v_c_m_s": 0.45, "phi_c": 0.51, "a": 0.30, "b": 0.02}
+    f = sweep.eq7_factors(cone, flat)
+    assert f["eq7_v_c_factor"] == pytest.approx(0.9)
+    assert f["eq7_phi_c_factor"] == pytest.approx(1.02)
+    assert f["eq7_profile_factor"] == pytest.approx(1.52 / 1.32)
+
+    def eq7(d):  # W = pi rho phi_c v_c R^2 / (1 + a + b), rho and R cancel
+        return d["phi_c"] * d["v_c_m_s"] / (1 + d["a"] + d["b"])
+    assert math.prod(f.values()) == pytest.approx(eq7(cone) / eq7(flat))
+    assert all(math.isnan(v) for v in sweep.eq7_factors(cone, {}).values())

@@ -140,9 +140,27 @@ PROFILE_FIELDS = ["a", "a_err", "b", "b_err", "phi_c", "phi_c_err", "v_c_m_s",
                   "gamma_integral", "gamma_vc", "W_eq7_kg_s", "W_eq7_over_measured",
                   "W_eq7_vc_over_measured", "flow_regime", "phi_bulk"]
 """The outlet analysis of each case (results.json keys), carried into the sweep table."""
+EQ7_FACTORS = ["eq7_v_c_factor", "eq7_phi_c_factor", "eq7_profile_factor"]
+"""W/W90 by seed 002's Eq. 7 (W = pi rho_M phi_c v_c R^2 / (1 + a + b)), split into the
+outlet centre speed, the outlet centre solid fraction and the profile shape."""
+
+
+def eq7_factors(r: dict, flat: dict) -> dict:
+    """v_c/v_c90, phi_c/phi_c90 and (1 + a90 + b90)/(1 + a + b): their product is the
+    ratio of the Eq. 7 flow rates (v_c fit) of the case and the flat silo, so it says
+    which of the three carries a departure of W/W90 (NaN where an analysis is missing)."""
+    def get(d, k):
+        return d.get(k, math.nan)
+    return {
+        "eq7_v_c_factor": get(r, "v_c_m_s") / get(flat, "v_c_m_s"),
+        "eq7_phi_c_factor": get(r, "phi_c") / get(flat, "phi_c"),
+        "eq7_profile_factor": (1 + get(flat, "a") + get(flat, "b")) / (1 + get(r, "a") + get(r, "b")),
+    }
+
+
 FIELDS = ["alpha_deg", "status", "W_g_s", "W_err_g_s", "W_over_W90", "W_over_W90_err",
-          "brown_richards_ratio", *PROFILE_FIELDS, "level", "mesher", "cells", "time_steps",
-          "wall_time_s", "cpu_time_s", "case_wall_time_s", "commit", "reason"]
+          "brown_richards_ratio", *PROFILE_FIELDS, *EQ7_FACTORS, "level", "mesher", "cells",
+          "time_steps", "wall_time_s", "cpu_time_s", "case_wall_time_s", "commit", "reason"]
 
 
 def collect(work: Path) -> list[Case]:
@@ -171,6 +189,7 @@ def table(cases: list[Case]) -> list[dict]:
         W_err = r.get("W_err_g_s", math.nan)
         ratio = W / W90
         rows.append({
+            **eq7_factors(r, flat.results if flat else {}),
             "alpha_deg": c.alpha_deg, "status": c.status, "W_g_s": W, "W_err_g_s": W_err,
             "W_over_W90": ratio,
             "W_over_W90_err": abs(ratio) * math.hypot(W_err / W, W90_err / W90) if c is not flat else 0.0,
@@ -259,6 +278,21 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
             f"| {r['alpha_deg']:g} | {r['a']:.3f} +- {r['a_err']:.3f} | {r['b']:.3f} +- "
             f"{r['b_err']:.3f} | {r['phi_c']:.3f} | {r['v_c_m_s']:.3f} | {r['gamma_integral']:.3f} | "
             f"{r['gamma_vc']:.3f} | {r['W_eq7_over_measured']:.3f} | {r['flow_regime']} |")
+    lines += [
+        "",
+        "W/W90 split by Eq. 7 into the outlet centre speed, the outlet centre solid fraction "
+        "and the profile shape (`eq7_*` in the CSV; their product is the Eq. 7 (v_c fit) ratio):",
+        "",
+        "| alpha (deg) | v_c/v_c90 | phi_c/phi_c90 | (1+a90+b90)/(1+a+b) | product | W/W90 "
+        "| Brown-Richards |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        f = [r.get(k, math.nan) for k in EQ7_FACTORS]
+        if r["status"] != "done" or not all(map(math.isfinite, f)):
+            continue
+        lines.append(f"| {r['alpha_deg']:g} | {f[0]:.3f} | {f[1]:.3f} | {f[2]:.3f} | "
+                     f"{math.prod(f):.3f} | {r['W_over_W90']:.3f} | {r['brown_richards_ratio']:.3f} |")
     failed = [r for r in rows if r["status"] != "done"]
     for r in failed:
         lines.append(f"\nalpha = {r['alpha_deg']:g} failed: {r['reason']}")
