@@ -11,6 +11,7 @@ import sys
 import time
 from pathlib import Path
 
+from . import REPO
 from . import case as case_mod
 from . import mesh as mesh_mod
 from . import report, run as run_mod
@@ -411,7 +412,9 @@ def _angle_report(rows: list[dict], csv_path: Path, png: Path, total_wall_s: flo
     sweep_mod.write_csv(rows, csv_path)
     command = "hopperfoam " + " ".join(sys.argv[1:])
     if calibration is not None:
-        command += f"` with the calibration `{calibration}"
+        shown = Path(calibration).resolve()
+        shown = shown.relative_to(REPO) if shown.is_relative_to(REPO) else shown
+        command += f"` with the calibration `{shown}"
     sweep_mod.write_markdown(rows, csv_path.with_suffix(".md"), command, total_wall_s)
     profiles_png = png.with_name(png.stem + "_profiles.png")
     sweep_mod.plot(rows, png, f"W(alpha)/W90, {title}")

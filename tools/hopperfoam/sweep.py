@@ -258,7 +258,7 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
     ]
     for r in rows:
         lines.append(
-            f"| {r['alpha_deg']:g} | {r['status']} | {r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | "
+            f"| {r['alpha_deg']:g} | {r['status']} | {r['W_g_s']:.1f} +- {r['W_err_g_s']:.2f} | "
             f"{r['W_over_W90']:.3f} +- {r['W_over_W90_err']:.3f} | {r['brown_richards_ratio']:.3f} | "
             f"{r.get('phi_bulk', math.nan):.3f} | {r['level']} | {r['cells']} | {r['time_steps']} | "
             f"{r['wall_time_s']:.0f} | {r.get('cpu_time_s', math.nan):.0f} |")
