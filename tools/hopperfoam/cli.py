@@ -309,7 +309,8 @@ def _dispatch(args: argparse.Namespace) -> int:
         for r in rows:
             print(f"  alpha {r['alpha_deg']:4g}: {r['status']:6s} W = {r['W_g_s']:7.1f} +- "
                   f"{r['W_err_g_s']:4.1f} g/s  W/W90 = {r['W_over_W90']:.3f}  "
-                  f"Brown-Richards {r['brown_richards_ratio']:.3f}  wall {r['case_wall_time_s']:.0f} s")
+                  f"Brown-Richards {r['brown_richards_ratio']:.3f}  solver wall "
+                  f"{r['wall_time_s']:.0f} s, CPU {r['cpu_time_s']:.0f} s")
         return 0 if all(r["status"] == "done" for r in rows) else 1
     elif args.command == "report" and args.by == "R":
         args.csv = args.csv or args.work / "flat_R.csv"
