@@ -39,6 +39,8 @@ def test_ratios_and_changes_come_from_each_sets_own_flat_silo(tmp_path):
     assert rows["phi_min hi", 90.0]["W_over_W90_err"] == 0.0
     assert math.isclose(rows["calibrated", 30.0]["W_over_W90_err"],
                         1.1 * math.hypot(1 / 143, 1 / 130))
+    sensitivity.plot(list(rows.values()), tmp_path / "sensitivity.png", "fine")
+    assert (tmp_path / "sensitivity.png").stat().st_size > 10_000
 
 
 def test_a_run_at_another_level_is_another_case(tmp_path):

@@ -5,7 +5,7 @@ For the calibrated set (validation/calibrated.toml) and for each parameter it
 calibrated: the flat silo, 60 and 30 deg with that parameter at the low and at
 the high end of its range (calibrate.PARAMETERS), the others as calibrated;
 plus the calibrated set itself.  Per angle W/W90 (both from the same set) and
-its change against the calibrated set.  Writes validation/sensitivity.{csv,md}.
+its change against the calibrated set.  Writes validation/sensitivity.{csv,md,png}.
 Resumable (finished runs are kept; cut-short ones go on).
 
     .venv/bin/python validation/sensitivity.py [--level fine] [-j 2] [--report-only]
@@ -102,6 +102,32 @@ def write(rows: list[dict], out: Path, command: str, level: str) -> None:
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
 
 
+def plot(rows: list[dict], path: Path, level: str) -> None:
+    """The change of W30/W90 and W60/W90 per moved parameter, as bars."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    moved = [s for s in dict.fromkeys(r["set"] for r in rows) if s != "calibrated"]
+    by = {(r["set"], r["alpha_deg"]): r for r in rows}
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for k, a in enumerate((30.0, 60.0)):
+        x = [i + (k - 0.5) * 0.38 for i in range(len(moved))]
+        ax.bar(x, [by[s, a]["change_vs_calibrated"] for s in moved], 0.36,
+               yerr=[by[s, a]["W_over_W90_err"] for s in moved], capsize=3,
+               label=f"alpha = {a:g} deg")
+    ax.axhline(0, color="k", lw=0.8)
+    ax.set_xticks(range(len(moved)))
+    ax.set_xticklabels([f"{s}\n({by[s, 30.0]['value']:g})" for s in moved], fontsize=8)
+    ax.set_ylabel("change of W(alpha)/W90 against the calibrated set")
+    ax.set_title(f"Which knob the angle dependence hangs on ({level})", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--calibration", type=Path, default=calibrate.DEFAULT_TOML)
@@ -121,6 +147,7 @@ def main() -> int:
     rows = rows_of(sets, args.work, args.level, args.sweep_work)
     write(rows, args.out, ".venv/bin/python validation/sensitivity.py " + " ".join(sys.argv[1:]),
           args.level)
+    plot(rows, args.out.with_suffix(".png"), args.level)
     print(args.out.with_suffix(".md").read_text())
     return 0
 
