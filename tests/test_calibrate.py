@@ -103,8 +103,8 @@ def test_calibration_corrects_the_level_offset_and_resumes(tmp_path):
     # the chosen set was handed out before the check over R ran
     assert len(early) == 1 and early[0]["check"] == {} and early[0]["chosen"] == rec["chosen"]
     assert fake_runner.levels.count("medium") == 2 + 2 * len(names)
-    # the centre, then 1 + at most MAX_CORRECTIONS minima; 4: the check over R
-    assert 2 <= fake_runner.levels.count("fine") - 4 <= 2 + calibrate.MAX_CORRECTIONS
+    # the centre, then 1 + at most MAX_CORRECTIONS minima; 1: the probe; 4: the check over R
+    assert 2 <= fake_runner.levels.count("fine") - 1 - 4 <= 2 + calibrate.MAX_CORRECTIONS
     assert rec["final"]["phi_bulk"] == pytest.approx(0.62, abs=0.01)
     assert rec["final"]["W_g_s"] == pytest.approx(142.33, abs=0.6)
     assert rec["J"] < 2 and rec["level"] == "fine" and rec["screen_level"] == "medium"
@@ -208,3 +208,25 @@ def test_a_set_that_does_not_run_steps_back_toward_the_centre(tmp_path):
     crashed = runner.crashed
     calibrate.calibrate(tmp_path, "fine", ["phi_min", "specularity"], **kw)
     assert runner.crashed == crashed  # a run that failed for a reason is not run again
+
+
+def test_the_probe_tells_a_felt_parameter_from_one_the_flat_silo_ignores(tmp_path):
+    """The stand-in's W moves with log(specularity) and not at all with e_wall: the
+    probe at the other end of each range says which one the flat silo identifies."""
+    rec = calibrate.calibrate(tmp_path, "medium", ["phi_min", "specularity", "e_wall"],
+                              runner=fake_runner, out=open("/dev/null", "w"), radii_m=(),
+                              probed=("specularity", "e_wall"))
+    spec, e = rec["probe"]["specularity"], rec["probe"]["e_wall"]
+    lo, hi = calibrate.PARAMETERS["specularity"].lo, calibrate.PARAMETERS["specularity"].hi
+    assert spec["value"] == (lo if rec["chosen"]["specularity"] > 0.07 else hi)
+    assert spec["identified"] and abs(spec["W_g_s"] - rec["final"]["W_g_s"]) > 1.0
+    assert not e["identified"] and e["dJ"] == pytest.approx(0.0)
+    assert any("does not identify e_wall" in n for n in rec["notes"])
+    assert any(r["stage"] == "probe e_wall" for r in rec["runs"])
+    # the file carries it
+    path = tmp_path / "c.toml"
+    calibrate.write_toml(rec, path, "test", "abc")
+    import tomllib
+    t = tomllib.loads(path.read_text())
+    assert t["probe"]["e_wall"]["identified"] is False
+    assert t["probe"]["specularity"]["identified"] is True

@@ -124,6 +124,18 @@ SWITCH_MARGIN = 1.0
 """A switch's alternative is chosen only if it lowers the surrogate's J by more
 than this (one unit: one standard error squared); otherwise the default stays."""
 
+PROBED = ("specularity",)
+"""Calibrated parameters the hopper angles hang on (validation/sensitivity.md: a
+smooth wall, specularity 0.01, moves W30/W90 by +0.27 at medium) while the flat
+silo may hardly feel them: the chosen set is run again at the calibration level
+with each at the other end of its range.  Where W90 and phi_b do not move beyond
+their errors, the flat silo does not identify the parameter, and the record says so:
+its value is then a choice, and the blind prediction carries its spread."""
+
+PROBE_PHI_TOL = PHI_BULK_ERR / 4
+"""A change of phi_b below this (a quarter of the measurement's uncertainty) is no
+change."""
+
 MAX_CORRECTIONS = 2
 """Runs at the calibration level after the first, each at the surrogate's minimum
 corrected by the offset the previous one measured."""
@@ -337,6 +349,7 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
               switches: tuple[str, ...] = (),
               radii_m: tuple[float, ...] = CHECK_RADII_M,
               screen_level: str | None = None,
+              probed: tuple[str, ...] = PROBED,
               on_chosen: Callable[[dict], None] | None = None) -> dict:
     """The whole design; returns the record written to the TOML file.  ``on_chosen``
     gets the record once the set is chosen, before the check over R."""
@@ -423,9 +436,45 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
               "notes": notes, "runs": ev.log, "J": objective(final["W_g_s"], final["phi_bulk"])}
     if on_chosen is not None:  # the set is known: the sweep may start before the check ends
         on_chosen(record)
+    record["probe"] = probe(ev, chosen, final, [n for n in probed if n in chosen])
+    notes += [p["note"] for p in record["probe"].values()]
+    for p in record["probe"].values():
+        print(f"[calibrate] {p['note']}", file=out, flush=True)
     if radii_m:
         record["check"] = check_radii(ev, chosen, final, radii_m)
     return record
+
+
+def probe(ev: Evaluator, chosen: dict, final: dict, names: list[str]) -> dict[str, dict]:
+    """Each of ``names`` moved to the far end of its range from the chosen value, the
+    rest as chosen, at the calibration level: does the flat silo tell the two apart?
+    J's own noise is its slope in W90 times the two runs' combined error of W."""
+    out = {}
+    for n in names:
+        p = PARAMETERS[n]
+        other = p.lo if p.u_of(chosen[n]) >= 0.5 else p.hi
+        r = ev([{**chosen, n: other}], f"probe {n}")[0]
+        if r["status"] != "done":
+            out[n] = {"value": other, "identified": False, "status": "failed",
+                      "note": f"probe {n} = {other:g} does not run ({_why(ev.work / r['name'])})"}
+            continue
+        dW = r["W_g_s"] - final["W_g_s"]
+        err_W = math.hypot(r["W_err_g_s"], final["W_err_g_s"])
+        dphi = r["phi_bulk"] - final["phi_bulk"]
+        J, J_final = objective(r["W_g_s"], r["phi_bulk"]), objective(final["W_g_s"], final["phi_bulk"])
+        J_noise = abs(2 * (final["W_g_s"] - W90_G_S) / W90_ERR_G_S ** 2) * err_W
+        identified = abs(dW) > 2 * err_W or abs(dphi) > PROBE_PHI_TOL
+        verdict = (f"the flat silo tells {n} apart" if identified else
+                   f"the flat silo does not identify {n} (dW within 2 errors, dphi_b within "
+                   f"{PROBE_PHI_TOL:g}): its value is a choice and the hopper angles carry its spread")
+        out[n] = {"value": other, "W_g_s": r["W_g_s"], "W_err_g_s": r["W_err_g_s"],
+                  "phi_bulk": r["phi_bulk"], "gamma": r["gamma_integral"], "J": J,
+                  "dJ": J - J_final, "J_noise": J_noise, "identified": identified, "status": "done",
+                  "note": f"probe {n} = {other:g} (chosen {chosen[n]:g}) at {ev.level}: W90 = "
+                          f"{r['W_g_s']:.2f} +- {r['W_err_g_s']:.2f} g/s ({dW:+.2f} +- {err_W:.2f}), "
+                          f"phi_b = {r['phi_bulk']:.4f} ({dphi:+.4f}), J = {J:.4g} ({J - J_final:+.3g}, "
+                          f"noise +- {J_noise:.2g}): {verdict}"}
+    return out
 
 
 def check_radii(ev: Evaluator, chosen: dict, final: dict, radii_m: tuple[float, ...]) -> dict:
@@ -492,6 +541,9 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
     for name, s in record["sensitivities"].items():
         lines += [f"[sensitivity.{name}]", "# change from the low to the high end of the range",
                   f"phi_bulk = {_toml_value(s['phi_bulk'])}", f"W_g_s = {_toml_value(s['W_g_s'])}", ""]
+    for name, pr in record.get("probe", {}).items():
+        lines += [f"[probe.{name}]", "# the chosen set with this parameter at the other end of its range",
+                  *(f"{k} = {_toml_value(v)}" for k, v in pr.items() if k != "note"), ""]
     check = record.get("check", {})
     if not check:
         lines += ["# [check] over R: not run yet (hopperfoam calibrate writes it when it is)", ""]

@@ -372,8 +372,7 @@ def _dispatch(args: argparse.Namespace) -> int:
         except calibrate.CalibrationError as err:
             print(f"hopperfoam calibrate: error: {err}", file=sys.stderr)
             return 1
-        if record["check"]:
-            write(record)
+        write(record)  # again: with the probe and the check over R
         print(f"[calibrate] chosen: {record['chosen']}; W90 = {record['final']['W_g_s']:.2f} g/s, "
               f"phi_b = {record['final']['phi_bulk']:.3f}, J = {record['J']:.2f}")
     elif args.command == "env":
