@@ -39,6 +39,18 @@ def test_the_band_is_the_fine_ratio_plus_the_spread_at_medium(tmp_path):
     assert (r30["band_lo"], r30["band_hi"]) == (pytest.approx(0.91), pytest.approx(1.18))
     assert (r60["band_lo"], r60["band_hi"]) == (pytest.approx(0.87), pytest.approx(0.92))
     assert rows[90.0]["wall_spread"] == 0.0
+    assert math.isnan(r30["smooth_fine"])  # not run at fine
+
+
+def test_the_smooth_wall_at_fine_is_reported_where_run(tmp_path):
+    t = {30: 0.91, 90: 1.0}
+    fine, medium = (spread.read(table(tmp_path / n, t)) for n in ("f.csv", "m.csv"))
+    smooth = spread.read(table(tmp_path / "s.csv", {30: 1.17, 90: 1.0}))
+    smooth_fine = spread.read(table(tmp_path / "sf.csv", {30: 1.12, 90: 1.0}))
+    rows = spread.spread(fine, medium, smooth, smooth_fine)
+    assert rows[0]["smooth_fine"] == pytest.approx(1.12)
+    spread.write(rows, tmp_path / "out.csv", "test")
+    assert "1.120 +- 0.010" in (tmp_path / "out.md").read_text()
 
 
 def test_an_angle_missing_at_medium_has_no_band(tmp_path):

@@ -13,6 +13,8 @@ validation/W_alpha_spread.{csv,md,png} from the three sweep tables:
     hopperfoam sweep --level medium --resume --csv validation/W_alpha_medium.csv
     hopperfoam sweep --level medium --resume --work runs/sweep_smooth \\
         --set granular.specularity=0.01 --csv validation/W_alpha_smooth_medium.csv
+    hopperfoam sweep --alpha 30 90 --resume --work runs/sweep_smooth \
+        --set granular.specularity=0.01 --csv validation/W_alpha_smooth_fine.csv  (optional)
     .venv/bin/python validation/spread.py
 """
 
@@ -27,6 +29,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 FIELDS = ["alpha_deg", "fine", "fine_err", "medium", "medium_err", "level_change",
           "smooth_medium", "smooth_medium_err", "wall_spread", "band_lo", "band_hi",
+          "smooth_fine", "smooth_fine_err",
           "brown_richards_ratio", "flow_regime_fine", "flow_regime_smooth"]
 
 
@@ -37,9 +40,11 @@ def read(path: Path) -> dict[float, dict]:
 
 
 def spread(fine: dict[float, dict], medium: dict[float, dict],
-           smooth: dict[float, dict]) -> list[dict]:
+           smooth: dict[float, dict], smooth_fine: dict[float, dict] | None = None) -> list[dict]:
     """One row per angle of the fine table: the ratios, the level change, the wall's
-    spread and the band (nan where a table lacks the angle)."""
+    spread and the band (nan where a table lacks the angle); ``smooth_fine``, the
+    smooth wall at fine where it was run, tests the band's assumption."""
+    smooth_fine = smooth_fine or {}
     def ratio(t: dict, a: float, key: str = "W_over_W90") -> float:
         return float(t[a][key]) if a in t else math.nan
 
@@ -53,6 +58,8 @@ def spread(fine: dict[float, dict], medium: dict[float, dict],
                      "smooth_medium_err": ratio(smooth, a, "W_over_W90_err"), "wall_spread": d,
                      "band_lo": f + min(d, 0.0) if not math.isnan(d) else math.nan,
                      "band_hi": f + max(d, 0.0) if not math.isnan(d) else math.nan,
+                     "smooth_fine": ratio(smooth_fine, a),
+                     "smooth_fine_err": ratio(smooth_fine, a, "W_over_W90_err"),
                      "brown_richards_ratio": ratio(fine, a, "brown_richards_ratio"),
                      "flow_regime_fine": fine[a].get("flow_regime", ""),
                      "flow_regime_smooth": smooth[a].get("flow_regime", "") if a in smooth else ""})
@@ -69,15 +76,18 @@ def write(rows: list[dict], out: Path, command: str) -> None:
              f"Made by `{command}` from the sweep tables named in its docstring.  W(alpha)/W90, "
              "each ratio from its own flat silo.  *level change* = fine - medium (the calibrated "
              "set); *wall spread* = smooth wall (specularity 0.01) - calibrated (0.5), both at "
-             "medium; the band is the fine ratio plus the spread.", "",
+             "medium; the band is the fine ratio plus the spread.  *smooth wall, fine*: where "
+             "it was run, the check of that band.", "",
              "| alpha (deg) | fine (prediction) | medium | level change | smooth wall, medium "
-             "| wall spread | band | Brown-Richards | regime fine / smooth |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| wall spread | band | smooth wall, fine | Brown-Richards | regime fine / smooth |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['alpha_deg']:g} | {r['fine']:.3f} +- {r['fine_err']:.3f} | "
                      f"{r['medium']:.3f} | {r['level_change']:+.3f} | "
                      f"{r['smooth_medium']:.3f} +- {r['smooth_medium_err']:.3f} | "
                      f"{r['wall_spread']:+.3f} | {r['band_lo']:.3f} - {r['band_hi']:.3f} | "
+                     + (f"{r['smooth_fine']:.3f} +- {r['smooth_fine_err']:.3f}"
+                        if not math.isnan(r["smooth_fine"]) else "-") + " | "
                      f"{r['brown_richards_ratio']:.3f} | {r['flow_regime_fine']} / "
                      f"{r['flow_regime_smooth']} |")
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
@@ -99,6 +109,11 @@ def plot(rows: list[dict], path: Path) -> None:
     ax.errorbar(a, [r["smooth_medium"] for r in rows],
                 yerr=[r["smooth_medium_err"] for r in rows], fmt="^:", color="C1",
                 label="smooth wall (0.01), medium")
+    sf = [r for r in rows if not math.isnan(r["smooth_fine"])]
+    if sf:
+        ax.errorbar([r["alpha_deg"] for r in sf], [r["smooth_fine"] for r in sf],
+                    yerr=[r["smooth_fine_err"] for r in sf], fmt="^", color="C1", ms=8,
+                    label="smooth wall (0.01), fine")
     ax.plot(a, [r["brown_richards_ratio"] for r in rows], "k-", lw=1, label="Brown-Richards")
     ax.set_xlabel("hopper half-angle alpha (deg)")
     ax.set_ylabel("W(alpha) / W(90)")
@@ -115,13 +130,16 @@ def main() -> int:
     ap.add_argument("--fine", type=Path, default=HERE / "W_alpha.csv")
     ap.add_argument("--medium", type=Path, default=HERE / "W_alpha_medium.csv")
     ap.add_argument("--smooth", type=Path, default=HERE / "W_alpha_smooth_medium.csv")
+    ap.add_argument("--smooth-fine", type=Path, default=HERE / "W_alpha_smooth_fine.csv",
+                    help="the smooth wall at fine, where run (optional; default %(default)s)")
     ap.add_argument("--out", type=Path, default=HERE / "W_alpha_spread.csv")
     args = ap.parse_args()
     for p in (args.fine, args.medium, args.smooth):
         if not p.exists():
             sys.exit(f"spread.py: {p} missing: make it with the sweep command in this "
                      "script's docstring")
-    rows = spread(read(args.fine), read(args.medium), read(args.smooth))
+    rows = spread(read(args.fine), read(args.medium), read(args.smooth),
+                  read(args.smooth_fine) if args.smooth_fine.exists() else None)
     write(rows, args.out, ".venv/bin/python validation/spread.py " + " ".join(sys.argv[1:]))
     plot(rows, args.out.with_suffix(".png"))
     print(args.out.with_suffix(".md").read_text())
