@@ -115,6 +115,9 @@ def test_calibration_corrects_the_level_offset_and_resumes(tmp_path):
     # the check over R (at fine) recovers the stand-in's Beverloo k = 1.5 d
     assert rec["check"]["beverloo_k_over_d"] == pytest.approx(1.5, abs=0.05)
     assert rec["check"]["R_mm"] == [6, 8, 10, 12, 15]
+    # the stand-in's gamma is 1.1 at every R and k 1.5 d: the check passes, and says so
+    assert rec["check"]["beverloo_k_ok"] and rec["check"]["gamma_ok"]
+    assert any(n.startswith("check over R passed") for n in rec["notes"])
     assert rec["switches"]["drag"]["W_g_s"] == pytest.approx(DRAG_SHIFT)
     # a second call reuses every finished run
     calibrate.calibrate(tmp_path, "fine", names, runner=fake_runner, out=open("/dev/null", "w"),
@@ -230,3 +233,13 @@ def test_the_probe_tells_a_felt_parameter_from_one_the_flat_silo_ignores(tmp_pat
     t = tomllib.loads(path.read_text())
     assert t["probe"]["e_wall"]["identified"] is False
     assert t["probe"]["specularity"]["identified"] is True
+
+
+def test_the_check_over_r_fails_loudly_on_a_large_k_and_a_gamma_trend():
+    check = {"R_mm": [6, 10, 15], "gamma": [0.74, 1.26, 1.51], "status": ["done"] * 3,
+             "beverloo_k_over_d": 2.71, "beverloo_k_over_d_err": 0.09,
+             "beverloo_k_ok": False, "gamma_ok": False}
+    v = calibrate.check_verdict(check)
+    assert v.startswith("check over R FAILED")
+    assert "k = 2.71 +- 0.09 d outside [1, 2] d" in v
+    assert "0.74 at R = 6 mm" in v and "1.51 at R = 15 mm" in v and "1.26" not in v.split("(")[1]

@@ -117,6 +117,15 @@ hours of a core for one run (runs/drag,
 CHECK_RADII_M = (0.006, 0.008, 0.012, 0.015)
 """Orifice radii of the check (with the 10 mm runs): Beverloo's k and gamma(R)."""
 
+BEVERLOO_K_RANGE_D = (1.0, 2.0)
+"""What the check over R expects of Beverloo's k, in particle diameters (issue 8:
+"of order 1-2 particle diameters"; seed 002: ~1.5)."""
+
+GAMMA_EXPECTED, GAMMA_TOL = 1.2, 0.2
+"""Seed 002: gamma ~ 1.2 at every R.  The check passes where every radius's gamma
+lies within GAMMA_TOL of it (this project's tolerance: the flat silo's gamma moved
+by 0.1-0.3 between model sets and levels, validation/models.md)."""
+
 GRID_POINTS = 21
 """Values per parameter (over its runnable range) where the surrogate's J is evaluated."""
 
@@ -442,6 +451,8 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
         print(f"[calibrate] {p['note']}", file=out, flush=True)
     if radii_m:
         record["check"] = check_radii(ev, chosen, final, radii_m)
+        notes.append(check_verdict(record["check"]))
+        print(f"[calibrate] {notes[-1]}", file=out, flush=True)
     return record
 
 
@@ -497,7 +508,29 @@ def check_radii(ev: Evaluator, chosen: dict, final: dict, radii_m: tuple[float, 
             "beverloo_k_over_d": fit.get("beverloo_k", math.nan),
             "beverloo_k_over_d_err": fit.get("beverloo_k_err", math.nan),
             **{k: fit[k] for k in ("beverloo_C", "beverloo_C_err", "gamma_mean", "gamma_sd",
-                                   "error") if k in fit}}
+                                   "error") if k in fit},
+            "beverloo_k_ok": BEVERLOO_K_RANGE_D[0] <= fit.get("beverloo_k", math.nan)
+                             <= BEVERLOO_K_RANGE_D[1],
+            "gamma_ok": bool(rows) and all(abs(r["gamma_integral"] - GAMMA_EXPECTED) <= GAMMA_TOL
+                                           for r in rows if r["status"] == "done")}
+
+
+def check_verdict(check: dict) -> str:
+    """The check over R in one sentence: passed, or which expectation it misses."""
+    if "error" in check:
+        return f"check over R: no fit ({check['error']})"
+    k, k_err = check["beverloo_k_over_d"], check["beverloo_k_over_d_err"]
+    lo, hi = BEVERLOO_K_RANGE_D
+    g = [(R, gm) for R, gm, st in zip(check["R_mm"], check["gamma"], check["status"]) if st == "done"]
+    off = [f"{gm:.2f} at R = {R:g} mm" for R, gm in g if abs(gm - GAMMA_EXPECTED) > GAMMA_TOL]
+    parts = [f"Beverloo k = {k:.2f} +- {k_err:.2f} d "
+             + ("within" if check["beverloo_k_ok"] else "outside") + f" [{lo:g}, {hi:g}] d",
+             f"gamma {min(gm for _, gm in g):.2f}-{max(gm for _, gm in g):.2f} "
+             + (f"within {GAMMA_TOL:g} of {GAMMA_EXPECTED:g} at every R" if check["gamma_ok"] else
+                f"not within {GAMMA_TOL:g} of {GAMMA_EXPECTED:g} ({', '.join(off)})")]
+    ok = check["beverloo_k_ok"] and check["gamma_ok"]
+    return ("check over R passed: " if ok else "check over R FAILED: ") + "; ".join(parts) + \
+        ("" if ok else ": W90 and phi_b at R = 10 mm do not fix the trend with the orifice size")
 
 
 # --- the file -----------------------------------------------------------------
@@ -602,7 +635,7 @@ def write_markdown(record: dict, path: Path, command: str) -> None:
                   f"{c.get('beverloo_C_err', math.nan):.3f}, k = {c['beverloo_k_over_d']:.2f} +- "
                   f"{c['beverloo_k_over_d_err']:.2f} d (seed 002: C ~ 0.58, k ~ 1.5 d); gamma "
                   f"{c.get('gamma_mean', math.nan):.3f} +- {c.get('gamma_sd', math.nan):.3f} "
-                  "(seed 002: ~1.2).", ""]
+                  "(seed 002: ~1.2).", "", f"**{check_verdict(c)}**", ""]
     else:
         lines += ["Check over R: not run yet.", ""]
     Path(path).write_text("\n".join(lines))
