@@ -50,7 +50,8 @@ def test_the_smooth_wall_at_fine_is_reported_where_run(tmp_path):
     rows = spread.spread(fine, medium, smooth, smooth_fine)
     assert rows[0]["smooth_fine"] == pytest.approx(1.12)
     spread.write(rows, tmp_path / "out.csv", "test")
-    assert "1.120 +- 0.010" in (tmp_path / "out.md").read_text()
+    md = (tmp_path / "out.md").read_text()
+    assert "1.120 +- 0.010" in md and "nan" not in md
 
 
 def test_an_angle_missing_at_medium_has_no_band(tmp_path):
@@ -60,4 +61,5 @@ def test_an_angle_missing_at_medium_has_no_band(tmp_path):
     r30 = spread.spread(fine, medium, smooth)[0]
     assert math.isnan(r30["band_lo"]) and math.isnan(r30["level_change"])
     spread.write(spread.spread(fine, medium, smooth), tmp_path / "out.csv", "test")
-    assert "| 30 |" in (tmp_path / "out.md").read_text()
+    md = (tmp_path / "out.md").read_text()
+    assert "| 30 |" in md and "no run" in md and "nan" not in md

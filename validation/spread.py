@@ -81,15 +81,20 @@ def write(rows: list[dict], out: Path, command: str) -> None:
              "| alpha (deg) | fine (prediction) | medium | level change | smooth wall, medium "
              "| wall spread | band | smooth wall, fine | Brown-Richards | regime fine / smooth |",
              "|---|---|---|---|---|---|---|---|---|---|"]
+    def cell(fmt: str, *v: float) -> str:
+        return "no run" if any(math.isnan(x) for x in v) else fmt.format(*v)
+
     for r in rows:
-        lines.append(f"| {r['alpha_deg']:g} | {r['fine']:.3f} +- {r['fine_err']:.3f} | "
-                     f"{r['medium']:.3f} | {r['level_change']:+.3f} | "
-                     f"{r['smooth_medium']:.3f} +- {r['smooth_medium_err']:.3f} | "
-                     f"{r['wall_spread']:+.3f} | {r['band_lo']:.3f} - {r['band_hi']:.3f} | "
-                     + (f"{r['smooth_fine']:.3f} +- {r['smooth_fine_err']:.3f}"
-                        if not math.isnan(r["smooth_fine"]) else "-") + " | "
-                     f"{r['brown_richards_ratio']:.3f} | {r['flow_regime_fine']} / "
-                     f"{r['flow_regime_smooth']} |")
+        lines.append(" | ".join([
+            f"| {r['alpha_deg']:g}", cell("{:.3f} +- {:.3f}", r["fine"], r["fine_err"]),
+            cell("{:.3f}", r["medium"]), cell("{:+.3f}", r["level_change"]),
+            cell("{:.3f} +- {:.3f}", r["smooth_medium"], r["smooth_medium_err"]),
+            cell("{:+.3f}", r["wall_spread"]), cell("{:.3f} - {:.3f}", r["band_lo"], r["band_hi"]),
+            cell("{:.3f} +- {:.3f}", r["smooth_fine"], r["smooth_fine_err"]),
+            cell("{:.3f}", r["brown_richards_ratio"]),
+            f"{r['flow_regime_fine']} / {r['flow_regime_smooth'] or '-'} |"]))
+    lines += ["", "*no run*: the table lacks that angle or its run failed (the sweep's own "
+              "table names the reason)."]
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
 
 
