@@ -57,11 +57,14 @@ def test_msh_is_version_2_ascii(smoke_mesh):
     assert head[0] == "$MeshFormat" and head[1].startswith("2.2 0 ")
 
 
-def test_finer_level_halves_orifice_cells(tmp_path, smoke_scene):
+def test_level_sets_orifice_cells_in_grain_diameters(tmp_path, smoke_scene):
     coarse = smoke_scene.with_overrides(numerics={"level": "coarse"})
     rep = mesh.build(coarse, tmp_path / "coarse")
-    assert rep.h0_m == pytest.approx(coarse.geometry.R_m / 8)
+    assert rep.h0_m == pytest.approx(2.0 * coarse.material.d_p_m)
     assert rep.mesh_ok and abs(rep.volume_error) < 0.01
+    # the same level at another orifice keeps the cell size, not h/R
+    small = coarse.with_overrides(geometry={"R_m": 0.008})
+    assert mesh.build(small, tmp_path / "small").h0_m == pytest.approx(rep.h0_m)
 
 
 def test_parse_check_mesh_failed_checks():

@@ -176,23 +176,36 @@ def test_wall_conditions_match_johnson_jackson(smoke_run):
     rows = [ln.split()[1:] for ln in proc.stdout.splitlines() if ln.startswith("WALL ")]
     assert "PATCHES 2" in proc.stdout and len(rows) > 20
     scene = case.read_scene(path)
-    spec, e_w = scene.granular.specularity, scene.granular.e_wall
-    alpha_max = scene.granular.phi_max
+    gran = scene.granular
+    assert gran.wall_model == "JohnsonJackson" and gran.wall_friction_angle_deg > 0
     data = np.array([[float(v) for v in r[1:]] for r in rows])
-    alpha, g0, theta_w, nut, _nu_fric, delta, f = data[:, :7].T
-    U_old, U_c, n, U_new = (data[:, 7 + 3 * k: 10 + 3 * k] for k in range(4))
+    alpha, g0, theta_w, theta_c, nut, _nu_fric, delta, f, pf_c, rho = data[:, :10].T
+    U_old, U_c, n, U_new = (data[:, 10 + 3 * k: 13 + 3 * k] for k in range(4))
 
-    # granular temperature: conduction-free JJ wall balance
-    theta_formula = (2.0 / 3.0) * spec * np.sum(U_old**2, axis=1) / (1.0 - e_w**2)
-    assert np.allclose(theta_w, theta_formula, rtol=1e-6, atol=1e-14)
-    assert theta_w.max() > 0
+    # granular temperature at the wall: the cell's (seed 002, algebraic Theta)
+    assert np.allclose(theta_w, theta_c, rtol=1e-12, atol=0)
+    assert theta_c.max() > 0 and pf_c.max() > 0
 
-    # slip: f = c / (c + deltaCoeffs), c = pi sqrt3 phi' alpha g0 sqrt(Theta_w)/(6 alpha_max nu)
-    c = math.pi * math.sqrt(3) / 6 * spec * alpha * g0 * np.sqrt(theta_w) / (alpha_max * nut)
-    assert np.allclose(f, c / (c + delta), rtol=1e-6, atol=1e-12)
-    assert 0 < f.max() < 1
+    # slip: the momentum equation's wall stress A (u_c - u_s), A = nu deltaCoeffs
+    # (per unit density), equals Johnson & Jackson's k u_s + p_f tan(delta_w)
+    # where the wall slides; u_s = 0 where A u_c is below the Coulomb limit
+    tangential = U_c - np.sum(U_c * n, axis=1)[:, None] * n
+    ut = np.linalg.norm(tangential, axis=1)
+    A = nut * delta
+    k = (math.pi * math.sqrt(3) / 6 * gran.specularity * alpha * g0 * np.sqrt(theta_c)
+         / gran.phi_max)
+    T = pf_c * math.tan(math.radians(gran.wall_friction_angle_deg)) / rho
+    us = np.maximum(A * ut - T, 0) / (A + k)
+    moving = ut > 1e-12
+    assert moving.sum() > 20
+    assert np.allclose(f[moving], 1 - us[moving] / ut[moving], rtol=1e-6, atol=1e-9)
+    # the stress balance itself, where the wall slides
+    sliding = moving & (us > 1e-3 * ut)
+    assert sliding.any()
+    assert np.allclose(A[sliding] * (ut - us)[sliding], k[sliding] * us[sliding] + T[sliding],
+                       rtol=1e-6)
+    assert 0 <= f.min() and f.max() <= 1
 
     # the wall velocity is (1 - f) times the tangential cell velocity: the
     # reference value is zero, not uninitialised memory
-    tangential = U_c - np.sum(U_c * n, axis=1)[:, None] * n
     assert np.allclose(U_new, (1 - f)[:, None] * tangential, rtol=1e-6, atol=1e-12)

@@ -61,6 +61,31 @@ def test_phi_min_above_phi_max_rejected():
         Granular(phi_min=0.64)
 
 
+def test_subgrain_level_needs_the_mesh_study_switch():
+    with pytest.raises(SceneError, match="smaller than a grain"):
+        Numerics(level="subgrain")
+    assert Numerics(level="subgrain", allow_subgrain_cells=True).h0_over_d == 0.5
+    assert Scene().with_overrides(numerics={"level": "fine"}).h0_m == pytest.approx(1e-3)
+
+
+def test_wall_friction_and_dilute_limiter_validated():
+    with pytest.raises(SceneError, match="wall_friction_angle_deg"):
+        Granular(wall_friction_angle_deg=90)
+    with pytest.raises(SceneError, match="wall_friction_angle_deg"):
+        Granular(wall_friction_angle_deg=-1)
+    with pytest.raises(SceneError, match="ChialvoSundaresanKineticTheory"):
+        Granular(kinetic_theory="kineticTheory")  # the default wall friction needs p_f
+    Granular(kinetic_theory="kineticTheory", wall_friction_angle_deg=0, mean_free_path_max_d=0)
+    with pytest.raises(SceneError, match="mean_free_path_max_d"):
+        Granular(mean_free_path_max_d=-1)
+    assert Granular().wall_friction_angle_deg == 15.3  # seed 000 Table I, Lucite
+
+
+def test_too_few_cells_across_the_orifice_rejected():
+    with pytest.raises(SceneError, match="cells across the radius"):
+        Scene().with_overrides(numerics={"level": "coarse"}, geometry={"R_m": 0.006})
+
+
 def test_unknown_drag_and_level_rejected():
     with pytest.raises(SceneError, match="drag"):
         Granular(drag="Stokes")

@@ -28,7 +28,7 @@ is the mass it discharged divided by its duration.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -72,6 +72,16 @@ class SteadyWindow:
     batch_means_kg_s: list[float]
     batch_r1: float = 0.0
     """Lag-1 autocorrelation of the batch means (the SE is inflated when > 0)."""
+    thirds_kg_s: list[float] = field(default_factory=list)
+    """Mean rate over each third of the window."""
+    thirds_err_kg_s: list[float] = field(default_factory=list)
+    """Their errors, from the batch means inside each third."""
+    stationary: bool = True
+    """False when two thirds differ by more than STATIONARY_SIGMA combined errors
+    and by more than the drift tolerance: the batch means wander (e.g. 220 ->
+    450 -> 220 g/s) beyond their error, a change no linear trend sees."""
+    reason: str = ""
+    """Why the window is not steady (empty when it is)."""
 
     @property
     def length_s(self) -> float:
@@ -84,6 +94,44 @@ def batch_means(t: np.ndarray, mass: np.ndarray, t_start: float, t_end: float,
     edges = np.linspace(t_start, t_end, n_batches + 1)
     m = np.interp(edges, t, mass)
     return np.diff(m) / np.diff(edges)
+
+
+STATIONARY_SIGMA = 3.0
+"""Two thirds of a steady window may differ by at most this many combined errors."""
+SUB_BATCHES = 10
+"""Batches inside each third for its error."""
+
+
+def thirds(t: np.ndarray, mass: np.ndarray, t_start: float, t_end: float
+           ) -> tuple[list[float], list[float]]:
+    """Mean rate of each third of [t_start, t_end] and its error (batch means
+    inside the third, inflated for their lag-1 autocorrelation)."""
+    edges = np.linspace(t_start, t_end, 4)
+    means, errs = [], []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        sub = batch_means(t, mass, float(lo), float(hi), SUB_BATCHES)
+        means.append(float(sub.mean()))
+        errs.append(float(np.std(sub, ddof=1) / math.sqrt(SUB_BATCHES))
+                    * autocorrelation_inflation(lag1_autocorrelation(sub)))
+    return means, errs
+
+
+def stationarity(means: list[float], errs: list[float], W: float, drift_tol: float
+                 ) -> tuple[bool, str]:
+    """(stationary, reason): no two thirds differ by more than STATIONARY_SIGMA
+    combined errors and drift_tol x W."""
+    worst, why = 0.0, ""
+    for i in range(len(means)):
+        for j in range(i + 1, len(means)):
+            diff = abs(means[i] - means[j])
+            sigma = math.hypot(errs[i], errs[j])
+            z = diff / sigma if sigma > 0 else (math.inf if diff > 0 else 0.0)
+            if z > STATIONARY_SIGMA and diff > drift_tol * abs(W) and z > worst:
+                worst = z
+                why = (f"thirds {i + 1} and {j + 1} of the window differ by {diff:.3g} kg/s "
+                       f"({z:.1f} combined errors; thirds {', '.join(f'{m:.4g}' for m in means)} "
+                       "kg/s)")
+    return not why, why
 
 
 def window_stats(t: np.ndarray, mass: np.ndarray, t_start: float,
@@ -104,12 +152,19 @@ def window_stats(t: np.ndarray, mass: np.ndarray, t_start: float,
         trend = 0.0 if slope == 0 else math.inf
     drift = slope * n_batches
     significant = abs(trend) >= t95(n_batches - 2)
+    no_trend = not significant or abs(drift) < drift_tol * abs(W)
+    th, th_err = thirds(t, mass, t_start, t_end)
+    stationary, why = stationarity(th, th_err, W, drift_tol)
+    if not no_trend:
+        why = (f"significant trend: {drift:.3g} kg/s across the window (t = {trend:.1f})"
+               + (f"; {why}" if why else ""))
     return SteadyWindow(
-        steady=not significant or abs(drift) < drift_tol * abs(W),
+        steady=no_trend and stationary,
         t_start_s=float(t_start), t_end_s=t_end, W_kg_s=W,
         W_err_kg_s=math.hypot(err, drift / math.sqrt(12.0)) if significant else err,
         trend_t=trend, drift_kg_s=drift, batch_se_kg_s=err,
         batch_means_kg_s=[float(v) for v in means], batch_r1=r1,
+        thirds_kg_s=th, thirds_err_kg_s=th_err, stationary=stationary, reason=why,
     )
 
 
@@ -166,6 +221,8 @@ def steady_window(t: np.ndarray, rate: np.ndarray, min_window_s: float,
         # window, never as steady
         w = window_stats(t, mass, float(t[-1]) - min_window_s, n_batches, drift_tol)
         w.steady = False
+        w.reason = (f"the start-up transient ends too late (MSER cut at {t_s:.3g} s) for a "
+                    f"{min_window_s:g} s window" + (f"; {w.reason}" if w.reason else ""))
         return w
     return window_stats(t, mass, t_s, n_batches, drift_tol)
 

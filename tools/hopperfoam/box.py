@@ -39,7 +39,7 @@ FD_STEP = 1.0e-4
 
 def default_phis() -> np.ndarray:
     """Dilute to beyond the frictional tangent point and the g0 jamming cut."""
-    return np.array([0.10, 0.30, 0.45, 0.50, 0.53, 0.56, 0.58, 0.595, 0.605, 0.615, 0.625])
+    return np.array([0.02, 0.10, 0.30, 0.45, 0.50, 0.53, 0.56, 0.58, 0.595, 0.605, 0.615, 0.625])
 
 
 @dataclass
@@ -165,8 +165,12 @@ def expected(scene: Scene, phi: np.ndarray, gamma_dot_1_s: float) -> dict[str, n
         pfp = closures.pf_prime_johnson_jackson_fr_phi(phi, gran.Fr0_Pa, *fr)
     else:
         pf, pfp = closures.pf_johnson_jackson(phi, gran.Fr_Pa, *fr), None
-    theta = np.minimum(closures.theta_algebraic_shear(phi, g0, gamma_dot_1_s, d, e, e_diss), 100.0)
-    nu_kin = np.minimum(closures.nu_gidaspow(phi, theta, g0, d, e), gran.max_nut_m2_s)
+    L = (gran.mean_free_path_max_d * d
+         if gran.kinetic_theory == "ChialvoSundaresanKineticTheory" else 0.0)
+    fl = closures.mean_free_path_factor(phi, g0, d, L)
+    theta = np.minimum(closures.theta_algebraic_shear(phi, g0, gamma_dot_1_s, d, e, e_diss, fl),
+                       100.0)
+    nu_kin = np.minimum(closures.nu_gidaspow(phi, theta, g0, d, e, fl), gran.max_nut_m2_s)
     if gran.frictional_viscosity == "muI":
         nu_f = closures.nu_mu_I(pf, rho, gamma_dot_1_s, d, gran.mu_s, gran.mu_I_slope)
     else:
@@ -245,8 +249,10 @@ def table(checks: list[Check]) -> str:
 
 
 BUILTIN = {"kinetic_theory": "kineticTheory", "radial_model": "SinclairJackson",
-           "frictional_model": "JohnsonJacksonSchaeffer"}
-"""v1912's models, as the case ran before the project's library."""
+           "frictional_model": "JohnsonJacksonSchaeffer", "wall_friction_angle_deg": 0.0,
+           "mean_free_path_max_d": 0.0}
+"""v1912's models, as the case ran before the project's library (no frictional
+pressure field for the wall friction, no dilute limiter)."""
 MODEL_SETS: dict[str, dict] = {
     "project": {},
     "project, mu(I)": {"frictional_viscosity": "muI"},

@@ -55,7 +55,12 @@ def scene_entries(scene: Scene) -> list[tuple[str, str, str]]:
         ("alphaDeltaMin", f"{gran.alpha_delta_min:g}", "floor of phi_max - phi"),
         ("maxNut", f"{gran.max_nut_m2_s:g}", "cap of the particle viscosity, m^2/s"),
         ("specularity", f"{gran.specularity:g}", "Johnson-Jackson specularity coefficient"),
+        ("wallFrictionAngle", f"{gran.wall_friction_angle_deg:g}",
+         "angle of wall friction delta_w of the Johnson-Jackson wall, deg"),
         ("eWall", f"{gran.e_wall:g}", "particle-wall restitution coefficient"),
+        ("meanFreePath", f"{gran.mean_free_path_max_d * mat.d_p_m:g}",
+         f"largest mean free path of the kinetic transport, m "
+         f"({gran.mean_free_path_max_d:g} d; 0 = unlimited)"),
         ("wallSlipFraction", f"{gran.wall_slip_fraction:g}",
          "partialSlip valueFraction (wall model partialSlip only)"),
         ("dragModels", drag_table(gran.drag), "gas-solid drag ('none' = empty)"),

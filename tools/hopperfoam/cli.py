@@ -33,10 +33,11 @@ def _scene_args(p: argparse.ArgumentParser) -> None:
     g.add_argument("--alpha", type=float, default=90.0, metavar="DEG",
                    help="hopper half-angle from the vertical, 10..90 deg (90 = flat bottom; default 90)")
     g.add_argument("--level", choices=list(LEVELS), default=Numerics().level,
-                   help="mesh resolution: cell size at the orifice = "
-                        + ", ".join(f"{k} R*{v:g}" for k, v in LEVELS.items())
-                        + f" (default {Numerics().level}: the cheapest within 5 %% of the "
-                        "converged W, validation/error_vs_runtime.md)")
+                   help="mesh resolution: cell size at the orifice in particle diameters d = "
+                        + ", ".join(f"{k} {v:g} d" for k, v in LEVELS.items())
+                        + f" (default {Numerics().level}; cells below 1 d are outside the "
+                        "continuum model: subgrain needs --set numerics.allow_subgrain_cells=true; "
+                        "validation/error_vs_runtime.md)")
     g.add_argument("--mesher", choices=list(MESHERS), default=None,
                    help="profile mesh: quads (unstructured quad-dominant, any angle 10..90; the "
                         "default) or blocks (transfinite, orthogonal at 90 deg, fails checkMesh "

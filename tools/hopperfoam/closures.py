@@ -114,25 +114,44 @@ def inertial_number(pf_Pa, rho_kg_m3: float, gamma_dot_1_s, d_m: float):
 
 # --- kinetic theory (Lun et al. stresses, Gidaspow viscosity) -----------------
 
-def theta_algebraic_shear(phi, g0, gamma_dot_1_s, d_m: float, e: float, e_diss: float):
+def mean_free_path(phi, g0, d_m: float):
+    """Mean free path d/(6 sqrt2 phi g0) of hard spheres (Chapman-Enskog)."""
+    return d_m / (6.0 * math.sqrt(2.0) * np.asarray(phi, float) * np.asarray(g0, float))
+
+
+def mean_free_path_factor(phi, g0, d_m: float, L_m: float):
+    """f_l = 1/(1 + l/L): the kinetic (streaming) transport with its mean free
+    path l limited to about L (ChialvoSundaresanKineticTheory meanFreePathMax);
+    1 for L <= 0 (unlimited).  Written as phi/(phi + phi_l), phi_l =
+    d/(6 sqrt2 g0 L), so it is finite at phi = 0."""
+    phi = np.asarray(phi, float)
+    if L_m <= 0:
+        return np.ones_like(phi)
+    return phi / (phi + d_m / (6.0 * math.sqrt(2.0) * np.asarray(g0, float) * L_m))
+
+
+def theta_algebraic_shear(phi, g0, gamma_dot_1_s, d_m: float, e: float, e_diss: float,
+                          fl=1.0):
     """Algebraic granular temperature in simple shear (div u = 0): production
     tau:D by the shear viscosity = dissipation, i.e. Theta = K3 gammaDot^2/(phi K4)
-    with K3 the viscosity coefficient (restitution e) and K4 the dissipation
-    coefficient (restitution e_diss)."""
+    with K3 the viscosity coefficient (restitution e; its dilute term times the
+    mean-free-path factor ``fl``) and K4 the dissipation coefficient (restitution
+    e_diss)."""
     phi, g0 = np.asarray(phi, float), np.asarray(g0, float)
-    K3 = 0.5 * d_m * ((SQRT_PI / (3 * (3 - e))) * (1 + 0.4 * (1 + e) * (3 * e - 1) * phi * g0)
+    K3 = 0.5 * d_m * ((SQRT_PI / (3 * (3 - e))) * (fl + 0.4 * (1 + e) * (3 * e - 1) * phi * g0)
                       + 1.6 * phi * g0 * (1 + e) / SQRT_PI)
     K4 = 12 * (1 - e_diss**2) * g0 / (d_m * SQRT_PI)
     return K3 * np.asarray(gamma_dot_1_s) ** 2 / (phi * K4)
 
 
-def nu_gidaspow(phi, theta, g0, d_m: float, e: float):
-    """Gidaspow's kinetic + collisional kinematic shear viscosity (as v1912)."""
+def nu_gidaspow(phi, theta, g0, d_m: float, e: float, fl=1.0):
+    """Gidaspow's kinetic + collisional kinematic shear viscosity (as v1912),
+    its phi-independent dilute term times the mean-free-path factor ``fl``."""
     phi, g0 = np.asarray(phi, float), np.asarray(g0, float)
     return d_m * np.sqrt(theta) * (0.8 * phi**2 * g0 * (1 + e) / SQRT_PI
                                    + SQRT_PI * g0 * (1 + e) * phi**2 / 15
                                    + SQRT_PI * phi / 6
-                                   + 10 * SQRT_PI / (96 * (1 + e) * g0))
+                                   + fl * 10 * SQRT_PI / (96 * (1 + e) * g0))
 
 
 def granular_pressure_lun(phi, theta, g0, rho_kg_m3: float, e: float):

@@ -80,7 +80,7 @@ def _block_profile(gmsh, scene: Scene) -> tuple[list[int], dict[str, list[int]]]
     """Three transfinite quad blocks (tube, core r < R, outer r > R), graded
     from the orifice edge; orthogonal at 90 deg (see geometry.py)."""
     geo, num = scene.geometry, scene.numerics
-    prof = profile(geo, num.h_over_R * geo.R_m, num.growth, num.max_cell_over_Rs * geo.Rs_m)
+    prof = profile(geo, scene.h0_m, num.growth, num.max_cell_over_Rs * geo.Rs_m)
     g = gmsh.model.geo
     p = {k: g.addPoint(r, 0.0, z) for k, (r, z) in prof.points.items()}
 
@@ -123,7 +123,7 @@ def _quad_profile(gmsh, scene: Scene, core_r_m: float = 0.0
     """One unstructured, recombined (quad-dominant) surface for any angle.
 
     Frontal-Delaunay for quads with Blossom recombination; the cell size is
-    h0 = level x R within 1.5 R of the orifice edge and along the free-fall
+    h0 = level x d within 1.5 R of the orifice edge and along the free-fall
     tube, then grows linearly by (growth - 1) per unit length up to the
     largest cell size.  Quality holds across 10-90 deg (no block corner has
     to take the angle alpha).
@@ -133,7 +133,7 @@ def _quad_profile(gmsh, scene: Scene, core_r_m: float = 0.0
     of ``core_layers`` so the extruded O-grid core matches it.
     """
     geo, num = scene.geometry, scene.numerics
-    h0 = num.h_over_R * geo.R_m
+    h0 = scene.h0_m
     h_max = num.max_cell_over_Rs * geo.Rs_m
     prof = profile(geo, h0, num.growth, h_max)
     g = gmsh.model.geo
@@ -188,7 +188,7 @@ def core_layers(scene: Scene) -> tuple[tuple[float, int], Grading]:
     z_mid = 2 R), graded cells from z_mid to the top)."""
     geo, num = scene.geometry, scene.numerics
     z_mid = 2.0 * geo.R_m
-    lower = math.ceil((z_mid + geo.tube_length_m) / (num.h_over_R * geo.R_m) - 1e-9)
+    lower = math.ceil((z_mid + geo.tube_length_m) / (scene.h0_m) - 1e-9)
     h = (z_mid + geo.tube_length_m) / lower
     upper = graded_edge(geo.top_height_m - z_mid, h, num.growth, num.max_cell_over_Rs * geo.Rs_m)
     return (z_mid, lower), upper
@@ -201,7 +201,7 @@ def _full_3d(gmsh, scene: Scene) -> None:
     layers.  Every cell is a hex or, where the profile's recombination left a
     triangle, a prism; none touches the axis."""
     geo, num = scene.geometry, scene.numerics
-    h0 = num.h_over_R * geo.R_m
+    h0 = scene.h0_m
     r_core = 0.5 * geo.R_m
     n_phi = max(8, math.ceil(0.5 * math.pi * geo.R_m / h0))  # cells per quarter
     g = gmsh.model.geo
@@ -301,7 +301,7 @@ def build(scene: Scene, case: Path) -> MeshReport:
     report = parse_check_mesh(
         log.read_text(),
         analytic_volume_m3=full_volume_m3(geo) * mesh_fraction(geo, scene.numerics.mesh_3d),
-        h0_m=scene.numerics.h_over_R * geo.R_m,
+        h0_m=scene.h0_m,
     )
     report.write(case / "mesh.json")
     if not report.mesh_ok:

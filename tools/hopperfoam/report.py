@@ -61,6 +61,12 @@ def analyze(case: Path) -> dict:
 
     balance, discharged = _balance(t, W, t_top, top_flux * to_full, inv * rho * to_full)
     fill_analytic_kg = scene.granular.phi_0 * rho * fill_volume_m3(scene.geometry)
+    retries = run.get("retries", [])
+    inside = [x["crash_s"] for x in retries if x.get("crash_s", -1.0) >= window.t_start_s]
+    if inside:
+        window.steady = False
+        window.reason = (f"crash restart(s) at t = {', '.join(f'{s:.3g}' for s in inside)} s "
+                         "inside the window" + (f"; {window.reason}" if window.reason else ""))
     alpha = series.field_min_max(case, "alpha.particles")
     speed = series.field_min_max(case, "mag(U.particles)")
     mesh_report = json.loads((case / "mesh.json").read_text())
@@ -78,7 +84,10 @@ def analyze(case: Path) -> dict:
         "W_g_s": 1e3 * window.W_kg_s,
         "W_err_g_s": 1e3 * window.W_err_kg_s,
         "steady": window.steady,
+        "steady_reason": window.reason,
         "steady_window_s": [window.t_start_s, window.t_end_s],
+        "steady_thirds_kg_s": window.thirds_kg_s,
+        "steady_thirds_err_kg_s": window.thirds_err_kg_s,
         "steady_trend_t": window.trend_t,
         "steady_drift_kg_s": window.drift_kg_s,
         "batch_se_kg_s": window.batch_se_kg_s,
@@ -103,9 +112,9 @@ def analyze(case: Path) -> dict:
         "wall_time_s": run["wall_time_s"],
         "cpu_time_s": run.get("cpu_time_s", float("nan")),
         "run_status": run["status"],
-        "retries": run.get("retries", []),
+        "retries": retries,
         "resumed_from_s": run.get("resumed_from_s", []),
-        "verdict": _verdict_of(case),
+        "verdict": _verdict_of(case, window),
         "wall_model": scene.granular.wall_model,
         "wall_model_description": WALL_MODELS[scene.granular.wall_model],
         "drag": scene.granular.drag,
@@ -124,9 +133,18 @@ def analyze(case: Path) -> dict:
     return merged
 
 
-def _verdict_of(case: Path) -> str:
+def _verdict_of(case: Path, window) -> str:
+    """The monitor's verdict; a finished run whose W window is not steady is
+    "not steady" (written back to verdict.json with the reason)."""
     path = case / VERDICT_JSON
-    return json.loads(path.read_text())["verdict"] if path.exists() else "unknown"
+    if not path.exists():
+        return "unknown"
+    v = json.loads(path.read_text())
+    if v["verdict"] in ("stable", "not steady"):
+        v["verdict"] = "stable" if window.steady else "not steady"
+        v["steady_reason"] = window.reason
+        path.write_text(json.dumps(v, indent=2) + "\n")
+    return v["verdict"]
 
 
 def _balance(t, W, t_top, top_kg_s, inventory_kg):

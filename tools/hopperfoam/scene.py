@@ -191,14 +191,31 @@ class Granular:
     """Floor of (phi_max - phi) in the frictional pressure (keeps it finite)."""
     specularity: float = 0.1
     """Johnson-Jackson wall specularity coefficient (seed 002 Table 2)."""
+    wall_friction_angle_deg: float = 15.3
+    """Angle of wall friction delta_w of the Johnson-Jackson wall's Coulomb part
+    p_f tan(delta_w); 0 = collisional stress only.  A material property measured
+    in a shear cell, never fitted to W: seed 000 Table I gives glass beads on
+    Lucite 15.3 deg and on aluminium 17.7 deg.  The experiment's hoppers are PLA,
+    for which no value is measured; 15.3 deg (Lucite, the other smooth glassy
+    polymer) is taken, and the prediction is reported as the band 15.3-17.7 deg
+    (WALL_FRICTION_BAND_DEG)."""
     e_wall: float = 0.8
-    """Particle-wall restitution (Johnson-Jackson granular-temperature wall)."""
+    """Particle-wall restitution (the JohnsonJacksonBalance wall's temperature only)."""
     wall_model: str = "JohnsonJackson"
-    """Particle wall conditions: 'JohnsonJackson' (the project's own, with
-    specularity and e_wall) or 'partialSlip' (fixed wall_slip_fraction,
-    zero-gradient Theta); see cases/silo/constant/wallModels."""
+    """Particle wall conditions, one of WALL_MODELS (cases/silo/constant/wallModels):
+    'JohnsonJackson' (collisional stress with the wall cell's Theta plus Coulomb
+    friction), 'JohnsonJacksonBalance' (Theta from the wall's own energy balance:
+    the pre-issue-16 default) or 'partialSlip' (fixed wall_slip_fraction)."""
     wall_slip_fraction: float = 0.1
     """partialSlip valueFraction (0 = full slip, 1 = no slip), wall_model partialSlip only."""
+    mean_free_path_max_d: float = 10.0
+    """Largest mean free path of the kinetic (streaming) transport, in particle
+    diameters (0: unlimited, v1912's theory).  Chapman-Enskog needs the mean free
+    path d/(6 sqrt2 phi g0) small against the length over which the mean flow
+    changes; unlimited, the dilute viscosity stays finite as phi -> 0, so nu/phi
+    and the algebraic Theta blow up in the near-empty cells below the orifice.
+    10 d is the orifice radius of the reference experiment (R = 10 mm); the
+    limiter acts below phi ~ 0.01 and leaves phi > 0.12 within 1 %."""
     max_nut_m2_s: float = 1.0
     """Cap of the frictional (Schaeffer) kinematic viscosity.  10 m2/s made the
     PIMPLE outer correctors diverge within one step (coarse 50 deg cone at
@@ -211,6 +228,24 @@ class Granular:
     def __post_init__(self) -> None:
         for name in ("Fr_Pa", "Fr_eta", "Fr_p", "alpha_delta_min", "max_nut_m2_s"):
             _positive(name, getattr(self, name))
+        if not 0.0 <= self.wall_friction_angle_deg < 90.0:
+            raise SceneError(
+                f"wall_friction_angle_deg = {self.wall_friction_angle_deg}: must be in [0, 90) "
+                "deg (0 = no Coulomb wall friction; glass on Lucite 15.3, aluminium 17.7)")
+        if not (math.isfinite(self.mean_free_path_max_d) and self.mean_free_path_max_d >= 0):
+            raise SceneError(
+                f"mean_free_path_max_d = {self.mean_free_path_max_d}: must be >= 0 particle "
+                "diameters (0 = unlimited)")
+        if self.wall_friction_angle_deg > 0 and self.wall_model.startswith("JohnsonJackson") \
+                and self.kinetic_theory != "ChialvoSundaresanKineticTheory":
+            raise SceneError(
+                "wall_friction_angle_deg > 0 needs the frictional pressure that "
+                "kinetic_theory = 'ChialvoSundaresanKineticTheory' provides: select it, or set "
+                "granular.wall_friction_angle_deg=0")
+        if self.mean_free_path_max_d > 0 and self.kinetic_theory != "ChialvoSundaresanKineticTheory":
+            raise SceneError(
+                "mean_free_path_max_d > 0 is a limiter of the project's "
+                "ChialvoSundaresanKineticTheory: select it, or set granular.mean_free_path_max_d=0")
         if not 0.0 < self.phi_max < 1.0:
             raise SceneError(f"phi_max = {self.phi_max}: must be in (0, 1)")
         if not 0.0 < self.phi_min < self.phi_max:
@@ -232,7 +267,7 @@ class Granular:
             raise SceneError(
                 f"wall_model = {self.wall_model!r}: choose one of {', '.join(WALL_MODELS)}"
             )
-        if self.wall_model == "JohnsonJackson" and self.e_wall >= 1.0:
+        if self.wall_model == "JohnsonJacksonBalance" and self.e_wall >= 1.0:
             raise SceneError(
                 f"e_wall = {self.e_wall}: the Johnson-Jackson wall with the algebraic "
                 "granular temperature needs e_wall < 1 (no wall dissipation, no balance)"
@@ -288,9 +323,16 @@ FRICTIONAL_MODELS = {
 }
 FRICTIONAL_VISCOSITIES = ("Schaeffer", "muI")
 
+WALL_FRICTION_BAND_DEG = (15.3, 17.7)
+"""Measured angles of wall friction of glass beads on smooth walls (seed 000
+Table I: Lucite, aluminium): the band a prediction is reported over."""
+
 WALL_MODELS = {
-    "JohnsonJackson": "Johnson-Jackson (1987) slip and granular-temperature walls, the "
-                      "project's own (tools/native/granularWalls)",
+    "JohnsonJackson": "Johnson-Jackson (1987) wall, the project's own "
+                      "(tools/native/granularWalls): collisional stress with the wall cell's "
+                      "Theta plus Coulomb friction p_f tan(delta_w)",
+    "JohnsonJacksonBalance": "as JohnsonJackson, but Theta from the wall's own energy "
+                             "balance (the pre-issue-16 default: a no-slip wall)",
     "partialSlip": "partialSlip with a fixed valueFraction, zero-gradient Theta "
                    "(stand-in, no Johnson-Jackson physics)",
 }
@@ -300,12 +342,22 @@ DRAG_MODELS = {"none", "GidaspowErgunWenYu", "SyamlalOBrien", "WenYu", "Ergun"}
 MESHERS = ("blocks", "quads")
 
 LEVELS: dict[str, float] = {
-    "smoke": 1 / 4,
-    "coarse": 1 / 8,
-    "medium": 1 / 16,
-    "fine": 1 / 32,
+    "smoke": 2.5,
+    "coarse": 2.0,
+    "medium": 1.4,
+    "fine": 1.0,
+    "subgrain": 0.5,
 }
-"""Resolution levels: cell size at the orifice in units of R."""
+"""Resolution levels: cell size h0 at the orifice in particle diameters.  A
+two-fluid model averages over several grains, so a cell smaller than a grain is
+outside what it describes (shared/reference: 'the wall and the grain'); such
+levels (SUBGRAIN_LEVELS) need numerics.allow_subgrain_cells = true and are for
+mesh studies only.  Before issue 16 the levels were R/4 ... R/32, i.e. 2.5 d to
+0.31 d at R = 10 mm."""
+MIN_ORIFICE_CELLS = 4
+"""Fewest cells across the orifice radius the quad mesher takes (3 left an
+unassigned 'defaultFaces' patch at R = 6 mm, 2 d cells)."""
+SUBGRAIN_LEVELS = tuple(k for k, v in LEVELS.items() if v < 1.0)
 
 
 @dataclass(frozen=True)
@@ -315,6 +367,8 @@ class Numerics:
     cheapest level within 5 % of the mesh-converged W wherever that was measured
     (60 deg 1.0 %, 30 deg 3.0 %; medium is 4.1 and 7.4 % off, coarse 17 and 18 %:
     validation/error_vs_runtime.md).  coarse or smoke for a quick look."""
+    allow_subgrain_cells: bool = False
+    """Allow a level whose orifice cells are smaller than a grain (mesh studies only)."""
     mesher: str = "quads"
     """Profile mesh: 'quads' (unstructured quad-dominant, every angle 10-90 deg: the
     default, so all angles share one method) or 'blocks' (three transfinite quad
@@ -346,6 +400,12 @@ class Numerics:
             raise SceneError(
                 f"level = {self.level!r}: choose one of {', '.join(LEVELS)}"
             )
+        if self.level in SUBGRAIN_LEVELS and not self.allow_subgrain_cells:
+            raise SceneError(
+                f"level = {self.level!r}: its cells ({LEVELS[self.level]:g} d) are smaller than a "
+                "grain, outside the continuum model's validity; choose one of "
+                f"{', '.join(k for k in LEVELS if k not in SUBGRAIN_LEVELS)}, or set "
+                "numerics.allow_subgrain_cells=true for a mesh study")
         if self.mesher not in MESHERS:
             raise SceneError(f"mesher = {self.mesher!r}: choose one of {', '.join(MESHERS)}")
         if self.mesh_3d and self.mesher != "quads":
@@ -363,7 +423,8 @@ class Numerics:
                 raise SceneError(f"{name} = {v!r}: must be an integer >= 1")
 
     @property
-    def h_over_R(self) -> float:
+    def h0_over_d(self) -> float:
+        """Cell size at the orifice in particle diameters."""
         return LEVELS[self.level]
 
 
@@ -415,6 +476,20 @@ class Scene:
     granular: Granular = field(default_factory=Granular)
     numerics: Numerics = field(default_factory=Numerics)
     run: RunControl = field(default_factory=RunControl)
+
+    def __post_init__(self) -> None:
+        cells = self.geometry.R_m / self.h0_m
+        if cells < MIN_ORIFICE_CELLS - 1e-9:
+            raise SceneError(
+                f"level = {self.numerics.level!r} puts cells of {self.h0_m * 1e3:g} mm "
+                f"({self.numerics.h0_over_d:g} d) on an orifice of radius R_m = {self.geometry.R_m} "
+                f"m: {cells:.2g} cells across the radius, the mesher needs at least "
+                f"{MIN_ORIFICE_CELLS}; choose a finer level or a larger orifice")
+
+    @property
+    def h0_m(self) -> float:
+        """Cell size at the orifice (and along the free-fall tube)."""
+        return self.numerics.h0_over_d * self.material.d_p_m
 
     @property
     def name(self) -> str:

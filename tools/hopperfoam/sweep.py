@@ -187,6 +187,12 @@ def table(cases: list[Case]) -> list[dict]:
         r = c.results
         W = r.get("W_g_s", math.nan)
         W_err = r.get("W_err_g_s", math.nan)
+        reason = c.reason
+        if r and r.get("steady") is False:
+            # a window whose batch means wander is no measurement of W
+            reason = f"not steady ({r.get('steady_reason') or 'see results.json'}): W over the " \
+                     f"window {W:.1f} +- {W_err:.1f} g/s kept out of the table"
+            W = W_err = math.nan
         ratio = W / W90
         rows.append({
             **eq7_factors(r, flat.results if flat else {}),
@@ -198,7 +204,7 @@ def table(cases: list[Case]) -> list[dict]:
             "level": r.get("level", ""), "mesher": r.get("mesher", ""), "cells": r.get("cells", ""),
             "time_steps": r.get("time_steps", ""), "wall_time_s": r.get("wall_time_s", math.nan),
             "cpu_time_s": r.get("cpu_time_s", math.nan),
-            "case_wall_time_s": c.wall_s, "commit": r.get("commit", ""), "reason": c.reason,
+            "case_wall_time_s": c.wall_s, "commit": r.get("commit", ""), "reason": reason,
         })
     return rows
 
@@ -262,6 +268,9 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
             f"{r['W_over_W90']:.3f} +- {r['W_over_W90_err']:.3f} | {r['brown_richards_ratio']:.3f} | "
             f"{r.get('phi_bulk', math.nan):.3f} | {r['level']} | {r['cells']} | {r['time_steps']} | "
             f"{r['wall_time_s']:.0f} | {r.get('cpu_time_s', math.nan):.0f} |")
+    notes = [f"- alpha = {r['alpha_deg']:g} deg: {r['reason']}" for r in rows if r.get("reason")]
+    if notes:
+        lines += ["", "Cases without a W in the table, and why:", "", *notes]
     lines += [
         "",
         "Outlet analysis over each steady window (`hopperfoam analyze`; seed 002 flat silo: "

@@ -2,17 +2,33 @@
   hopperfoam: Johnson-Jackson (1987) particle slip at a wall.
 
 Description
-    The collisional wall shear stress of Johnson & Jackson (1987),
+    The wall shear stress of Johnson & Jackson (1987), a collisional part
+    linear in the slip velocity plus a Coulomb (frictional) part,
 
-        tau_w = (pi sqrt(3)/6) phi' rho_p (alpha/alpha_max) g0 sqrt(Theta_w) u_s,
+        tau_w = k u_s + N_f tan(delta_w) u_s/|u_s|,
+        k     = (pi sqrt(3)/6) phi' rho_p (alpha/alpha_max) g0 sqrt(Theta),
 
     (phi' the specularity coefficient, u_s the tangential slip velocity of the
-    particles, Theta_w the granular temperature at the wall), imposed as a
-    partial slip: the stress the momentum equation sees at the wall face,
-    rho_p alpha nu (u_c - u_s) deltaCoeffs, equals tau_w when
+    particles, N_f the frictional normal stress at the wall, here the
+    frictional pressure p_f of the wall cell (pf.particles, written by the
+    project's ChialvoSundaresanKineticTheory), delta_w the angle of wall
+    friction, a material property measured in a shear cell), imposed as a
+    partial slip.  The stress the momentum equation sees at the wall face is
+    rho_p nu (u_c - u_s) deltaCoeffs = A (u_c - u_s); it equals tau_w when
 
-        u_s = (1 - f) u_c,   f = c/(c + deltaCoeffs),
-        c   = pi sqrt(3) phi' alpha g0 sqrt(Theta_w) / (6 alpha_max nu).
+        |u_s| = max(A |u_c| - N_f tan(delta_w), 0) / (A + k),
+
+    u_c the tangential velocity of the wall cell.  Where the stress needed to
+    hold the material at rest, A |u_c|, is below the Coulomb limit, the wall
+    holds it (u_s = 0).  Without friction (delta_w = 0) this is
+    u_s = (1 - f) u_c, f = c/(c + deltaCoeffs), c = k/(rho_p nu).
+
+    Theta in k: "temperature cell" (the default) takes the granular
+    temperature of the wall cell, as seed 002's model does with the
+    algebraic temperature; "temperature wall" takes the patch value (the
+    JohnsonJacksonWallTheta balance, which with the algebraic model is
+    (2/3) phi' |u_s|^2/(1 - e_w^2), 10^3-10^5 times the cell's in a dense,
+    slowly sheared hopper: a no-slip wall).
 
     nu is the particle viscosity the momentum equation uses at the wall
     (nut.particles, kinetic + frictional: "viscosity total", the default).
@@ -30,6 +46,8 @@ Usage
     {
         type                    JohnsonJacksonWallSlip;
         specularityCoefficient  0.1;
+        wallFrictionAngle       15.3;       // deg, delta_w (0: collisional only)
+        temperature             cell;       // or wall
         viscosity               total;      // or kinetic
         value                   uniform (0 0 0);
     }
@@ -49,6 +67,12 @@ class JohnsonJacksonWallSlipFvPatchVectorField
 {
     //- Specularity coefficient phi' in [0, 1]
     scalar specularity_;
+
+    //- Angle of wall friction delta_w [deg] in [0, 90)
+    scalar wallFrictionAngle_;
+
+    //- Take Theta from the patch (wall balance) instead of the wall cell
+    bool wallTemperature_;
 
     //- Use the kinetic part of the viscosity only (stock behaviour)
     bool kineticViscosity_;
@@ -108,8 +132,11 @@ public:
         );
     }
 
-    //- The value fraction f from the current wall fields
+    //- The value fraction f = 1 - |u_s|/|u_c| from the current wall fields
     tmp<scalarField> slipValueFraction() const;
+
+    //- The Coulomb limit N_f tan(delta_w) / rho_p per face [m2/s2]
+    tmp<scalarField> coulombLimit() const;
 
     virtual void updateCoeffs();
 

@@ -66,6 +66,7 @@ ChialvoSundaresanKineticTheory::ChialvoSundaresanKineticTheory
     alphaMinFriction_("alphaMinFriction", dimless, coeffDict_),
     residualAlpha_("residualAlpha", dimless, coeffDict_),
     maxNut_("maxNut", dimViscosity, 1000, coeffDict_),
+    meanFreePathMax_("meanFreePathMax", dimLength, 0, coeffDict_),
     writeDiagnostics_(coeffDict_.lookupOrDefault<Switch>("writeDiagnostics", false)),
     Theta_
     (
@@ -95,8 +96,8 @@ ChialvoSundaresanKineticTheory::ChialvoSundaresanKineticTheory
         U.mesh(),
         dimensionedScalar(dimViscosity, Zero)
     ),
-    g0prime_(diagnostic("g0prime", dimless)),
     pf_(diagnostic("pf", dimPressure)),
+    g0prime_(diagnostic("g0prime", dimless)),
     pfPrime_(diagnostic("pfPrime", dimPressure))
 {
     readCoeffs();
@@ -120,7 +121,24 @@ void ChialvoSundaresanKineticTheory::readCoeffs()
     muParticle_.readIfPresent(coeffDict_);
     alphaMax_.readIfPresent(coeffDict_);
     alphaMinFriction_.readIfPresent(coeffDict_);
+    meanFreePathMax_.readIfPresent(coeffDict_);
     eDissipation_.value() = effectiveRestitution(e_.value(), muParticle_.value());
+    if (meanFreePathMax_.value() < 0)
+    {
+        FatalIOErrorInFunction(coeffDict_)
+            << "meanFreePathMax = " << meanFreePathMax_.value()
+            << " m: must be >= 0 (0: no dilute limiter)" << exit(FatalIOError);
+    }
+    if
+    (
+        meanFreePathMax_.value() > 0
+     && coeffDict_.get<word>("viscosityModel") != "Gidaspow"
+    )
+    {
+        FatalIOErrorInFunction(coeffDict_)
+            << "meanFreePathMax > 0 limits Gidaspow's dilute viscosity term: set "
+            << "viscosityModel Gidaspow, or meanFreePathMax 0" << exit(FatalIOError);
+    }
     if (e_.value() <= 0 || e_.value() > 1 || muParticle_.value() < 0)
     {
         FatalIOErrorInFunction(coeffDict_)
@@ -134,7 +152,25 @@ void ChialvoSundaresanKineticTheory::readCoeffs()
             << " must lie in (0, 1): check e and muParticle" << exit(FatalIOError);
     }
     Info<< typeName << ": e = " << e_.value() << " (pressure, viscosities, conductivity), "
-        << "e_eff = " << eDissipation_.value() << " (collisional dissipation)" << endl;
+        << "e_eff = " << eDissipation_.value() << " (collisional dissipation), "
+        << "mean free path limit " << meanFreePathMax_.value() << " m (0: none)" << endl;
+}
+
+
+Foam::tmp<Foam::volScalarField> ChialvoSundaresanKineticTheory::meanFreePathFactor
+(
+    const volScalarField& alpha,
+    const volScalarField& da
+) const
+{
+    if (meanFreePathMax_.value() <= 0)
+    {
+        return volScalarField::New("meanFreePathFactor", alpha.mesh(), dimensionedScalar("one", dimless, 1.0));
+    }
+    // 1/(1 + l/L), l = d/(6 sqrt2 alpha g0); written as alpha/(alpha + alpha_l)
+    // with alpha_l = d/(6 sqrt2 g0 L), finite at alpha = 0
+    const volScalarField alphaL(da/(6.0*sqrt(2.0)*gs0_*meanFreePathMax_));
+    return alpha/(alpha + alphaL);
 }
 
 
@@ -261,6 +297,7 @@ void ChialvoSundaresanKineticTheory::correct()
     const volSymmTensorField D(symm(gradU));
 
     gs0_ = radialModel_->g0(alpha, alphaMinFriction_, alphaMax_);
+    const volScalarField fl(meanFreePathFactor(alpha, da));
 
     // Algebraic granular temperature: the balance
     //   -p_s tr(D) + tau:D = gamma,   p_s = PsCoeff Theta,
@@ -272,7 +309,7 @@ void ChialvoSundaresanKineticTheory::correct()
     (
         0.5*da*rho
        *(
-            (sqrtPi/(3.0*(3.0 - e)))*(1.0 + 0.4*(1.0 + e)*(3.0*e - 1.0)*alpha*gs0_)
+            (sqrtPi/(3.0*(3.0 - e)))*(fl + 0.4*(1.0 + e)*(3.0*e - 1.0)*alpha*gs0_)
           + 1.6*alpha*gs0_*(1.0 + e)/sqrtPi
         )
     );
@@ -293,13 +330,15 @@ void ChialvoSundaresanKineticTheory::correct()
 
     kappa_ = conductivityModel_->kappa(alpha, Theta_, gs0_, rho, da, e);
     nut_ = viscosityModel_->nu(alpha, Theta_, gs0_, rho, da, e);
+    if (meanFreePathMax_.value() > 0)
+    {
+        // Gidaspow's alpha-independent (dilute streaming) term, limited by f_l
+        nut_ -= (1.0 - fl)*da*sqrt(Theta_)*(10.0/96.0)*sqrtPi/((1.0 + e)*gs0_);
+    }
     lambda_ = (4.0/3.0)*sqr(alpha)*da*gs0_*(1.0 + e)*sqrt(Theta_)/sqrtPi;
 
-    const volScalarField pf
-    (
-        frictionalStressModel_->frictionalPressure(phase_, alphaMinFriction_, alphaMax_)
-    );
-    nuFric_ = frictionalStressModel_->nu(phase_, alphaMinFriction_, alphaMax_, pf/rho, D);
+    pf_ = frictionalStressModel_->frictionalPressure(phase_, alphaMinFriction_, alphaMax_);
+    nuFric_ = frictionalStressModel_->nu(phase_, alphaMinFriction_, alphaMax_, pf_/rho, D);
 
     nut_.min(maxNut_);
     nuFric_ = min(nuFric_, maxNut_ - nut_);
@@ -308,7 +347,6 @@ void ChialvoSundaresanKineticTheory::correct()
     if (writeDiagnostics_)
     {
         g0prime_ = radialModel_->g0prime(alpha, alphaMinFriction_, alphaMax_);
-        pf_ = pf;
         pfPrime_ =
             frictionalStressModel_->frictionalPressurePrime(phase_, alphaMinFriction_, alphaMax_);
     }

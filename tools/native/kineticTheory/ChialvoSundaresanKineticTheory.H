@@ -27,7 +27,27 @@
       e                0.97;     // normal restitution e_n
       muParticle       0.577;    // mu in e_eff (seed 002: tan 30 deg)
       alphaMax, alphaMinFriction, residualAlpha, maxNut  as kineticTheory
+      meanFreePathMax  0.01;     // m, L below; 0 or absent: unlimited (v1912)
       writeDiagnostics off;      // on: also write gs0, g0prime, pf, pfPrime
+
+  The dilute limit.  The kinetic (streaming) transport of the theory is a
+  mean free path l = d/(6 sqrt2 alpha g0) times the fluctuation speed; its
+  alpha-independent part (Gidaspow's 10 sqrt(pi)/(96 (1 + e) g0) d sqrt(Theta)
+  in nu, Lun's sqrt(pi)/(3 (3 - e)) in the algebraic temperature balance)
+  keeps the viscosity finite as alpha -> 0, so nu/alpha and the algebraic
+  Theta (production ~ nu gammaDot^2, dissipation ~ alpha^2 Theta^1.5) grow
+  without bound in near-empty cells.  Chapman-Enskog holds only where l is
+  small against the length L over which the mean flow changes; with
+  meanFreePathMax = L > 0 the mean free path of those terms is limited,
+  l_eff = l L/(l + L), i.e. they are multiplied by
+
+      f_l = 1/(1 + d/(6 sqrt2 alpha g0 L)),
+
+  1 in the dense flow (f_l > 0.99 for alpha > 0.12 with L = 10 d) and
+  proportional to alpha in the dilute limit, so nu/alpha and Theta stay
+  finite there.  Needs viscosityModel Gidaspow (its dilute term is the one
+  subtracted).  pf.particles (the frictional pressure) is always kept, for
+  the Johnson-Jackson wall friction.
 \*---------------------------------------------------------------------------*/
 
 #ifndef hopperfoamChialvoSundaresanKineticTheory_H
@@ -74,6 +94,8 @@ class ChialvoSundaresanKineticTheory
     dimensionedScalar alphaMinFriction_;
     dimensionedScalar residualAlpha_;
     dimensionedScalar maxNut_;
+    //- Largest mean free path of the kinetic transport [m] (0: unlimited)
+    dimensionedScalar meanFreePathMax_;
     Switch writeDiagnostics_;
 
     volScalarField Theta_;
@@ -81,10 +103,18 @@ class ChialvoSundaresanKineticTheory
     volScalarField gs0_;
     volScalarField kappa_;
     volScalarField nuFric_;
+    //- Frictional pressure (kept for the wall friction; written with diagnostics)
+    volScalarField pf_;
     // diagnostics (written only with writeDiagnostics on)
     volScalarField g0prime_;
-    volScalarField pf_;
     volScalarField pfPrime_;
+
+    //- f_l, the dilute limiter of the kinetic transport (1 when unlimited)
+    tmp<volScalarField> meanFreePathFactor
+    (
+        const volScalarField& alpha,
+        const volScalarField& da
+    ) const;
 
     void readCoeffs();
     volScalarField diagnostic(const word& name, const dimensionSet& dims) const;

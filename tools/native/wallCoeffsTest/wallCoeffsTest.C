@@ -9,10 +9,13 @@
   U.particles on every JohnsonJacksonWallSlip patch.  Lines start with
   "WALL" and hold, per face:
 
-    patch alpha g0 Theta_w nut nuFric deltaCoeff f  Uold(3) Uc(3) n(3) Unew(3)
+    patch alpha g0 Theta_w Theta_c nut nuFric deltaCoeff f pf_c rho
+          Uold(3) Uc(3) n(3) Unew(3)
 
-  Uold is the wall velocity the Theta balance saw, Unew the one the slip
-  condition produces from the cell value Uc with value fraction f.
+  Theta_w is the patch value of Theta, Theta_c and pf_c the wall cell's
+  granular temperature and frictional pressure; Uold is the wall velocity
+  before the update, Unew the one the slip condition produces from the cell
+  value Uc with value fraction f.
 \*---------------------------------------------------------------------------*/
 
 #include "fvCFD.H"
@@ -50,6 +53,9 @@ int main(int argc, char *argv[])
         mesh.lookupObject<volScalarField>(IOobject::groupName("nut", group));
     const volScalarField& nuFric =
         mesh.lookupObject<volScalarField>(IOobject::groupName("nuFric", group));
+    const volScalarField& pf =
+        mesh.lookupObject<volScalarField>(IOobject::groupName("pf", group));
+    const volScalarField& rho = phase1.rho();
 
     label nPatches = 0;
     forAll(U1.boundaryField(), patchi)
@@ -69,6 +75,8 @@ int main(int argc, char *argv[])
         Up.evaluate();
         const vectorField Uc(Up.patchInternalField());
         const vectorField n(p.nf());
+        const scalarField ThetaC(Theta.boundaryField()[patchi].patchInternalField());
+        const scalarField pfC(pf.boundaryField()[patchi].patchInternalField());
 
         forAll(p, facei)
         {
@@ -76,10 +84,13 @@ int main(int argc, char *argv[])
                 << ' ' << alpha1.boundaryField()[patchi][facei]
                 << ' ' << gs0.boundaryField()[patchi][facei]
                 << ' ' << Theta.boundaryField()[patchi][facei]
+                << ' ' << ThetaC[facei]
                 << ' ' << nut.boundaryField()[patchi][facei]
                 << ' ' << nuFric.boundaryField()[patchi][facei]
                 << ' ' << p.deltaCoeffs()[facei]
-                << ' ' << f[facei];
+                << ' ' << f[facei]
+                << ' ' << pfC[facei]
+                << ' ' << rho.boundaryField()[patchi][facei];
             for (const vector& v : {Uold[patchi][facei], Uc[facei], n[facei], Up[facei]})
             {
                 Info<< ' ' << v.x() << ' ' << v.y() << ' ' << v.z();
