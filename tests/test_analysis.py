@@ -130,3 +130,21 @@ def test_correlated_batches_inflate_the_error_to_honest_coverage():
     assert lag1_autocorrelation(np.array([1.0, -1.0] * 5)) < -0.5
     assert autocorrelation_inflation(-0.5) == 1.0
     assert autocorrelation_inflation(0.99) == pytest.approx(3.0)
+
+
+def test_batch_means_that_wander_and_return_are_not_steady():
+    # issue 16: 220 -> 450 -> 220 g/s over the window, no net linear trend
+    rng = np.random.default_rng(3)
+    t = np.arange(1, 4001) * 1e-3
+    W = np.where((t > 1.33) & (t < 2.66), 0.450, 0.220) + rng.normal(0, 0.01, t.size)
+    w = steady_window(t, W, min_window_s=1.5)
+    assert not w.steady and not w.stationary
+    assert "thirds" in w.reason
+
+
+def test_noisy_constant_rate_is_stationary():
+    rng = np.random.default_rng(4)
+    t = np.arange(1, 4001) * 1e-3
+    w = steady_window(t, 0.14 + rng.normal(0, 0.02, t.size), min_window_s=1.5)
+    assert w.steady and w.stationary and w.reason == ""
+    assert len(w.thirds_kg_s) == 3 and all(e > 0 for e in w.thirds_err_kg_s)

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from . import REPO, outlet, series
+from .cap import case_cap_stats
 from .analysis import batch_means, cumulative, mass_balance, steady_window
 from .case import read_scene
 from .geometry import fill_volume_m3, mesh_fraction
@@ -123,6 +124,10 @@ def analyze(case: Path) -> dict:
         "commit": _commit(),
     }
     results.update(_flow_keys(case, scene, window))
+    try:
+        results["viscosity_cap"] = case_cap_stats(case, scene.granular.max_nut_m2_s)
+    except (FileNotFoundError, ValueError) as err:  # nothing written after t = 0
+        results["viscosity_cap"] = {"error": str(err)}
     old = case / RESULTS_JSON
     merged = json.loads(old.read_text()) if old.exists() else {}
     merged.update(results)
