@@ -24,3 +24,14 @@ def test_beverloo_order_of_magnitude_for_the_reference_silo():
     W = beverloo_kg_s(0.020, 0.001, 0.62 * 2500)
     assert 0.12 < W < 0.20
     assert beverloo_kg_s(0.001, 0.001, 1500) == 0.0
+
+
+def test_jenike_conical_boundary():
+    from hopperfoam.laws import jenike_conical_mass_flow_limit_deg as lim
+    # d_e = 30 deg: arccos(0.5)/2 = 30 deg, so theta_c = 60 - delta_w
+    assert lim(15.3, 30.0) == pytest.approx(44.7)
+    # a rougher wall or a less frictional material narrows the mass-flow range
+    assert lim(17.7, 30.0) < lim(15.3, 30.0)
+    assert lim(15.3, 25.0) > lim(15.3, 30.0)
+    with pytest.raises(ValueError, match="internal_friction"):
+        lim(15.3, 10.0)

@@ -1,14 +1,17 @@
-"""Error against run time (issue 6 A): a ladder of mesh levels and Courant limits per angle.
+"""Error against run time: a ladder of mesh levels and Courant limits per angle.
 
-For each angle: smoke, coarse and medium meshes (the cell size at the orifice
-halving each step: R/4, R/8, R/16) at maxCo = 0.3, and the middle (coarse)
-mesh again at maxCo = 0.15.  Per run: cells, time steps, simulated time to
-the steady window, wall time, cost per cell-step, W, W_err, gamma, a, b.
-Reference per angle: the Richardson extrapolation of the three meshes where
-they converge monotonically (with the observed order), else the finest mesh
-(the table says which).  Writes validation/error_vs_runtime.{csv,md,png}.
+For each angle: coarse, medium and fine meshes (the cell size at the orifice
+2, 1.4 and 1 particle diameters: each step refines by sqrt 2) at maxCo = 0.3,
+and the middle (medium) mesh again at maxCo = 0.15.  A two-fluid model
+averages over grains, so the ladder stops at 1 d; the subgrain rung (0.5 d,
+``--subgrain``) is a check beyond the model's validity, not a reference.
+Per run: cells, time steps, simulated time to the steady window, wall time,
+cost per cell-step, W, W_err, gamma, a, b.  Reference per angle: the
+Richardson extrapolation of the three valid meshes where they converge
+monotonically (with the observed order), else the finest mesh (the table says
+which).  Writes validation/error_vs_runtime.{csv,md,png}.
 
-    .venv/bin/python validation/error_vs_runtime.py [--alphas 90 60 30 10] [-j 2]
+    .venv/bin/python validation/error_vs_runtime.py [--alphas 90 60 30 10] [-j 2] [--subgrain]
 """
 
 from __future__ import annotations
@@ -24,14 +27,14 @@ from hopperfoam import sweep
 from hopperfoam.report import RESULTS_JSON
 
 HERE = Path(__file__).resolve().parent
-LADDER = [("smoke", 0.3), ("coarse", 0.3), ("medium", 0.3), ("coarse", 0.15)]
-FINE = ("fine", 0.3)
-"""Used where it exists (run by hand: too costly for every angle); then the
-reference comes from the three finest meshes.  The 60 deg fine rung was run with
-a 0.6 s steady window (the table shows each run's window):
-    .venv/bin/hopperfoam all --alpha 60 --level fine --set numerics.max_co=0.3
-        --set numerics.max_alpha_co=0.3 --set run.steady_min_window_s=0.6
-        --out runs/error_vs_runtime/alpha60_fine_co0.3"""
+LADDER = [("coarse", 0.3), ("medium", 0.3), ("fine", 0.3), ("medium", 0.15)]
+MESHES = ("coarse", "medium", "fine")
+"""The valid meshes (cells >= 1 d), coarsest first."""
+REFINEMENT = 2.0 ** 0.5
+"""Ratio of the orifice cell sizes of neighbouring meshes (2, 1.4, 1 d)."""
+FINE = ("subgrain", 0.3)
+"""Beyond the model's validity (0.5 d): shown where it was run (--subgrain), never
+the reference."""
 FIELDS = ["alpha_deg", "level", "max_co", "status", "cells", "time_steps", "t_steady_start_s",
           "t_steady_end_s", "sim_time_s", "wall_time_s", "cpu_time_s", "cost_us_per_cell_step",
           "W_g_s", "W_err_g_s", "W_ref_g_s", "rel_error", "reference", "observed_order", "gamma_integral", "a", "b",
@@ -42,13 +45,17 @@ def name(alpha: float, level: str, co: float) -> str:
     return f"alpha{alpha:g}_{level}_co{co:g}"
 
 
-def run(alphas, work: Path, jobs: int) -> list[sweep.Case]:
+def run(alphas, work: Path, jobs: int, subgrain: bool = False,
+        extra: list[str] = ()) -> list[sweep.Case]:
     cases = []
     for a in alphas:
-        for level, co in LADDER:
+        for level, co in LADDER + ([FINE] if subgrain else []):
+            num = {"max_co": co, "max_alpha_co": co}
+            if level == FINE[0]:
+                num["allow_subgrain_cells"] = "true"
             cases.append(sweep.Case(a, work / name(a, level, co), work / f"{name(a, level, co)}.log",
-                                    extra=["--level", level, *sweep.set_args(
-                                        "numerics", {"max_co": co, "max_alpha_co": co})]))
+                                    extra=["--level", level, *sweep.set_args("numerics", num),
+                                           *extra]))
     # resumable: finished rungs are kept; the level given to run_cases is overridden
     # per case by its own --level
     sweep.run_cases(sweep.unfinished(cases), "coarse", jobs, resume=True)
@@ -78,7 +85,7 @@ def rows_of(alphas, work: Path) -> list[dict]:
                    "commit": r.get("commit", "")}
             by[(level, co)] = row
             rows.append(row)
-        meshes = [lv for lv in ("smoke", "coarse", "medium", "fine")
+        meshes = [lv for lv in MESHES
                   if (lv, 0.3) in by and math.isfinite(by[(lv, 0.3)]["W_g_s"])][-3:]
         if len(meshes) == 3:
             e2, e3 = (by[(lv, 0.3)]["W_err_g_s"] for lv in meshes[1:])
@@ -95,8 +102,8 @@ def rows_of(alphas, work: Path) -> list[dict]:
 
 
 def reference(W1: float, W2: float, W3: float, err23: float = 0.0) -> tuple[float, str, float]:
-    """(W_ref, how, observed order) from three meshes refined by 2 each step
-    (W1 coarsest).  Richardson where the differences shrink with one sign; the
+    """(W_ref, how, observed order) from three meshes refined by REFINEMENT each
+    step (W1 coarsest).  Richardson where the differences shrink with one sign; the
     finest mesh where its change from the second is within ``err23`` (twice the
     combined statistical error of the two)."""
     if not all(math.isfinite(w) for w in (W1, W2, W3)):
@@ -108,8 +115,8 @@ def reference(W1: float, W2: float, W3: float, err23: float = 0.0) -> tuple[floa
         return W3, "converged (medium = coarse)", math.inf
     ratio = d12 / d23
     if ratio > 1.0:  # monotone and converging
-        p = math.log(ratio) / math.log(2.0)
-        return W3 + d23 / (2.0**p - 1.0), "Richardson (monotone)", p
+        p = math.log(ratio) / math.log(REFINEMENT)
+        return W3 + d23 / (REFINEMENT**p - 1.0), "Richardson (monotone)", p
     kind = "oscillatory" if ratio < 0 else "monotone but not converging"
     return W3, f"medium mesh ({kind}: no extrapolation)", math.nan
 
@@ -152,7 +159,7 @@ def write(rows: list[dict], out: Path, command: str) -> None:
                 {q["level"] for q in rows if q["alpha_deg"] == r["alpha_deg"] and _is_reference(q)}]
     for tol in (0.05, 0.02):
         ok = {}
-        for key in LADDER + [FINE]:
+        for key in LADDER:
             mine = [r for r in measured if (r["level"], r["max_co"]) == key]
             if mine and all(r["rel_error"] <= tol for r in mine):
                 ok[key] = mine
@@ -177,8 +184,8 @@ def plot(rows: list[dict], path: Path) -> None:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(7, 5))
-    marks = {("smoke", 0.3): "o", ("coarse", 0.3): "s", ("medium", 0.3): "^", ("coarse", 0.15): "D",
-             ("fine", 0.3): "v"}
+    marks = {("coarse", 0.3): "s", ("medium", 0.3): "^", ("fine", 0.3): "v",
+             ("medium", 0.15): "D", ("subgrain", 0.3): "x"}
     for i, a in enumerate(sorted({r["alpha_deg"] for r in rows})):
         mine = [r for r in rows if r["alpha_deg"] == a and math.isfinite(r["rel_error"])
                 and r["rel_error"] > 0]
@@ -196,7 +203,8 @@ def plot(rows: list[dict], path: Path) -> None:
     ax.set_yscale("log")
     ax.set_xlabel("solver CPU time [s] (one core)")
     ax.set_ylabel("|W - W_ref| / W_ref")
-    ax.set_title("o smoke, s coarse, ^ medium, v fine (maxCo 0.3); D coarse maxCo 0.15\n"
+    ax.set_title("s coarse 2 d, ^ medium 1.4 d, v fine 1 d (maxCo 0.3); D medium maxCo 0.15; "
+                 "x subgrain 0.5 d\n"
                  "hollow: on the reference's own mesh (time-step error only)", fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -210,11 +218,16 @@ def main() -> int:
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--work", type=Path, default=Path("runs/error_vs_runtime"))
     ap.add_argument("--out", type=Path, default=HERE / "error_vs_runtime.csv")
+    ap.add_argument("--subgrain", action="store_true",
+                    help="also the 0.5 d rung (beyond the model's validity; never the reference)")
+    ap.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
+                    help="scene override of every rung (e.g. a model variant)")
     ap.add_argument("--report-only", action="store_true",
                     help="tabulate the finished rungs, run nothing (a failed rung stays failed)")
     args = ap.parse_args()
     if not args.report_only:
-        run(args.alphas, args.work, args.jobs)
+        run(args.alphas, args.work, args.jobs, args.subgrain,
+            [a for s in args.set for a in ("--set", s)])
     rows = rows_of(args.alphas, args.work)
     write(rows, args.out, ".venv/bin/python validation/error_vs_runtime.py " + " ".join(sys.argv[1:]))
     print(args.out.with_suffix(".md").read_text())

@@ -58,6 +58,8 @@ def scene_entries(scene: Scene) -> list[tuple[str, str, str]]:
         ("wallFrictionAngle", f"{gran.wall_friction_angle_deg:g}",
          "angle of wall friction delta_w of the Johnson-Jackson wall, deg"),
         ("eWall", f"{gran.e_wall:g}", "particle-wall restitution coefficient"),
+        ("thetaConduction", "on" if gran.theta_conduction else "off",
+         "spread the algebraic Theta over the conduction length"),
         ("meanFreePath", f"{gran.mean_free_path_max_d * mat.d_p_m:g}",
          f"largest mean free path of the kinetic transport, m "
          f"({gran.mean_free_path_max_d:g} d; 0 = unlimited)"),

@@ -20,3 +20,21 @@ def beverloo_kg_s(D_m: float, d_p_m: float, rho_bulk_kg_m3: float, C: float = 0.
                   k: float = 1.5, g_m_s2: float = 9.81) -> float:
     """Beverloo: W = C rho_B sqrt(g) (D - k d)^2.5 (D the orifice diameter)."""
     return C * rho_bulk_kg_m3 * math.sqrt(g_m_s2) * max(D_m - k * d_p_m, 0.0) ** 2.5
+
+
+def jenike_conical_mass_flow_limit_deg(wall_friction_angle_deg: float,
+                                       internal_friction_angle_deg: float) -> float:
+    """Largest conical-hopper half-angle (from the vertical) that still gives mass
+    flow: Jenike's boundary for a conical hopper in the closed form of Arnold &
+    McLean (1976), theta_c = 90 - arccos[(1 - sin d_e)/(2 sin d_e)]/2 - delta_w
+    (d_e the effective angle of internal friction, delta_w the angle of wall
+    friction, degrees).  Above it stagnant zones appear (funnel flow).  Seed 000
+    (ch. 4) quotes Jenike's plane-hopper limit min(90 - delta_w, 60) deg, and
+    reports that with a vertical bin on top stagnant material appears earlier."""
+    de = math.radians(internal_friction_angle_deg)
+    arg = (1.0 - math.sin(de)) / (2.0 * math.sin(de))
+    if not (0.0 < internal_friction_angle_deg < 90.0) or arg > 1.0:
+        raise ValueError(f"internal_friction_angle_deg = {internal_friction_angle_deg}: "
+                         "Jenike's conical boundary needs an effective angle of internal "
+                         "friction between about 19.5 and 90 deg")
+    return 90.0 - 0.5 * math.degrees(math.acos(arg)) - wall_friction_angle_deg

@@ -216,6 +216,12 @@ class Granular:
     and the algebraic Theta blow up in the near-empty cells below the orifice.
     10 d is the orifice radius of the reference experiment (R = 10 mm); the
     limiter acts below phi ~ 0.01 and leaves phi > 0.12 within 1 %."""
+    theta_conduction: bool = False
+    """Spread the algebraic granular temperature over the conduction length
+    (about 1.4 d in a dense bed): the linearised, convection-free Theta equation
+    with Gidaspow's conductivity (tools/native/kineticTheory).  Without it the
+    algebraic Theta follows the local strain rate, which at the orifice edge grows
+    as the cells shrink."""
     max_nut_m2_s: float = 1.0
     """Cap of the frictional (Schaeffer) kinematic viscosity.  10 m2/s made the
     PIMPLE outer correctors diverge within one step (coarse 50 deg cone at
@@ -242,6 +248,10 @@ class Granular:
                 "wall_friction_angle_deg > 0 needs the frictional pressure that "
                 "kinetic_theory = 'ChialvoSundaresanKineticTheory' provides: select it, or set "
                 "granular.wall_friction_angle_deg=0")
+        if self.theta_conduction and self.kinetic_theory != "ChialvoSundaresanKineticTheory":
+            raise SceneError(
+                "theta_conduction = true is part of the project's ChialvoSundaresanKineticTheory: "
+                "select it, or set granular.theta_conduction=false")
         if self.mean_free_path_max_d > 0 and self.kinetic_theory != "ChialvoSundaresanKineticTheory":
             raise SceneError(
                 "mean_free_path_max_d > 0 is a limiter of the project's "

@@ -67,6 +67,7 @@ ChialvoSundaresanKineticTheory::ChialvoSundaresanKineticTheory
     residualAlpha_("residualAlpha", dimless, coeffDict_),
     maxNut_("maxNut", dimViscosity, 1000, coeffDict_),
     meanFreePathMax_("meanFreePathMax", dimLength, 0, coeffDict_),
+    conduction_(coeffDict_.lookupOrDefault<Switch>("conduction", false)),
     writeDiagnostics_(coeffDict_.lookupOrDefault<Switch>("writeDiagnostics", false)),
     Theta_
     (
@@ -122,6 +123,14 @@ void ChialvoSundaresanKineticTheory::readCoeffs()
     alphaMax_.readIfPresent(coeffDict_);
     alphaMinFriction_.readIfPresent(coeffDict_);
     meanFreePathMax_.readIfPresent(coeffDict_);
+    conduction_ = coeffDict_.lookupOrDefault<Switch>("conduction", false);
+    if (conduction_ && coeffDict_.get<word>("conductivityModel") != "Gidaspow")
+    {
+        FatalIOErrorInFunction(coeffDict_)
+            << "conduction on uses Gidaspow's conductivity (its dilute term is limited "
+            << "with the mean free path): set conductivityModel Gidaspow, or conduction off"
+            << exit(FatalIOError);
+    }
     eDissipation_.value() = effectiveRestitution(e_.value(), muParticle_.value());
     if (meanFreePathMax_.value() < 0)
     {
@@ -153,7 +162,8 @@ void ChialvoSundaresanKineticTheory::readCoeffs()
     }
     Info<< typeName << ": e = " << e_.value() << " (pressure, viscosities, conductivity), "
         << "e_eff = " << eDissipation_.value() << " (collisional dissipation), "
-        << "mean free path limit " << meanFreePathMax_.value() << " m (0: none)" << endl;
+        << "mean free path limit " << meanFreePathMax_.value() << " m (0: none), "
+        << "conduction " << (conduction_ ? "on" : "off") << endl;
 }
 
 
@@ -328,7 +338,38 @@ void ChialvoSundaresanKineticTheory::correct()
     Theta_.max(0);
     Theta_.min(100);
 
-    kappa_ = conductivityModel_->kappa(alpha, Theta_, gs0_, rho, da, e);
+    // kappa/sqrt(Theta): the conductivity at unit temperature (kappa ~ sqrt(Theta))
+    volScalarField kappaByRootTheta
+    (
+        conductivityModel_->kappa
+        (
+            alpha,
+            volScalarField::New("ThetaUnit", U_.mesh(), dimensionedScalar("one", sqr(dimVelocity), 1.0))(),
+            gs0_, rho, da, e
+        )/dimensionedScalar("one", dimVelocity, 1.0)
+    );
+    if (meanFreePathMax_.value() > 0 && coeffDict_.get<word>("conductivityModel") == "Gidaspow")
+    {
+        // Gidaspow's alpha-independent (dilute streaming) conduction, limited by f_l
+        kappaByRootTheta -= (1.0 - fl)*rho*da*(25.0/64.0)*sqrtPi/((1.0 + e)*gs0_);
+    }
+    if (conduction_)
+    {
+        // the linearised, convection-free Theta equation: a Helmholtz filter of
+        // the algebraic Theta over the conduction length
+        const volScalarField ThetaAlgebraic("ThetaAlgebraic", Theta_);
+        const volScalarField a(K4*max(sqr(alpha), residualAlpha_));
+        fvScalarMatrix ThetaEqn
+        (
+            fvm::Sp(a, Theta_) - fvm::laplacian(kappaByRootTheta, Theta_) == a*ThetaAlgebraic
+        );
+        ThetaEqn.relax();
+        ThetaEqn.solve();
+        Theta_.max(0);
+        Theta_.min(100);
+    }
+
+    kappa_ = kappaByRootTheta*sqrt(Theta_);
     nut_ = viscosityModel_->nu(alpha, Theta_, gs0_, rho, da, e);
     if (meanFreePathMax_.value() > 0)
     {

@@ -28,6 +28,8 @@
       muParticle       0.577;    // mu in e_eff (seed 002: tan 30 deg)
       alphaMax, alphaMinFriction, residualAlpha, maxNut  as kineticTheory
       meanFreePathMax  0.01;     // m, L below; 0 or absent: unlimited (v1912)
+      conduction       off;      // on: spread the algebraic Theta over the
+                                 // conduction length (below)
       writeDiagnostics off;      // on: also write gs0, g0prime, pf, pfPrime
 
   The dilute limit.  The kinetic (streaming) transport of the theory is a
@@ -48,6 +50,23 @@
   finite there.  Needs viscosityModel Gidaspow (its dilute term is the one
   subtracted).  pf.particles (the frictional pressure) is always kept, for
   the Johnson-Jackson wall friction.
+
+  Conduction.  The algebraic temperature drops the conduction of the Theta
+  equation, so Theta follows the local strain rate: Theta ~ d^2 gammaDot^2,
+  and at the orifice edge, where gammaDot ~ v/h, it grows as the cells
+  shrink.  With conduction on, the steady, convection-free Theta equation
+  0 = div(kappa grad Theta) + P(Theta) - gamma(Theta) is solved linearised
+  about the algebraic value Theta_a (P = gamma there; P ~ sqrt(Theta),
+  gamma ~ Theta^1.5, so d(gamma - P)/dTheta = gamma/Theta = K4 alpha^2
+  sqrt(Theta)):
+
+      K4 alpha^2 Theta - div((kappa/sqrt(Theta)) grad Theta) = K4 alpha^2 Theta_a,
+
+  a Helmholtz filter of Theta_a over the conduction length
+  l_c = sqrt(kappa/(K4 alpha^2 sqrt(Theta))), about 1.4 d in a dense bed
+  (Gidaspow's kappa; independent of Theta).  Its kinetic, alpha-independent
+  term carries the mean-free-path factor f_l as the viscosity does.  Needs
+  conductivityModel Gidaspow and a solver entry for Theta.* in fvSolution.
 \*---------------------------------------------------------------------------*/
 
 #ifndef hopperfoamChialvoSundaresanKineticTheory_H
@@ -96,6 +115,8 @@ class ChialvoSundaresanKineticTheory
     dimensionedScalar maxNut_;
     //- Largest mean free path of the kinetic transport [m] (0: unlimited)
     dimensionedScalar meanFreePathMax_;
+    //- Spread the algebraic Theta over the conduction length
+    Switch conduction_;
     Switch writeDiagnostics_;
 
     volScalarField Theta_;
