@@ -29,7 +29,11 @@ def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
     path = tmp_path / "W_alpha.csv"
     sweep.write_csv(rows, path)
     got = {float(r["alpha_deg"]): r for r in csv.DictReader(open(path))}
-    assert got[90.0]["status"] == "done" and float(got[90.0]["W_over_W90"]) == 1.0
+    assert got[90.0]["status"] == "done"
+    if by[90].results["steady"]:
+        assert float(got[90.0]["W_over_W90"]) == 1.0
+    else:  # 0.2 s of start-up: a window that is not steady is no W (issue 16)
+        assert math.isnan(float(got[90.0]["W_g_s"])) and "not steady" in got[90.0]["reason"]
     assert got[30.0]["status"] == "failed" and math.isnan(float(got[30.0]["W_g_s"]))
     assert float(got[30.0]["brown_richards_ratio"]) == pytest.approx(1.098, abs=1e-3)
     sweep.write_markdown(rows, tmp_path / "W_alpha.md", "hopperfoam sweep", 1.0)
@@ -37,7 +41,9 @@ def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
     row90 = next(line for line in md.splitlines() if line.startswith("| 90 | done |"))
     assert "| smoke |" in row90 and float(row90.split("|")[-2]) > 0  # the run's CPU seconds
     assert "alpha = 30 failed: " in md
-    assert "| 90 | 1.000 | 1.000 | 1.000 | 1.000 | 1.000 |" in md  # the Eq. 7 split
+    if not by[90].results["steady"]:
+        assert "- alpha = 90 deg: not steady" in md
+    assert "| 90 | 1.000 | 1.000 | 1.000 | 1.000 |" in md  # the Eq. 7 split
     sweep.plot(rows, tmp_path / "W_alpha.png", "test")
     assert (tmp_path / "W_alpha.png").stat().st_size > 10_000
 

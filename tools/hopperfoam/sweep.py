@@ -19,7 +19,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import REPO
-from .laws import brown_richards_ratio
+from .laws import brown_richards_ratio, jenike_conical_mass_flow_limit_deg
+from .scene import WALL_FRICTION_BAND_DEG
 from .report import RESULTS_JSON
 
 ANGLES_DEG = (90, 80, 70, 60, 50, 40, 30, 20, 10)
@@ -209,6 +210,29 @@ def table(cases: list[Case]) -> list[dict]:
     return rows
 
 
+INTERNAL_FRICTION_BAND_DEG = (25.0, 30.0)
+"""Effective angle of internal friction of glass beads: seed 000 Table I (25 deg)
+and seed 002 Table 2 (30 deg)."""
+
+
+def jenike_band_deg() -> tuple[float, float]:
+    """Jenike's conical mass-flow boundary over the measured wall friction
+    (WALL_FRICTION_BAND_DEG) and internal friction (INTERNAL_FRICTION_BAND_DEG):
+    (lowest, highest) half-angle below which mass flow is expected."""
+    limits = [jenike_conical_mass_flow_limit_deg(dw, de) for dw in WALL_FRICTION_BAND_DEG
+              for de in INTERNAL_FRICTION_BAND_DEG]
+    return min(limits), max(limits)
+
+
+def jenike_expectation(alpha_deg: float) -> str:
+    """mass flow / funnel flow / either (inside the band) by Jenike's boundary;
+    the flat silo is funnel flow."""
+    lo, hi = jenike_band_deg()
+    if alpha_deg >= 90.0 or alpha_deg > hi:
+        return "funnel flow"
+    return "mass flow" if alpha_deg < lo else "either (band)"
+
+
 def write_csv(rows: list[dict], path: Path, fields: list[str] = FIELDS) -> None:
     """Rows as CSV, floats with 6 significant digits."""
     with open(path, "w", newline="") as fh:
@@ -277,8 +301,8 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
         "a = 0.35, b = 0.1, gamma = 1.2):",
         "",
         "| alpha (deg) | a | b | phi_c | v_c (m/s) | gamma (integral) | gamma (v_c²/2gR) "
-        "| Eq. 7 / measured W | flow |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| Eq. 7 / measured W | flow | Jenike |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         if r["status"] != "done" or not math.isfinite(r.get("a", math.nan)):
@@ -286,7 +310,15 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
         lines.append(
             f"| {r['alpha_deg']:g} | {r['a']:.3f} +- {r['a_err']:.3f} | {r['b']:.3f} +- "
             f"{r['b_err']:.3f} | {r['phi_c']:.3f} | {r['v_c_m_s']:.3f} | {r['gamma_integral']:.3f} | "
-            f"{r['gamma_vc']:.3f} | {r['W_eq7_over_measured']:.3f} | {r['flow_regime']} |")
+            f"{r['gamma_vc']:.3f} | {r['W_eq7_over_measured']:.3f} | {r['flow_regime']} | "
+            f"{jenike_expectation(r['alpha_deg'])} |")
+    lo, hi = jenike_band_deg()
+    lines += ["", f"Jenike: the conical mass-flow boundary (laws.jenike_conical_mass_flow_limit_deg, "
+              f"Arnold & McLean's closed form) is {lo:.1f}-{hi:.1f} deg over wall friction "
+              f"{WALL_FRICTION_BAND_DEG[0]:g}-{WALL_FRICTION_BAND_DEG[1]:g} deg (seed 000 Table I) and "
+              f"internal friction {INTERNAL_FRICTION_BAND_DEG[0]:g}-{INTERNAL_FRICTION_BAND_DEG[1]:g} deg "
+              "(seed 000 Table I, seed 002); 'flow' is the model's own verdict (a stagnant point "
+              "on a wall: funnel flow)."]
     lines += [
         "",
         "W/W90 split by Eq. 7 into the outlet centre speed, the outlet centre solid fraction "
