@@ -98,7 +98,8 @@ def test_calibration_corrects_the_level_offset_and_resumes(tmp_path):
     early = []
     rec = calibrate.calibrate(tmp_path, "fine", names, runner=fake_runner,
                               out=open("/dev/null", "w"), screen_level="medium",
-                              switches=("drag",), on_chosen=lambda r: early.append(dict(r)))
+                              switches=("drag",), on_chosen=lambda r: early.append(dict(r)),
+                              probed=("specularity",))
     first = fake_runner.count
     # the chosen set was handed out before the check over R ran
     assert len(early) == 1 and early[0]["check"] == {} and early[0]["chosen"] == rec["chosen"]
@@ -121,7 +122,7 @@ def test_calibration_corrects_the_level_offset_and_resumes(tmp_path):
     assert rec["switches"]["drag"]["W_g_s"] == pytest.approx(DRAG_SHIFT)
     # a second call reuses every finished run
     calibrate.calibrate(tmp_path, "fine", names, runner=fake_runner, out=open("/dev/null", "w"),
-                        screen_level="medium", switches=("drag",))
+                        screen_level="medium", switches=("drag",), probed=("specularity",))
     assert fake_runner.count == first
 
 
@@ -243,3 +244,10 @@ def test_the_check_over_r_fails_loudly_on_a_large_k_and_a_gamma_trend():
     assert v.startswith("check over R FAILED")
     assert "k = 2.71 +- 0.09 d outside [1, 2] d" in v
     assert "0.74 at R = 6 mm" in v and "1.51 at R = 15 mm" in v and "1.26" not in v.split("(")[1]
+
+
+def test_by_default_only_what_the_flat_silo_identifies_is_fixed():
+    # issue 16: the wall (specularity, e_wall, wall friction) is not fitted to W90
+    assert set(calibrate.DEFAULT_PARAMETERS) == {"Fr0_Pa", "phi_min"}
+    assert "wall_friction_angle_deg" not in calibrate.PARAMETERS
+    assert calibrate.PROBED == ()

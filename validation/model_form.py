@@ -41,6 +41,17 @@ VARIANTS: dict[str, tuple[str, dict]] = {
     "all": ("JJ wall + dilute limiter + maxNut 10",
             {"wall_model": "JohnsonJackson", "wall_friction_angle_deg": 15.3,
              "mean_free_path_max_d": 10.0, "max_nut_m2_s": 10.0}),
+    "all, cap 100": ("all, with maxNut 100 m2/s (item 3: how far the cap can go)",
+                     {"wall_model": "JohnsonJackson", "wall_friction_angle_deg": 15.3,
+                      "mean_free_path_max_d": 10.0, "max_nut_m2_s": 100.0}),
+    "all + conduction": ("all, with the algebraic Theta spread over the conduction length "
+                         "(item 2)",
+                         {"wall_model": "JohnsonJackson", "wall_friction_angle_deg": 15.3,
+                          "mean_free_path_max_d": 10.0, "max_nut_m2_s": 10.0,
+                          "theta_conduction": True}),
+    "all, no drag": ("all, without air drag (item 4: seed 002 had none)",
+                     {"wall_model": "JohnsonJackson", "wall_friction_angle_deg": 15.3,
+                      "mean_free_path_max_d": 10.0, "max_nut_m2_s": 10.0, "drag": "none"}),
 }
 FIELDS = ["variant", "alpha_deg", "W_g_s", "W_err_g_s", "W_over_W90", "W_over_W90_err",
           "brown_richards", "steady", "retries", "U_max_m_s", "cells", "cpu_s", "status"]
@@ -50,9 +61,15 @@ def values_of(variant: str) -> dict:
     return {**BEFORE, **VARIANTS[variant][1]}
 
 
+def _arg(v) -> str | float:
+    return ("true" if v else "false") if isinstance(v, bool) else v
+
+
 def case_of(work: Path, variant: str, alpha: float, level: str) -> sweep.Case:
-    extra = ["--calibration", "none", *sweep.set_args("granular", values_of(variant))]
-    name = f"{variant.replace(' ', '_')}/alpha{alpha:g}_{level}"
+    values = {k: _arg(v) for k, v in values_of(variant).items()}
+    extra = ["--calibration", "none", *sweep.set_args("granular", values)]
+    folder = "".join(ch if ch.isalnum() else "_" for ch in variant).strip("_")
+    name = f"{folder}/alpha{alpha:g}_{level}"
     return sweep.Case(alpha, work / name, work / f"{name}.log", extra=extra)
 
 

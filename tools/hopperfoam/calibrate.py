@@ -100,7 +100,18 @@ PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
               "particle-wall restitution: seed 002 gives none; glass on perspex or steel "
               "0.7-0.95"),
 )}
-"""What may be calibrated, with its physically defensible range and where that comes from."""
+"""What the calibration engine can fix, with its physically defensible range and where
+that comes from (DEFAULT_PARAMETERS: what it fixes unless told otherwise)."""
+
+DEFAULT_PARAMETERS: tuple[str, ...] = ("Fr0_Pa", "phi_min")
+"""Only what the flat silo identifies (issue 16): its two measurements (W90,
+phi_b) move with the frictional pressure (Fr0, phi_min).  Not the wall: the
+specularity stays at seed 002's 0.1 (Table 2), since the flat silo cannot tell
+0.01 from 0.5 (issue 8's probe: W90 130.04 +- 0.17 against 129.95 +- 0.25 g/s)
+and with the Coulomb wall its collisional part is a small share of the wall
+stress; the angle of wall friction is a material property measured in a shear
+cell (scene.WALL_FRICTION_BAND_DEG), never fitted to W; e_wall enters only the
+JohnsonJacksonBalance wall, no longer the default."""
 
 SWITCHES: dict[str, tuple[str, str]] = {
     "drag": ("GidaspowErgunWenYu", "none"),
@@ -133,7 +144,7 @@ SWITCH_MARGIN = 1.0
 """A switch's alternative is chosen only if it lowers the surrogate's J by more
 than this (one unit: one standard error squared); otherwise the default stays."""
 
-PROBED = ("specularity",)
+PROBED: tuple[str, ...] = ()
 """Calibrated parameters the hopper angles hang on (validation/sensitivity.md: a
 smooth wall, specularity 0.01, moves W30/W90 by +0.27 at medium) while the flat
 silo may hardly feel them: the chosen set is run again at the calibration level

@@ -211,7 +211,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="resolution of the screening runs, which only rank the parameters "
                         "and shape the surrogate (default %(default)s)")
     p.add_argument("--parameters", nargs="+", default=None, metavar="NAME",
-                   help="parameters to screen (default: all of tools/hopperfoam/calibrate.py "
+                   help="parameters to fix (default: what the flat silo identifies, "
+                        "tools/hopperfoam/calibrate.py DEFAULT_PARAMETERS: Fr0_Pa phi_min; any of "
                         "PARAMETERS)")
     p.add_argument("--check-R", type=float, nargs="*", default=None, metavar="M",
                    help="orifice radii in m of the check over R (default 0.006 0.008 0.012 "
@@ -350,7 +351,8 @@ def _dispatch(args: argparse.Namespace) -> int:
         from . import calibrate
         from .report import _commit
 
-        names = _known("--parameters", args.parameters, calibrate.PARAMETERS)
+        names = _known("--parameters", args.parameters or list(calibrate.DEFAULT_PARAMETERS),
+                       calibrate.PARAMETERS)
         command = "hopperfoam " + " ".join(sys.argv[1:])
 
         def write(record: dict) -> None:
