@@ -34,3 +34,16 @@ def test_the_cases_change_what_they_describe():
     assert by["R_15mm"].geometry.R_m == 0.015
     alt = by["seed_alt_30"].granular
     assert (alt.phi_min, alt.phi_max, alt.specularity) == (0.57, 0.62, 0.2)
+
+
+def test_the_wall_and_dilute_cases_of_issue_16():
+    by = {c.name: scene_of(c) for c in stability.CASES}
+    assert by["smooth_wall_20"].granular.wall_friction_angle_deg == 0
+    assert by["smooth_wall_20"].granular.specularity == 0.01
+    assert by["rough_wall_10"].granular.wall_friction_angle_deg == 17.7
+    assert by["no_drag_30"].granular.drag == "none"
+    # the small orifice runs on its own, finer level: 2.5 d smoke cells would
+    # leave 2 cells across R = 5 mm
+    case = next(c for c in stability.CASES if c.name == "R_5d")
+    assert case.level == "fine" and scene_of(case, ["--level", case.level]).h0_m == 1e-3
+    assert "not steady" in stability.STABLE

@@ -31,6 +31,14 @@ class StiffCase:
     alpha_deg: float
     options: tuple[str, ...] = ()
     R_m: float | None = None
+    level: str | None = None
+    """Its own mesh level (None: the suite's), e.g. where the suite's cells would
+    leave fewer than scene.MIN_ORIFICE_CELLS across a small orifice."""
+
+
+STABLE = ("stable", "not steady")
+"""Monitor verdicts of a run that neither crashed nor diverged ("not steady": it
+ran through, but its W window is not steady: a statement about W, not stability)."""
 
 
 def _set(**fields) -> tuple[str, ...]:
@@ -47,7 +55,8 @@ CASES = (
               _set(granular__alpha_delta_min=0.005)),
     StiffCase("courant_x2", "twice the Courant limits, maxCo = maxAlphaCo = 0.6 (30 deg)", 30,
               _set(numerics__max_co=0.6, numerics__max_alpha_co=0.6)),
-    StiffCase("R_5d", "small orifice R = 5 d = 5 mm (flat)", 90, R_m=0.005),
+    StiffCase("R_5d", "small orifice R = 5 d = 5 mm (flat, 1 d cells)", 90, R_m=0.005,
+              level="fine"),
     StiffCase("R_15mm", "large orifice R = 15 mm (flat; diverged at 0.09 s in the coarse "
               "orifice-size study)", 90, R_m=0.015),
     StiffCase("seed_alt_30", "seed 002's alternative set phi_min 0.57, phi_max 0.62, "
@@ -55,6 +64,14 @@ CASES = (
               _set(granular__phi_min=0.57, granular__phi_max=0.62, granular__specularity=0.2)),
     StiffCase("seed_alt_60", "the same alternative set at 60 deg", 60,
               _set(granular__phi_min=0.57, granular__phi_max=0.62, granular__specularity=0.2)),
+    StiffCase("smooth_wall_20", "frictionless smooth wall (wall friction 0, specularity 0.01) "
+              "at 20 deg: before the dilute limiter it crashed at t = 0.14 s (531 m/s below "
+              "the orifice)", 20,
+              _set(granular__wall_friction_angle_deg=0, granular__specularity=0.01)),
+    StiffCase("rough_wall_10", "wall friction 17.7 deg (glass on aluminium, the band's rough "
+              "end) at 10 deg", 10, _set(granular__wall_friction_angle_deg=17.7)),
+    StiffCase("no_drag_30", "no air drag (seed 002's decoupled phases) at 30 deg", 30,
+              _set(granular__drag="none")),
 )
 NAMES = tuple(c.name for c in CASES)
 
@@ -74,15 +91,15 @@ def run(level: str, end_time_s: float, work: Path, jobs: int, names=NAMES,
     """Both passes of the chosen cases; one row per case."""
     chosen = [c for c in CASES if c.name in names]
     first = _pass(chosen, level, end_time_s, Path(work) / "defaults", jobs, (), out)
-    again = [c for c in chosen if first[c.name]["verdict"] != "stable"]
+    again = [c for c in chosen if first[c.name]["verdict"] not in STABLE]
     second = _pass(again, level, end_time_s, Path(work) / "recommended", jobs, RECOMMENDED,
                    out) if again else {}
     rows = []
     for c in chosen:
         d, r = first[c.name], second.get(c.name)
-        if d["verdict"] == "stable":
+        if d["verdict"] in STABLE:
             outcome = "stable with the defaults"
-        elif r and r["verdict"] == "stable":
+        elif r and r["verdict"] in STABLE:
             outcome = f"stable with the recommendation ({RECOMMENDED_TEXT})"
         else:
             last = r or d
@@ -97,7 +114,8 @@ def run(level: str, end_time_s: float, work: Path, jobs: int, names=NAMES,
 
 def _pass(cases, level, end_time_s, work, jobs, extra, out) -> dict[str, dict]:
     runs = [sweep.Case(c.alpha_deg, work / c.name, work / f"{c.name}.log", R_m=c.R_m,
-                       extra=[*c.options, *extra]) for c in cases]
+                       extra=[*c.options, *extra, *(["--level", c.level] if c.level else [])])
+            for c in cases]
     sweep.run_cases(runs, level, jobs, common_options(end_time_s), out=out)
     return {c.name: _outcome(r) for c, r in zip(cases, runs)}
 
@@ -131,12 +149,12 @@ def write_markdown(rows: list[dict], path: Path, command: str) -> None:
              "| case | what | defaults | W (g/s) | wall (s) | recommendation | outcome |",
              "|---|---|---|---|---|---|---|"]
     for r in rows:
-        d = r["default_verdict"] + (f": {r['default_reason']}" if r["default_verdict"] != "stable"
+        d = r["default_verdict"] + (f": {r['default_reason']}" if r["default_verdict"] not in STABLE
                                     else "")
         rec = r.get("recommended_verdict", "-") or "-"
-        if rec not in ("-", "stable"):
+        if rec not in ("-", *STABLE):
             rec += f": {r.get('recommended_reason', '')}"
-        w = r["recommended_W_g_s"] if r.get("recommended_verdict") == "stable" else r["default_W_g_s"]
+        w = r["recommended_W_g_s"] if r.get("recommended_verdict") in STABLE else r["default_W_g_s"]
         lines.append(f"| {r['case']} | {r['description']} | {d} | {w:.1f} | "
                      f"{r['default_wall_time_s']:.0f} | {rec} | {r['outcome']} |")
     path.write_text("\n".join(lines) + "\n")
