@@ -182,8 +182,6 @@ def test_wall_conditions_match_johnson_jackson(smoke_run):
     alpha, g0, theta_w, theta_c, nut, _nu_fric, delta, f, pf_c, rho = data[:, :10].T
     U_old, U_c, n, U_new = (data[:, 10 + 3 * k: 13 + 3 * k] for k in range(4))
 
-    # granular temperature at the wall: the cell's (seed 002, algebraic Theta)
-    assert np.allclose(theta_w, theta_c, rtol=1e-12, atol=0)
     assert theta_c.max() > 0 and pf_c.max() > 0
 
     # slip: the momentum equation's wall stress A (u_c - u_s), A = nu deltaCoeffs
@@ -205,6 +203,13 @@ def test_wall_conditions_match_johnson_jackson(smoke_run):
     assert np.allclose(A[sliding] * (ut - us)[sliding], k[sliding] * us[sliding] + T[sliding],
                        rtol=1e-6)
     assert 0 <= f.min() and f.max() <= 1
+    # the collisional part takes the wall cell's Theta (seed 002, algebraic Theta),
+    # not the patch value (which the kinetic theory evaluates on the wall faces)
+    k_w = k * np.sqrt(theta_w / np.maximum(theta_c, 1e-300))
+    us_w = np.maximum(A * ut - T, 0) / (A + k_w)
+    differ = moving & (np.abs(us_w - us) > 1e-3 * ut)
+    assert differ.any()
+    assert not np.allclose(f[differ], 1 - us_w[differ] / ut[differ], rtol=1e-6, atol=1e-9)
 
     # the wall velocity is (1 - f) times the tangential cell velocity: the
     # reference value is zero, not uninitialised memory

@@ -16,6 +16,7 @@ import argparse
 import json
 import math
 import os
+import shlex
 import sys
 from pathlib import Path
 
@@ -49,6 +50,11 @@ VARIANTS: dict[str, tuple[str, dict]] = {
                          {"wall_model": "JohnsonJackson", "wall_friction_angle_deg": 15.3,
                           "mean_free_path_max_d": 10.0, "max_nut_m2_s": 10.0,
                           "theta_conduction": True}),
+    "all, mu(I)": ("all, with the frictional viscosity mu(I) p_f/gammaDot (seed 001's fit for "
+                   "1 mm glass, rate-strengthening) instead of Schaeffer's sin(phi_f) p_f/gammaDot",
+                   {"wall_model": "JohnsonJackson", "wall_friction_angle_deg": 15.3,
+                    "mean_free_path_max_d": 10.0, "max_nut_m2_s": 10.0,
+                    "frictional_viscosity": "muI"}),
     "all, no drag": ("all, without air drag (item 4: seed 002 had none)",
                      {"wall_model": "JohnsonJackson", "wall_friction_angle_deg": 15.3,
                       "mean_free_path_max_d": 10.0, "max_nut_m2_s": 10.0, "drag": "none"}),
@@ -106,7 +112,25 @@ def _cell(r: dict) -> str:
     return f"{r['W_over_W90']:.3f} +- {r['W_over_W90_err']:.3f}{flag}"
 
 
-def write(rows: list[dict], out: Path, command: str, level: str) -> None:
+def cap_lines(work: Path, level: str, variants) -> list[str]:
+    """Item 3: the share of bed cells at the viscosity cap and their speed, per variant."""
+    lines = ["", "Where the particle viscosity sits at its cap (`viscosity_cap` in results.json: "
+             "bed cells phi > 0.3 with nut >= 0.999 maxNut at the last written time):", "",
+             "| variant | alpha | maxNut (m2/s) | bed cells at the cap | their median speed (mm/s) "
+             "| free bed cells' median speed (mm/s) |", "|---|---|---|---|---|---|"]
+    for v in variants:
+        for a in ANGLES:
+            p = case_of(work, v, a, level).path / RESULTS_JSON
+            cap = json.loads(p.read_text()).get("viscosity_cap", {}) if p.exists() else {}
+            if "capped_fraction" in cap:
+                lines.append(f"| {v} | {a:g} | {cap['max_nut_m2_s']:g} | "
+                             f"{100 * cap['capped_fraction']:.0f} % | "
+                             f"{1e3 * cap['capped_speed_median_m_s']:.2f} | "
+                             f"{1e3 * cap['free_speed_median_m_s']:.1f} |")
+    return lines
+
+
+def write(rows: list[dict], out: Path, command: str, level: str, work: Path) -> None:
     sweep.write_csv(rows, out, FIELDS)
     by = {(r["variant"], r["alpha_deg"]): r for r in rows}
     variants = list(dict.fromkeys(r["variant"] for r in rows))
@@ -126,6 +150,7 @@ def write(rows: list[dict], out: Path, command: str, level: str) -> None:
                    default=math.nan)
         lines.append(f"| {v} | " + " | ".join(cells) + f" | {cpu:.0f} | {umax:.0f} | "
                      f"{VARIANTS[v][0]} |")
+    lines += cap_lines(work, level, variants)
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
 
 
@@ -165,8 +190,8 @@ def main() -> int:
         cases = [case_of(args.work, v, a, args.level) for v in args.variants for a in ANGLES]
         sweep.run_cases(sweep.unfinished(cases), args.level, args.jobs, resume=True)
     rows = rows_of(args.work, args.level, args.variants)
-    write(rows, args.out, ".venv/bin/python validation/model_form.py " + " ".join(sys.argv[1:]),
-          args.level)
+    write(rows, args.out, ".venv/bin/python validation/model_form.py " + shlex.join(sys.argv[1:]),
+          args.level, args.work)
     plot(rows, args.out.with_suffix(".png"), args.level)
     print(args.out.with_suffix(".md").read_text())
     return 0

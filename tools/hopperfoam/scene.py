@@ -175,9 +175,15 @@ class Granular:
     """Frictional stress, one of FRICTIONAL_MODELS."""
     Fr0_Pa: float = 0.1
     """JohnsonJacksonFrPhi: Fr = Fr0 phi (seed 002 Eq. 9: Fr = 0.1 phi Pa)."""
-    frictional_viscosity: str = "Schaeffer"
-    """JohnsonJacksonFrPhi viscosity: 'Schaeffer' (sin(phi_f) p_f / gammaDot) or
-    'muI' (mu(I) p_f / gammaDot, mu = mu_s + mu_I_slope I)."""
+    frictional_viscosity: str = "muI"
+    """JohnsonJacksonFrPhi viscosity: 'muI' (mu(I) p_f / gammaDot, mu = mu_s +
+    mu_I_slope I, seed 001's fit for 1 mm glass beads, measured independently of
+    any hopper) or 'Schaeffer' (sin(phi_f) p_f / gammaDot, rate-independent).  mu(I)
+    is rate-strengthening: its shear stress mu_s p_f + mu_I_slope d sqrt(rho p_f)
+    gammaDot keeps the yield stress and adds a finite viscosity, the regularisation
+    issue 16 asked for.  With Schaeffer's the steep cones pulsed (W10 swinging
+    40-300 g/s over ~0.5 s at coarse) and with mu(I) they drain steadily
+    (validation/model_form.md)."""
     mu_s: float = 0.365
     """mu(I) static friction coefficient (seed 001, 1 mm glass beads)."""
     mu_I_slope: float = 0.827
@@ -222,12 +228,16 @@ class Granular:
     with Gidaspow's conductivity (tools/native/kineticTheory).  Without it the
     algebraic Theta follows the local strain rate, which at the orifice edge grows
     as the cells shrink."""
-    max_nut_m2_s: float = 1.0
-    """Cap of the frictional (Schaeffer) kinematic viscosity.  10 m2/s made the
-    PIMPLE outer correctors diverge within one step (coarse 50 deg cone at
-    t = 0.19 s, 10 deg at 1.21 s; validation/formulation.md); 1 m2/s
-    (a viscous time h^2/nu of ~1e-6 s on 1 mm cells: still rigid where capped)
-    ran both through."""
+    max_nut_m2_s: float = 10.0
+    """Cap of the particle viscosity.  Frictional viscosities divide by the strain
+    rate, so the cap binds in the plug, the dead zones and the upper cone.  With
+    1 m2/s (the pre-issue-16 value) 54 % of the flat silo's bed cells sat at the
+    cap and crept at 4.5 mm/s (the descent of the bed is 4.7 mm/s): dead zones
+    flowed.  With 10 m2/s 13-27 % are capped and they move at 0.1-0.7 mm/s
+    (validation/model_form.md, coarse).  100 m2/s ran but left the 30 deg cone
+    unsteady with Schaeffer's viscosity (W30/W90 0.59 +- 0.06); 10 m2/s had made
+    the PIMPLE correctors diverge with the pre-issue-16 wall and dilute limit
+    (validation/formulation.md) and runs through with the present ones."""
     drag: str = "GidaspowErgunWenYu"
     """Gas-solid drag model, or 'none' for the paper's decoupled phases."""
 
