@@ -15,7 +15,7 @@ pytestmark = [needs_openfoam, pytest.mark.solver]
 
 @pytest.fixture(scope="module")
 def project_box(tmp_path_factory):
-    scene = Scene()
+    scene = Scene().with_overrides(granular=box.MODEL_SETS["project"])
     b = box.write(scene, tmp_path_factory.mktemp("box") / "project")
     return scene, b, box.run(b)
 
@@ -34,10 +34,12 @@ def test_restitution_is_effective_in_the_dissipation_only(project_box):
     mat = scene.material
     i = b.centre
     g0 = got["gs0"][i]
+    fl = closures.mean_free_path_factor(b.phi[i], g0, mat.d_p_m,
+                                        scene.granular.mean_free_path_max_d * mat.d_p_m)
     whole = closures.theta_algebraic_shear(b.phi[i], g0, b.gamma_dot_1_s, mat.d_p_m,
-                                           mat.e_eff, mat.e_eff)
+                                           mat.e_eff, mat.e_eff, fl)
     split = closures.theta_algebraic_shear(b.phi[i], g0, b.gamma_dot_1_s, mat.d_p_m,
-                                           mat.e_n, mat.e_eff)
+                                           mat.e_n, mat.e_eff, fl)
     assert np.allclose(got["Theta"][i], split, rtol=1e-5)
     assert np.all(np.abs(got["Theta"][i] / whole - 1) > 0.05)
 
@@ -52,7 +54,7 @@ def test_fr_is_proportional_to_phi(project_box):
     assert np.allclose(got["pf"][i][inner] / const[inner], b.phi[i][inner], rtol=1e-6)
 
 
-@pytest.mark.parametrize("name", ["project, mu(I)", "v1912 built-in"])
+@pytest.mark.parametrize("name", ["project, Schaeffer", "v1912 built-in"])
 def test_other_model_sets_match_their_formulas(tmp_path, name):
     scene = Scene().with_overrides(granular=box.MODEL_SETS[name])
     b = box.write(scene, tmp_path / "b", gamma_dot_1_s=25.0)
@@ -66,3 +68,18 @@ def test_bad_box_inputs_are_refused(tmp_path):
     with pytest.raises(ValueError, match="solid fractions"):
         box.write(Scene(), tmp_path / "y", phis=np.array([0.0, 0.5]))
     assert not (tmp_path / "x").exists() and not (tmp_path / "y").exists()
+
+
+def test_conduction_spreads_theta_within_the_algebraic_bounds(tmp_path, project_box):
+    """The conduction filter (granular.theta_conduction, the default) is a
+    Helmholtz filter of the algebraic Theta: it moves Theta where the
+    neighbours differ and, by its maximum principle, stays inside the range of
+    the algebraic values."""
+    _, b0, algebraic = project_box
+    scene = Scene().with_overrides(granular={"theta_conduction": True})
+    b = box.write(scene, tmp_path / "b")
+    got = box.run(b)
+    th, th0 = got["Theta"], algebraic["Theta"]
+    assert th.min() >= th0.min() * (1 - 1e-6) and th.max() <= th0.max() * (1 + 1e-6)
+    assert np.max(np.abs(th / th0 - 1)) > 0.01   # it does something
+    assert np.allclose(got["gs0"], algebraic["gs0"], rtol=1e-10)  # g0 is local still

@@ -94,3 +94,19 @@ def test_algebraic_theta_balances_production_and_dissipation():
     assert production == pytest.approx(dissipation, rel=1e-12)
     # less dissipation (e_eff closer to e) -> hotter
     assert closures.theta_algebraic_shear(phi, g0, gd, d, e, 0.9) > th
+
+
+def test_mean_free_path_factor_keeps_nu_over_phi_finite_in_the_dilute_limit():
+    from hopperfoam import closures as c
+    d, L = 1e-3, 1e-2
+    phi = np.array([1e-6, 1e-4, 1e-2, 0.12, 0.5])
+    g0 = c.g0_chialvo_sundaresan(phi, 0.63)
+    fl = c.mean_free_path_factor(phi, g0, d, L)
+    assert fl[-1] > 0.99 and fl[-2] > 0.85              # dense flow: untouched
+    assert np.all(np.diff(fl) > 0) and fl[0] < 1e-3
+    theta = 1e-2
+    unlimited = c.nu_gidaspow(phi, theta, g0, d, 0.97) / phi
+    limited = c.nu_gidaspow(phi, theta, g0, d, 0.97, fl) / phi
+    assert unlimited[0] > 1e3 * unlimited[-1]            # the defect: nu/phi ~ 1/phi
+    assert limited[0] < 10 * limited[-2]                  # limited: finite as phi -> 0
+    assert np.all(c.mean_free_path_factor(phi, g0, d, 0.0) == 1.0)

@@ -75,7 +75,8 @@ def test_wall_friction_and_dilute_limiter_validated():
         Granular(wall_friction_angle_deg=-1)
     with pytest.raises(SceneError, match="ChialvoSundaresanKineticTheory"):
         Granular(kinetic_theory="kineticTheory")  # the default wall friction needs p_f
-    Granular(kinetic_theory="kineticTheory", wall_friction_angle_deg=0, mean_free_path_max_d=0)
+    Granular(kinetic_theory="kineticTheory", wall_friction_angle_deg=0, mean_free_path_max_d=0,
+             theta_conduction=False, frictional_viscosity="Schaeffer")
     with pytest.raises(SceneError, match="mean_free_path_max_d"):
         Granular(mean_free_path_max_d=-1)
     assert Granular().wall_friction_angle_deg == 15.3  # seed 000 Table I, Lucite

@@ -250,15 +250,18 @@ def table(checks: list[Check]) -> str:
 
 BUILTIN = {"kinetic_theory": "kineticTheory", "radial_model": "SinclairJackson",
            "frictional_model": "JohnsonJacksonSchaeffer", "wall_friction_angle_deg": 0.0,
-           "mean_free_path_max_d": 0.0}
+           "mean_free_path_max_d": 0.0, "theta_conduction": False,
+           "frictional_viscosity": "Schaeffer"}
 """v1912's models, as the case ran before the project's library (no frictional
 pressure field for the wall friction, no dilute limiter)."""
 MODEL_SETS: dict[str, dict] = {
-    "project": {},
-    "project, mu(I)": {"frictional_viscosity": "muI"},
+    "project": {"theta_conduction": False},
+    "project, Schaeffer": {"theta_conduction": False, "frictional_viscosity": "Schaeffer"},
     "v1912 built-in": BUILTIN,
 }
-"""The model sets the box suite checks: granular-field overrides of the defaults."""
+"""The model sets the box suite checks: granular-field overrides of the defaults.
+The conduction filter of Theta is off: the box checks each local closure against
+its formula (the filter spreads Theta between the box's cells by design)."""
 
 
 def suite(work: Path, md: Path | None, gamma_dot_1_s: float = 10.0) -> bool:

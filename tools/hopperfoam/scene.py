@@ -222,12 +222,14 @@ class Granular:
     and the algebraic Theta blow up in the near-empty cells below the orifice.
     10 d is the orifice radius of the reference experiment (R = 10 mm); the
     limiter acts below phi ~ 0.01 and leaves phi > 0.12 within 1 %."""
-    theta_conduction: bool = False
+    theta_conduction: bool = True
     """Spread the algebraic granular temperature over the conduction length
     (about 1.4 d in a dense bed): the linearised, convection-free Theta equation
     with Gidaspow's conductivity (tools/native/kineticTheory).  Without it the
     algebraic Theta follows the local strain rate, which at the orifice edge grows
-    as the cells shrink."""
+    as the cells shrink: the flat silo's W90 fell 146.6 -> 134.1 -> 129.3 g/s at
+    2, 1.4, 1 d cells; with it 149.3 -> 141.5 -> 138.7 g/s (same CPU per run;
+    validation/error_vs_runtime.md)."""
     max_nut_m2_s: float = 10.0
     """Cap of the particle viscosity.  Frictional viscosities divide by the strain
     rate, so the cap binds in the plug, the dead zones and the upper cone.  With
