@@ -90,9 +90,10 @@ def test_the_surrogate_passes_through_the_screening_and_is_linear_between():
     assert u["specularity"] <= sur.centre["specularity"] + 1e-12
 
 
-def test_calibration_corrects_the_level_offset_and_resumes(tmp_path):
+def test_calibration_corrects_the_level_offset_and_resumes(monkeypatch, tmp_path):
     """Screened at medium, calibrated at fine, where W is 4 g/s lower: the first run
     at fine misses, the corrected surrogate's minimum hits both targets."""
+    monkeypatch.setattr(calibrate, "PHI_BULK_WEIGHT", 1.0)  # issue 8's two-target J
     fake_runner.count, fake_runner.levels = 0, []
     names = ["phi_min", "Fr0_Pa", "specularity", "e_wall"]
     early = []
@@ -186,7 +187,7 @@ def test_cli_applies_a_calibration_before_set(tmp_path):
         scene_from_args(build_parser().parse_args(["case", "--calibration", str(tmp_path / "x")]))
 
 
-def test_a_set_that_does_not_run_steps_back_toward_the_centre(tmp_path):
+def test_a_set_that_does_not_run_steps_back_toward_the_centre(monkeypatch, tmp_path):
     """phi_min above 0.545 'crashes' at fine (no results, a verdict): the surrogate's
     minimum (phi_min ~0.553 for phi_b 0.62) fails, the set halfway back to the centre
     runs and is the calibrated one; a failed run is not run again."""
@@ -202,6 +203,7 @@ def test_a_set_that_does_not_run_steps_back_toward_the_centre(tmp_path):
             ok.append(c)
         fake_runner(ok, level, jobs)
 
+    monkeypatch.setattr(calibrate, "PHI_BULK_WEIGHT", 1.0)  # phi_b drives phi_min up here
     runner.crashed = 0
     kw = dict(runner=runner, out=open("/dev/null", "w"), screen_level="medium", radii_m=(),
               switches=())
@@ -248,6 +250,7 @@ def test_the_check_over_r_fails_loudly_on_a_large_k_and_a_gamma_trend():
 
 def test_by_default_only_what_the_flat_silo_identifies_is_fixed():
     # issue 16: the wall (specularity, e_wall, wall friction) is not fitted to W90
-    assert set(calibrate.DEFAULT_PARAMETERS) == {"Fr0_Pa", "phi_min"}
+    assert set(calibrate.DEFAULT_PARAMETERS) == {"Fr0_Pa"}
+    assert calibrate.PHI_BULK_WEIGHT == 0  # W90 alone; phi_b is a check
     assert "wall_friction_angle_deg" not in calibrate.PARAMETERS
     assert calibrate.PROBED == ()

@@ -28,6 +28,8 @@ from hopperfoam.report import RESULTS_JSON
 
 HERE = Path(__file__).resolve().parent
 LADDER = [("coarse", 0.3), ("medium", 0.3), ("fine", 0.3), ("medium", 0.15)]
+DT_RUNG = ("medium", 0.15)
+"""The time-step rung: the middle mesh at half the Courant limits."""
 MESHES = ("coarse", "medium", "fine")
 """The valid meshes (cells >= 1 d), coarsest first."""
 REFINEMENT = 2.0 ** 0.5
@@ -46,10 +48,11 @@ def name(alpha: float, level: str, co: float) -> str:
 
 
 def run(alphas, work: Path, jobs: int, subgrain: bool = False,
-        extra: list[str] = ()) -> list[sweep.Case]:
+        extra: list[str] = (), skip_dt: bool = False) -> list[sweep.Case]:
     cases = []
+    rungs = [r for r in LADDER if not (skip_dt and r == DT_RUNG)] + ([FINE] if subgrain else [])
     for a in alphas:
-        for level, co in LADDER + ([FINE] if subgrain else []):
+        for level, co in rungs:
             num = {"max_co": co, "max_alpha_co": co}
             if level == FINE[0]:
                 num["allow_subgrain_cells"] = "true"
@@ -66,7 +69,8 @@ def rows_of(alphas, work: Path) -> list[dict]:
     rows = []
     for a in alphas:
         by = {}
-        rungs = LADDER + ([FINE] if (work / name(a, *FINE) / RESULTS_JSON).exists() else [])
+        ran = lambda rung: (work / name(a, *rung) / RESULTS_JSON).exists()  # noqa: E731
+        rungs = [r for r in LADDER if r != DT_RUNG or ran(r)] + ([FINE] if ran(FINE) else [])
         for level, co in rungs:
             p = work / name(a, level, co) / RESULTS_JSON
             r = json.loads(p.read_text()) if p.exists() else {}
@@ -222,12 +226,14 @@ def main() -> int:
                     help="also the 0.5 d rung (beyond the model's validity; never the reference)")
     ap.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                     help="scene override of every rung (e.g. a model variant)")
+    ap.add_argument("--skip-dt", action="store_true",
+                    help="leave out the time-step rung (medium at maxCo 0.15) where not yet run")
     ap.add_argument("--report-only", action="store_true",
                     help="tabulate the finished rungs, run nothing (a failed rung stays failed)")
     args = ap.parse_args()
     if not args.report_only:
         run(args.alphas, args.work, args.jobs, args.subgrain,
-            [a for s in args.set for a in ("--set", s)])
+            [a for s in args.set for a in ("--set", s)], args.skip_dt)
     rows = rows_of(args.alphas, args.work)
     write(rows, args.out, ".venv/bin/python validation/error_vs_runtime.py " + " ".join(sys.argv[1:]))
     print(args.out.with_suffix(".md").read_text())

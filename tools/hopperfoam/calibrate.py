@@ -9,9 +9,10 @@ calibrated, each within a stated range (PARAMETERS), once, on the flat silo
 
 The objective minimised is
 
-    J = ((W90 - 142.33)/0.47)^2 + ((phi_b - 0.62)/0.02)^2
+    J = ((W90 - 142.33)/0.47)^2 + w ((phi_b - 0.62)/0.02)^2
 
-(each term in units of the measurement's own uncertainty).  The design is small
+(each term in units of the measurement's own uncertainty; w = PHI_BULK_WEIGHT,
+0 since issue 16: W90 is fitted, phi_b is reported as a check).  The design is small
 and deliberate, not a grid:
 
 1. screening, at ``screen_level`` (a cheaper mesh may do: it only has to rank
@@ -103,9 +104,11 @@ PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
 """What the calibration engine can fix, with its physically defensible range and where
 that comes from (DEFAULT_PARAMETERS: what it fixes unless told otherwise)."""
 
-DEFAULT_PARAMETERS: tuple[str, ...] = ("Fr0_Pa", "phi_min")
-"""Only what the flat silo identifies (issue 16): its two measurements (W90,
-phi_b) move with the frictional pressure (Fr0, phi_min).  Not the wall: the
+DEFAULT_PARAMETERS: tuple[str, ...] = ("Fr0_Pa",)
+"""Only what the flat silo identifies (issue 16): one number, W90 at R = 10 mm
+(PHI_BULK_WEIGHT), fixes one parameter, the frictional-pressure prefactor Fr0
+(the largest lever on W90: +10.8 g/s from 0.1 to 0.005 Pa at coarse); phi_min
+stays at seed 002's 0.52 (Table 2).  Not the wall: the
 specularity stays at seed 002's 0.1 (Table 2), since the flat silo cannot tell
 0.01 from 0.5 (issue 8's probe: W90 130.04 +- 0.17 against 129.95 +- 0.25 g/s)
 and with the Coulomb wall its collisional part is a small share of the wall
@@ -354,8 +357,18 @@ def sensitivities(screen: list[dict], centre: dict[str, float]) -> dict[str, dic
     return out
 
 
+PHI_BULK_WEIGHT = 0.0
+"""Weight of the bulk solid fraction's term in J.  0 (issue 16): fit W90 alone,
+the one flat-silo number at R = 10 mm the calibrated parameter is identified by,
+and report phi_b as a check.  With phi_b in J (weight 1, issue 8's objective) the
+issue-16 model is pulled to Fr0 = 0.005 Pa and phi_min = 0.50, both bounds: its
+phi_b tops out near 0.60 (coarse, Fr0 0.005) against the measured 0.62 +- 0.02,
+so that term asks the model for what it cannot give."""
+
+
 def objective(W_g_s: float, phi_bulk: float) -> float:
-    return ((W_g_s - W90_G_S) / W90_ERR_G_S) ** 2 + ((phi_bulk - PHI_BULK) / PHI_BULK_ERR) ** 2
+    return (((W_g_s - W90_G_S) / W90_ERR_G_S) ** 2
+            + PHI_BULK_WEIGHT * ((phi_bulk - PHI_BULK) / PHI_BULK_ERR) ** 2)
 
 
 def _values(params: list[Parameter], u: dict[str, float], switched: tuple[str, ...]) -> dict:
@@ -565,7 +578,7 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
         f"command = {_toml_value(command)}",
         f"commit = {_toml_value(commit)}",
         f"level = {_toml_value(record['level'])}",
-        f"objective = {_toml_value('J = ((W90 - 142.33)/0.47)^2 + ((phi_b - 0.62)/0.02)^2, minimised on a screened surrogate, corrected by the runs at the level')}",
+        f"objective = {_toml_value(f'J = ((W90 - 142.33)/0.47)^2 + {PHI_BULK_WEIGHT:g} x ((phi_b - 0.62)/0.02)^2, minimised on a screened surrogate, corrected by the runs at the level')}",
         f"screen_level = {_toml_value(record['screen_level'])}",
         f"J = {_toml_value(record['J'])}",
         f"W90_g_s = {_toml_value(record['final']['W_g_s'])}",
@@ -614,10 +627,11 @@ def write_markdown(record: dict, path: Path, command: str) -> None:
     """The same record for a person: the chosen set, J, every run, the notes, the check."""
     names = record["parameters"]
     f = record["final"]
-    lines = ["# Calibration on the flat silo (issue 8)", "",
+    lines = ["# Calibration on the flat silo", "",
              f"Made by `{command}`: screening at {record['screen_level']}, calibrated runs at "
              f"{record['level']}.  Objective J = ((W90 - {W90_G_S})/{W90_ERR_G_S})^2 + "
-             f"((phi_b - {PHI_BULK})/{PHI_BULK_ERR})^2 (seed 002's flat silo, R = 10 mm).", "",
+             f"{PHI_BULK_WEIGHT:g} x ((phi_b - {PHI_BULK})/{PHI_BULK_ERR})^2 (seed 002's flat silo, "
+             "R = 10 mm; phi_b weighted 0: a check, not a target).", "",
              "**Chosen**: " + ", ".join(f"{k} = {_fmt(v)}" for k, v in record["chosen"].items())
              + f": W90 = {f['W_g_s']:.2f} +- {f['W_err_g_s']:.2f} g/s (measured {W90_G_S} +- "
              f"{W90_ERR_G_S}), phi_b = {f['phi_bulk']:.4f} (measured {PHI_BULK} +- {PHI_BULK_ERR}), "
