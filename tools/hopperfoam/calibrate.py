@@ -569,9 +569,9 @@ def _toml_value(v) -> str:
 
 def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
     lines = [
-        "# The calibrated parameter set (issue 8), written by `hopperfoam calibrate`:",
-        "# fixed on the flat silo (alpha 90 deg, R 10 mm) against seed 002's W90 and bulk",
-        "# solid fraction, then used unchanged at every angle (`hopperfoam sweep` applies",
+        "# The calibrated parameter set, written by `hopperfoam calibrate`:",
+        "# fixed on the flat silo (alpha 90 deg, R 10 mm) against seed 002's W90 (the bulk",
+        "# solid fraction as weighted in J), then used unchanged at every angle (`hopperfoam sweep` applies",
         "# [granular] by default; `--calibration none` for the literature defaults).",
         "",
         "[calibration]",

@@ -207,7 +207,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--level", choices=list(LEVELS), default=Numerics().level,
                    help="resolution of the calibrated runs and the check over R (default: "
                         "the sweep's level, %(default)s, from validation/error_vs_runtime.md)")
-    p.add_argument("--screen-level", choices=list(LEVELS), default="medium",
+    p.add_argument("--screen-level", choices=list(LEVELS), default="coarse",
                    help="resolution of the screening runs, which only rank the parameters "
                         "and shape the surrogate (default %(default)s)")
     p.add_argument("--parameters", nargs="+", default=None, metavar="NAME",
