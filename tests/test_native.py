@@ -208,8 +208,10 @@ def test_wall_conditions_match_johnson_jackson(smoke_run):
     k_w = k * np.sqrt(theta_w / np.maximum(theta_c, 1e-300))
     us_w = np.maximum(A * ut - T, 0) / (A + k_w)
     differ = moving & (np.abs(us_w - us) > 1e-3 * ut)
-    assert differ.any()
-    assert not np.allclose(f[differ], 1 - us_w[differ] / ut[differ], rtol=1e-6, atol=1e-9)
+    if differ.any():
+        assert not np.allclose(f[differ], 1 - us_w[differ] / ut[differ], rtol=1e-6, atol=1e-9)
+    else:  # the conduction solve evaluates the zero-gradient walls: patch = cell
+        assert scene.granular.theta_conduction and np.allclose(theta_w, theta_c, rtol=1e-9)
 
     # the wall velocity is (1 - f) times the tangential cell velocity: the
     # reference value is zero, not uninitialised memory

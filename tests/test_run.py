@@ -225,7 +225,8 @@ def test_a_killed_run_resumes_from_its_last_complete_time(tmp_path, smoke_scene)
     assert 0.15 <= record.resumed_from_s[0] <= killed_at
     assert list(path.glob("log.twoPhaseEulerFoam.resumed1"))
     res = report.analyze(path)
-    assert res["verdict"] == "stable"
+    # 0.3 s of start-up: no crash, no divergence; its W window need not be steady
+    assert res["verdict"] in ("stable", "not steady")
     t = np.loadtxt(path / "W_t.csv", delimiter=",", skiprows=1)[:, 0]
     assert t[0] < 1e-3 and t[-1] == pytest.approx(0.3, abs=1e-6)
     assert np.all(np.diff(t) > 0)  # one history, no overlap at the restart
