@@ -212,8 +212,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "and shape the surrogate (default %(default)s)")
     p.add_argument("--parameters", nargs="+", default=None, metavar="NAME",
                    help="parameters to fix (default: what the flat silo identifies, "
-                        "tools/hopperfoam/calibrate.py DEFAULT_PARAMETERS: Fr0_Pa phi_min; any of "
-                        "PARAMETERS)")
+                        "tools/hopperfoam/calibrate.py DEFAULT_PARAMETERS; any of PARAMETERS)")
     p.add_argument("--check-R", type=float, nargs="*", default=None, metavar="M",
                    help="orifice radii in m of the check over R (default 0.006 0.008 0.012 "
                         "0.015; none given: skip it, e.g. to rewrite the files from finished runs)")

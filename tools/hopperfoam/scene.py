@@ -254,20 +254,21 @@ class Granular:
             raise SceneError(
                 f"mean_free_path_max_d = {self.mean_free_path_max_d}: must be >= 0 particle "
                 "diameters (0 = unlimited)")
-        if self.wall_friction_angle_deg > 0 and self.wall_model.startswith("JohnsonJackson") \
-                and self.kinetic_theory != "ChialvoSundaresanKineticTheory":
-            raise SceneError(
-                "wall_friction_angle_deg > 0 needs the frictional pressure that "
-                "kinetic_theory = 'ChialvoSundaresanKineticTheory' provides: select it, or set "
-                "granular.wall_friction_angle_deg=0")
-        if self.theta_conduction and self.kinetic_theory != "ChialvoSundaresanKineticTheory":
-            raise SceneError(
-                "theta_conduction = true is part of the project's ChialvoSundaresanKineticTheory: "
-                "select it, or set granular.theta_conduction=false")
-        if self.mean_free_path_max_d > 0 and self.kinetic_theory != "ChialvoSundaresanKineticTheory":
-            raise SceneError(
-                "mean_free_path_max_d > 0 is a limiter of the project's "
-                "ChialvoSundaresanKineticTheory: select it, or set granular.mean_free_path_max_d=0")
+        # what only the project's kinetic theory provides: (in use, what it is, how to turn it off)
+        project_only = (
+            (self.wall_friction_angle_deg > 0 and self.wall_model.startswith("JohnsonJackson"),
+             "wall_friction_angle_deg > 0 needs the frictional pressure that",
+             "granular.wall_friction_angle_deg=0"),
+            (self.theta_conduction, "theta_conduction = true is part of",
+             "granular.theta_conduction=false"),
+            (self.mean_free_path_max_d > 0, "mean_free_path_max_d > 0 is a limiter of",
+             "granular.mean_free_path_max_d=0"),
+        )
+        if self.kinetic_theory != "ChialvoSundaresanKineticTheory":
+            for used, what, off in project_only:
+                if used:
+                    raise SceneError(f"{what} kinetic_theory = 'ChialvoSundaresanKineticTheory' "
+                                     f"(the project's): select it, or set {off}")
         if not 0.0 < self.phi_max < 1.0:
             raise SceneError(f"phi_max = {self.phi_max}: must be in (0, 1)")
         if not 0.0 < self.phi_min < self.phi_max:

@@ -292,9 +292,11 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
             f"{r['W_over_W90']:.3f} +- {r['W_over_W90_err']:.3f} | {r['brown_richards_ratio']:.3f} | "
             f"{r.get('phi_bulk', math.nan):.3f} | {r['level']} | {r['cells']} | {r['time_steps']} | "
             f"{r['wall_time_s']:.0f} | {r.get('cpu_time_s', math.nan):.0f} |")
-    notes = [f"- alpha = {r['alpha_deg']:g} deg: {r['reason']}" for r in rows if r.get("reason")]
+    # finished cases whose W is left out (not steady); failed ones are listed at the end
+    notes = [f"- alpha = {r['alpha_deg']:g} deg: {r['reason']}" for r in rows
+             if r["status"] == "done" and r.get("reason")]
     if notes:
-        lines += ["", "Cases without a W in the table, and why:", "", *notes]
+        lines += ["", "Finished cases without a W in the table, and why:", "", *notes]
     lines += [
         "",
         "Outlet analysis over each steady window (`hopperfoam analyze`; seed 002 flat silo: "
