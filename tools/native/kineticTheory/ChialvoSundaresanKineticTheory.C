@@ -68,6 +68,7 @@ ChialvoSundaresanKineticTheory::ChialvoSundaresanKineticTheory
     maxNut_("maxNut", dimViscosity, 1000, coeffDict_),
     meanFreePathMax_("meanFreePathMax", dimLength, 0, coeffDict_),
     conduction_(coeffDict_.lookupOrDefault<Switch>("conduction", false)),
+    gidaspowConductivity_(coeffDict_.get<word>("conductivityModel") == "Gidaspow"),
     writeDiagnostics_(coeffDict_.lookupOrDefault<Switch>("writeDiagnostics", false)),
     Theta_
     (
@@ -124,7 +125,8 @@ void ChialvoSundaresanKineticTheory::readCoeffs()
     alphaMinFriction_.readIfPresent(coeffDict_);
     meanFreePathMax_.readIfPresent(coeffDict_);
     conduction_ = coeffDict_.lookupOrDefault<Switch>("conduction", false);
-    if (conduction_ && coeffDict_.get<word>("conductivityModel") != "Gidaspow")
+    gidaspowConductivity_ = coeffDict_.get<word>("conductivityModel") == "Gidaspow";
+    if (conduction_ && !gidaspowConductivity_)
     {
         FatalIOErrorInFunction(coeffDict_)
             << "conduction on uses Gidaspow's conductivity (its dilute term is limited "
@@ -348,7 +350,7 @@ void ChialvoSundaresanKineticTheory::correct()
             gs0_, rho, da, e
         )/dimensionedScalar("one", dimVelocity, 1.0)
     );
-    if (meanFreePathMax_.value() > 0 && coeffDict_.get<word>("conductivityModel") == "Gidaspow")
+    if (meanFreePathMax_.value() > 0 && gidaspowConductivity_)
     {
         // Gidaspow's alpha-independent (dilute streaming) conduction, limited by f_l
         kappaByRootTheta -= (1.0 - fl)*rho*da*(25.0/64.0)*sqrtPi/((1.0 + e)*gs0_);

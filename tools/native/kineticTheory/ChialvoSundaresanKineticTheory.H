@@ -117,6 +117,8 @@ class ChialvoSundaresanKineticTheory
     dimensionedScalar meanFreePathMax_;
     //- Spread the algebraic Theta over the conduction length
     Switch conduction_;
+    //- conductivityModel is Gidaspow's (whose dilute term f_l limits)
+    bool gidaspowConductivity_;
     Switch writeDiagnostics_;
 
     volScalarField Theta_;
