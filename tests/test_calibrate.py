@@ -134,7 +134,24 @@ def test_an_unreachable_target_leaves_the_parameter_at_its_end_and_says_so(tmp_p
     rec = calibrate.calibrate(tmp_path, "medium", ["phi_min", "e_wall"], runner=fake_runner,
                               out=open("/dev/null", "w"), switches=(), radii_m=())
     assert rec["chosen"]["phi_min"] == pytest.approx(0.50)
-    assert any("phi_min = 0.5 is at the end of its range" in n for n in rec["notes"])
+    assert any(n.startswith("phi_min = 0.5 lies within 10% of its range") for n in rec["notes"])
+    # a value at a bound is not calibrated: the literature centre stays in effect
+    assert not rec["calibrated"] and "phi_min" in rec["at_bound"]
+    assert rec["in_effect"]["phi_min"] == Scene().granular.phi_min
+    path = tmp_path / "calibrated.toml"
+    calibrate.write_toml(rec, path, "hopperfoam calibrate", "abc123")
+    data = tomllib.loads(path.read_text())
+    assert data["calibration"]["calibrated"] is False
+    assert data["rejected"]["phi_min"] == pytest.approx(0.50)
+    assert calibrate.load(path) == {}
+    calibrate.write_markdown(rec, tmp_path / "calibrated.md", "hopperfoam calibrate")
+    assert "**Not calibrated**: phi_min" in (tmp_path / "calibrated.md").read_text()
+
+
+def test_near_bound_in_the_range_own_scale():
+    fr0 = calibrate.PARAMETERS["Fr0_Pa"]  # log range 0.005-0.5: 10 % is a factor 1.58
+    assert calibrate.near_bound(fr0, 0.0063) and calibrate.near_bound(fr0, 0.4)
+    assert not calibrate.near_bound(fr0, 0.1) and not calibrate.near_bound(fr0, 0.0085)
 
 
 def test_the_drag_switch_is_chosen_when_it_brings_w90_to_the_target(tmp_path, monkeypatch):

@@ -84,3 +84,18 @@ def test_scene_dict_includes_the_chosen_wall_model():
     for model in ("JohnsonJackson", "partialSlip"):
         text = scene_dict_text(Scene().with_overrides(granular={"wall_model": model}))
         assert f'#include "$FOAM_CASE/constant/wallModels/{model}"' in text
+
+
+def test_convection_schemes_reach_fv_schemes_and_a_bad_name_is_refused():
+    """numerics.convection picks the alpha and U schemes the template's fvSchemes uses."""
+    from hopperfoam.scene import CONVECTION_SCHEMES, SceneError
+
+    for name, (alpha, U) in CONVECTION_SCHEMES.items():
+        text = scene_dict_text(Scene().with_overrides(numerics={"convection": name}))
+        assert f"divAlpha {alpha};" in " ".join(text.split())
+        assert f"divU {U};" in " ".join(text.split())
+    schemes = (CASE_TEMPLATE / "system" / "fvSchemes").read_text()
+    assert '"div\\(phi,alpha.*\\)"            $divAlpha;' in schemes
+    assert '"div\\(phi.*,U.*\\)"              $divU;' in schemes
+    with pytest.raises(SceneError, match="convection = 'centred'"):
+        Scene().with_overrides(numerics={"convection": "centred"})

@@ -458,13 +458,23 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
     if not level_runs:
         raise CalibrationError(f"no run with a chosen set finished at {level}: see {ev.work}")
     chosen, final = min(level_runs, key=lambda vr: objective(vr[1]["W_g_s"], vr[1]["phi_bulk"]))
-    for p in params:
-        if chosen[p.name] in (p.lo, p.hi):
-            notes.append(f"{p.name} = {chosen[p.name]:g} is at the end of its range "
-                         f"[{p.lo:g}, {p.hi:g}]: the objective pulls beyond it")
+    at_bound = [p.name for p in params if p.name in chosen and near_bound(p, chosen[p.name])]
+    for n in at_bound:
+        p = PARAMETERS[n]
+        notes.append(f"{n} = {chosen[n]:g} lies within {BOUND_MARGIN:.0%} of its range "
+                     f"[{p.lo:g}, {p.hi:g}] from an end: the objective pulls to the end of what "
+                     "the literature supports, so the model, not the parameter, is off; not "
+                     f"calibrated, the literature value {centre[n]:g} stays in effect")
+        print(f"[calibrate] {notes[-1]}", file=out, flush=True)
     final = {**final, "stage": "final"}
+    # the set a user gets: the chosen one, or the literature centre if any value is at a bound
+    centre_rows = [(dict(centre), rows[0])] if ev is screen_ev and rows[0]["status"] == "done" else []
+    in_effect, in_effect_run = ((chosen, final) if not at_bound
+                                else _centre_run(level_runs + centre_rows, centre))
     record = {"level": level, "screen_level": screen_level, "parameters": names,
               "chosen": chosen, "final": final, "sensitivities": sens,
+              "calibrated": not at_bound, "at_bound": at_bound, "in_effect": in_effect,
+              "in_effect_run": in_effect_run,
               "switches": {s: sur.shifts[s] for s in sur.shifts}, "check": {},
               "notes": notes, "runs": ev.log, "J": objective(final["W_g_s"], final["phi_bulk"])}
     if on_chosen is not None:  # the set is known: the sweep may start before the check ends
@@ -473,11 +483,32 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
     notes += [p["note"] for p in record["probe"].values()]
     for p in record["probe"].values():
         print(f"[calibrate] {p['note']}", file=out, flush=True)
-    if radii_m:
-        record["check"] = check_radii(ev, chosen, final, radii_m)
+    if radii_m and in_effect_run is None:
+        notes.append(f"check over R: not run (the literature centre did not run at {level})")
+    elif radii_m:
+        record["check"] = check_radii(ev, in_effect, in_effect_run, radii_m)
         notes.append(check_verdict(record["check"]))
         print(f"[calibrate] {notes[-1]}", file=out, flush=True)
     return record
+
+
+BOUND_MARGIN = 0.1
+"""A chosen value closer than this share of its range (in the range's own scale, log
+or linear) to an end counts as at the bound: not calibrated (the brief's rule: a
+fitted value at a bound means the model is wrong)."""
+
+
+def near_bound(p: Parameter, value: float) -> bool:
+    u = p.u_of(value)
+    return min(u, 1.0 - u) < BOUND_MARGIN
+
+
+def _centre_run(level_runs: list[tuple[dict, dict]], centre: dict) -> tuple[dict, dict | None]:
+    """The literature centre and its run at the calibration level (None if it did not run)."""
+    for values, run in level_runs:
+        if all(values.get(k) == v for k, v in centre.items()):
+            return dict(centre), run
+    return dict(centre), None
 
 
 def probe(ev: Evaluator, chosen: dict, final: dict, names: list[str]) -> dict[str, dict]:
@@ -587,10 +618,18 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
         f"gamma = {_toml_value(record['final']['gamma_integral'])}",
         "notes = [" + ", ".join(_toml_value(n) for n in record["notes"]) + "]",
         "",
-        "[granular]",
-        *(f"{k} = {_toml_value(v)}" for k, v in record["chosen"].items()),
-        "",
     ]
+    if record.get("calibrated", True):
+        lines += ["[granular]", *(f"{k} = {_toml_value(v)}" for k, v in record["chosen"].items()), ""]
+    else:
+        lines += ["# NOT CALIBRATED: " + ", ".join(record["at_bound"]) + " went to a bound of its "
+                  "range (see notes), so the model is off there; no override is applied and",
+                  "# the literature defaults (tools/hopperfoam/scene.py) stay in effect.",
+                  "[granular]", "",
+                  "[rejected]", "# the objective's minimum, not applied",
+                  *(f"{k} = {_toml_value(v)}" for k, v in record["chosen"].items()), ""]
+    lines[lines.index("[calibration]") + 1:lines.index("[calibration]") + 1] = [
+        f"calibrated = {_toml_value(record.get('calibrated', True))}"]
     for name in record["parameters"]:
         p = PARAMETERS[name]
         lines += [f"[ranges.{name}]", f"lo = {_toml_value(p.lo)}", f"hi = {_toml_value(p.hi)}",
@@ -605,7 +644,7 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
     if not check:
         lines += ["# [check] over R: not run yet (hopperfoam calibrate writes it when it is)", ""]
     if check:
-        lines += ["[check]", "# not fitted: the calibrated flat silo at other orifice radii"]
+        lines += ["[check]", "# not fitted: the flat silo with the set in effect at other orifice radii"]
         for k, v in check.items():
             if isinstance(v, list):
                 lines.append(f"{k} = [" + ", ".join(_toml_value(x) for x in v) + "]")
@@ -632,7 +671,18 @@ def write_markdown(record: dict, path: Path, command: str) -> None:
              f"{record['level']}.  Objective J = ((W90 - {W90_G_S})/{W90_ERR_G_S})^2 + "
              f"{PHI_BULK_WEIGHT:g} x ((phi_b - {PHI_BULK})/{PHI_BULK_ERR})^2 (seed 002's flat silo, "
              "R = 10 mm; phi_b weighted 0: a check, not a target).", "",
-             "**Chosen**: " + ", ".join(f"{k} = {_fmt(v)}" for k, v in record["chosen"].items())
+             ("" if record.get("calibrated", True) else
+              "**Not calibrated**: " + ", ".join(record["at_bound"]) + " went to a bound of its "
+              "range, which says the model is off, not that the value is measured; the "
+              "literature defaults stay in effect (" + ", ".join(
+                  f"{k} = {_fmt(v)}" for k, v in record["in_effect"].items()) + ").  The "
+              "check over R below is of that set" + (
+                  f"; at {record['level']} it gives W90 = {record['in_effect_run']['W_g_s']:.2f} +- "
+                  f"{record['in_effect_run']['W_err_g_s']:.2f} g/s "
+                  f"({record['in_effect_run']['W_g_s'] / W90_G_S - 1:+.1%} from {W90_G_S})"
+                  if record.get("in_effect_run") else "") + ".\n\n"),
+             ("**Chosen**: " if record.get("calibrated", True) else "**Objective's minimum (rejected)**: ")
+             + ", ".join(f"{k} = {_fmt(v)}" for k, v in record["chosen"].items())
              + f": W90 = {f['W_g_s']:.2f} +- {f['W_err_g_s']:.2f} g/s (measured {W90_G_S} +- "
              f"{W90_ERR_G_S}), phi_b = {f['phi_bulk']:.4f} (measured {PHI_BULK} +- {PHI_BULK_ERR}), "
              f"gamma = {f['gamma_integral']:.3f}, J = {record['J']:.4g}.", "",
@@ -652,7 +702,7 @@ def write_markdown(record: dict, path: Path, command: str) -> None:
     lines += ["", "Notes:", "", *(f"- {n}" for n in record["notes"]), ""]
     c = record.get("check") or {}
     if c:
-        lines += ["Check over R (not fitted; the chosen set at other orifice radii):", "",
+        lines += ["Check over R (not fitted; the set in effect at other orifice radii):", "",
                   "| R (mm) | W (g/s) | gamma | status |", "|---|---|---|---|",
                   *(f"| {R:g} | {W:.2f} | {g:.3f} | {st} |"
                     for R, W, g, st in zip(c["R_mm"], c["W_g_s"], c["gamma"], c["status"])),
@@ -684,5 +734,18 @@ def load(path: Path | None) -> dict[str, float]:
 
 
 def default_path() -> Path | None:
-    """validation/calibrated.toml when it exists, else None (literature defaults)."""
-    return DEFAULT_TOML if DEFAULT_TOML.exists() else None
+    """validation/calibrated.toml when it exists and holds a calibrated set, else None
+    (literature defaults)."""
+    if not DEFAULT_TOML.exists():
+        return None
+    with open(DEFAULT_TOML, "rb") as fh:
+        calibrated = tomllib.load(fh).get("calibration", {}).get("calibrated", True)
+    return DEFAULT_TOML if calibrated else None
+
+
+def none_reason() -> str:
+    """Why no calibration applies by default, for the status line."""
+    if DEFAULT_TOML.exists() and default_path() is None:
+        return (f"none (literature defaults: {DEFAULT_TOML.relative_to(DEFAULT_TOML.parents[1])} "
+                "records that the fit went to a bound, see calibrated.md)")
+    return "none (literature defaults)"

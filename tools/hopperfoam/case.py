@@ -14,7 +14,7 @@ import shutil
 from pathlib import Path
 
 from . import CASE_TEMPLATE, mesh
-from .scene import Scene
+from .scene import CONVECTION_SCHEMES, Scene
 
 SCENE_JSON = "scene.json"
 
@@ -78,6 +78,10 @@ def scene_entries(scene: Scene) -> list[tuple[str, str, str]]:
         ("nOuter", f"{num.n_outer:d}", "PIMPLE outer correctors"),
         ("nCorr", f"{num.n_corr:d}", "PIMPLE pressure correctors"),
         ("nAlphaSubCycles", f"{num.n_alpha_subcycles:d}", "alpha sub-cycles"),
+        ("divAlpha", CONVECTION_SCHEMES[num.convection][0],
+         f"convection of the solid fraction ({num.convection})"),
+        ("divU", CONVECTION_SCHEMES[num.convection][1],
+         f"convection of the phase momenta ({num.convection})"),
         ("endTime", f"{run.end_time_s:g}", "last simulated time, s (steady stop earlier)"),
         ("writeInterval", f"{run.write_interval_s:g}", "field write interval, s"),
         ("nProcs", f"{run.n_procs:d}", "cores (decomposeParDict)"),

@@ -291,7 +291,8 @@ def _dispatch(args: argparse.Namespace) -> int:
         extra = ["--mesher", args.mesher, "--np", str(args.np)]
         cal = calibration_path(args.calibration)
         extra += ["--calibration", str(cal.resolve()) if cal else "none"]
-        print(f"[sweep] calibration: {cal or 'none (literature defaults)'}", flush=True)
+        from . import calibrate
+        print(f"[sweep] calibration: {cal or calibrate.none_reason()}", flush=True)
         extra += [a for item in args.set for a in ("--set", item)]
         t0 = time.monotonic()
         jobs = args.jobs or max(1, (os.cpu_count() or 1) // args.np)
@@ -375,8 +376,13 @@ def _dispatch(args: argparse.Namespace) -> int:
             print(f"hopperfoam calibrate: error: {err}", file=sys.stderr)
             return 1
         write(record)  # again: with the probe and the check over R
-        print(f"[calibrate] chosen: {record['chosen']}; W90 = {record['final']['W_g_s']:.2f} g/s, "
-              f"phi_b = {record['final']['phi_bulk']:.3f}, J = {record['J']:.2f}")
+        if record.get("calibrated", True):
+            print(f"[calibrate] chosen: {record['chosen']}; W90 = {record['final']['W_g_s']:.2f} g/s, "
+                  f"phi_b = {record['final']['phi_bulk']:.3f}, J = {record['J']:.2f}")
+        else:
+            print(f"[calibrate] NOT calibrated: {', '.join(record['at_bound'])} at a bound of its "
+                  f"range (objective's minimum {record['chosen']}, rejected); the literature "
+                  f"defaults {record['in_effect']} stay in effect")
     elif args.command == "env":
         print(foam.shell_exports(args.build), end="")
     return 0

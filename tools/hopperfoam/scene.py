@@ -364,11 +364,21 @@ DRAG_MODELS = {"none", "GidaspowErgunWenYu", "SyamlalOBrien", "WenYu", "Ergun"}
 
 MESHERS = ("blocks", "quads")
 
+CONVECTION_SCHEMES: dict[str, tuple[str, str]] = {
+    "upwind": ("Gauss upwind", "Gauss upwind"),
+    "limited": ("Gauss vanLeer", "Gauss limitedLinearV 1"),
+}
+"""Convection schemes of the solid fraction and of the phase momenta, (alpha, U):
+'upwind' is first order (seed 002's numerics; numerical viscosity |U| h / 2);
+'limited' is the TVD pair of OpenFOAM's twoPhaseEulerFoam fluidisedBed tutorial
+(vanLeer for alpha, limitedLinearV 1 for U), second order where the field is smooth."""
+
 LEVELS: dict[str, float] = {
     "smoke": 2.5,
     "coarse": 2.0,
     "medium": 1.4,
     "fine": 1.0,
+    "subgrain07": 0.7,
     "subgrain": 0.5,
 }
 """Resolution levels: cell size h0 at the orifice in particle diameters.  A
@@ -417,8 +427,13 @@ class Numerics:
     error at 90 and 30 deg; 1 moves W by 4 % (validation/profile.md)."""
     n_corr: int = 1
     n_alpha_subcycles: int = 2
+    convection: str = "upwind"
+    """Convection schemes, one of CONVECTION_SCHEMES."""
 
     def __post_init__(self) -> None:
+        if self.convection not in CONVECTION_SCHEMES:
+            raise SceneError(f"convection = {self.convection!r}: choose one of "
+                             f"{', '.join(CONVECTION_SCHEMES)}")
         if self.level not in LEVELS:
             raise SceneError(
                 f"level = {self.level!r}: choose one of {', '.join(LEVELS)}"
