@@ -3,8 +3,8 @@
 For each angle: coarse, medium and fine meshes (the cell size at the orifice
 2, 1.4 and 1 particle diameters: each step refines by sqrt 2) at maxCo = 0.3,
 and the middle (medium) mesh again at maxCo = 0.15.  A two-fluid model
-averages over grains, so the ladder stops at 1 d; the subgrain rung (0.5 d,
-``--subgrain``) is a check beyond the model's validity, not a reference.
+averages over grains, so the ladder stops at 1 d; the subgrain rungs (0.7 and 0.5 d,
+``--subgrain``) are a check beyond the model's validity, not a reference.
 Per run: cells, time steps, simulated time to the steady window, wall time,
 cost per cell-step, W, W_err, gamma, a, b.  Reference per angle: the
 Richardson extrapolation of the three valid meshes where they converge
@@ -34,9 +34,9 @@ MESHES = ("coarse", "medium", "fine")
 """The valid meshes (cells >= 1 d), coarsest first."""
 REFINEMENT = 2.0 ** 0.5
 """Ratio of the orifice cell sizes of neighbouring meshes (2, 1.4, 1 d)."""
-FINE = ("subgrain", 0.3)
-"""Beyond the model's validity (0.5 d): shown where it was run (--subgrain), never
-the reference."""
+SUBGRAIN = [("subgrain07", 0.3), ("subgrain", 0.3)]
+"""Beyond the model's validity (0.7 and 0.5 d): shown where they were run
+(--subgrain), never the reference."""
 FIELDS = ["alpha_deg", "level", "max_co", "status", "cells", "time_steps", "t_steady_start_s",
           "t_steady_end_s", "sim_time_s", "wall_time_s", "cpu_time_s", "cost_us_per_cell_step",
           "W_g_s", "W_err_g_s", "W_ref_g_s", "rel_error", "reference", "observed_order", "gamma_integral", "a", "b",
@@ -50,11 +50,11 @@ def name(alpha: float, level: str, co: float) -> str:
 def run(alphas, work: Path, jobs: int, subgrain: bool = False,
         extra: list[str] = (), skip_dt: bool = False) -> list[sweep.Case]:
     cases = []
-    rungs = [r for r in LADDER if not (skip_dt and r == DT_RUNG)] + ([FINE] if subgrain else [])
+    rungs = [r for r in LADDER if not (skip_dt and r == DT_RUNG)] + (SUBGRAIN if subgrain else [])
     for a in alphas:
         for level, co in rungs:
             num = {"max_co": co, "max_alpha_co": co}
-            if level == FINE[0]:
+            if (level, co) in SUBGRAIN:
                 num["allow_subgrain_cells"] = "true"
             cases.append(sweep.Case(a, work / name(a, level, co), work / f"{name(a, level, co)}.log",
                                     extra=["--level", level, *sweep.set_args("numerics", num),
@@ -70,7 +70,7 @@ def rows_of(alphas, work: Path) -> list[dict]:
     for a in alphas:
         by = {}
         ran = lambda rung: (work / name(a, *rung) / RESULTS_JSON).exists()  # noqa: E731
-        rungs = [r for r in LADDER if r != DT_RUNG or ran(r)] + ([FINE] if ran(FINE) else [])
+        rungs = [r for r in LADDER if r != DT_RUNG or ran(r)] + [r for r in SUBGRAIN if ran(r)]
         for level, co in rungs:
             p = work / name(a, level, co) / RESULTS_JSON
             r = json.loads(p.read_text()) if p.exists() else {}
@@ -189,7 +189,7 @@ def plot(rows: list[dict], path: Path) -> None:
 
     fig, ax = plt.subplots(figsize=(7, 5))
     marks = {("coarse", 0.3): "s", ("medium", 0.3): "^", ("fine", 0.3): "v",
-             ("medium", 0.15): "D", ("subgrain", 0.3): "x"}
+             ("medium", 0.15): "D", ("subgrain07", 0.3): "+", ("subgrain", 0.3): "x"}
     for i, a in enumerate(sorted({r["alpha_deg"] for r in rows})):
         mine = [r for r in rows if r["alpha_deg"] == a and math.isfinite(r["rel_error"])
                 and r["rel_error"] > 0]
@@ -208,7 +208,7 @@ def plot(rows: list[dict], path: Path) -> None:
     ax.set_xlabel("solver CPU time [s] (one core)")
     ax.set_ylabel("|W - W_ref| / W_ref")
     ax.set_title("s coarse 2 d, ^ medium 1.4 d, v fine 1 d (maxCo 0.3); D medium maxCo 0.15; "
-                 "x subgrain 0.5 d\n"
+                 "+ 0.7 d, x 0.5 d (sub-grain)\n"
                  "hollow: on the reference's own mesh (time-step error only)", fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -223,7 +223,7 @@ def main() -> int:
     ap.add_argument("--work", type=Path, default=Path("runs/error_vs_runtime"))
     ap.add_argument("--out", type=Path, default=HERE / "error_vs_runtime.csv")
     ap.add_argument("--subgrain", action="store_true",
-                    help="also the 0.5 d rung (beyond the model's validity; never the reference)")
+                    help="also the 0.7 and 0.5 d rungs (beyond the model's validity; never the reference)")
     ap.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                     help="scene override of every rung (e.g. a model variant)")
     ap.add_argument("--skip-dt", action="store_true",

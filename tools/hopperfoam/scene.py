@@ -396,10 +396,10 @@ SUBGRAIN_LEVELS = tuple(k for k, v in LEVELS.items() if v < 1.0)
 @dataclass(frozen=True)
 class Numerics:
     level: str = "fine"
-    """Mesh resolution level, one of LEVELS (cell size at the orifice / R).  fine: the
-    cheapest level within 5 % of the mesh-converged W wherever that was measured
-    (60 deg 1.0 %, 30 deg 3.0 %; medium is 4.1 and 7.4 % off, coarse 17 and 18 %:
-    validation/error_vs_runtime.md).  coarse or smoke for a quick look."""
+    """Mesh resolution level, one of LEVELS (cell size at the orifice in particle
+    diameters).  fine (1 d): the finest level a two-fluid model describes.  It is not
+    mesh-converged: medium -> fine moves W by -2.0 % (90 deg), +1.2 % (60), -4.5 % (30)
+    (validation/error_vs_runtime.md).  coarse or smoke for a quick look."""
     allow_subgrain_cells: bool = False
     """Allow a level whose orifice cells are smaller than a grain (mesh studies only)."""
     mesher: str = "quads"

@@ -3,6 +3,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "ChialvoSundaresanKineticTheory.H"
+#include "wallFvPatch.H"
 #include "mathematicalConstants.H"
 #include "fvc.H"
 #include "fvm.H"
@@ -386,6 +387,25 @@ void ChialvoSundaresanKineticTheory::correct()
     nut_.min(maxNut_);
     nuFric_ = min(nuFric_, maxNut_ - nut_);
     nut_ += nuFric_;
+
+    // Open boundaries (outlet, top): the viscosity of the cell beside them.
+    // Evaluated on the face, mu(I) p_f/(rho |D|) takes the face's strain rate,
+    // from which the zero-gradient velocity drops the normal derivatives, so
+    // dense material at the outlet (phi > phi_min) had nut = maxNut there, and
+    // the explicit part of the stress, rho nut dev2(T(grad U)), on the outlet
+    // face accelerated the outlet's axis cell by ~1e7 m/s2 in one step (the
+    // outlet blow-ups of README "Open").  Walls keep their own face value: the
+    // Johnson-Jackson wall conditions use it.
+    forAll(nut_.boundaryField(), patchi)
+    {
+        const fvPatch& p = nut_.boundaryField()[patchi].patch();
+        if (!polyPatch::constraintType(p.type()) && !isA<wallFvPatch>(p))
+        {
+            nut_.boundaryFieldRef()[patchi] == nut_.boundaryField()[patchi].patchInternalField();
+            nuFric_.boundaryFieldRef()[patchi] ==
+                nuFric_.boundaryField()[patchi].patchInternalField();
+        }
+    }
 
     if (writeDiagnostics_)
     {
