@@ -216,3 +216,34 @@ def test_wall_conditions_match_johnson_jackson(smoke_run):
     # the wall velocity is (1 - f) times the tangential cell velocity: the
     # reference value is zero, not uninitialised memory
     assert np.allclose(U_new, (1 - f)[:, None] * tangential, rtol=1e-6, atol=1e-12)
+
+
+def _outlet_face_cells(path):
+    """Owner cells of the outlet patch's faces (polyMesh/boundary and owner)."""
+    from PyFoam.RunDictionary.ParsedParameterFile import ParsedBoundaryDict
+
+    bnd = ParsedBoundaryDict(str(path / "constant" / "polyMesh" / "boundary"))
+    start, n = int(bnd["outlet"]["startFace"]), int(bnd["outlet"]["nFaces"])
+    text = (path / "constant" / "polyMesh" / "owner").read_text()
+    body = text[text.index("(", text.index("FoamFile") + 200) + 1:]
+    owner = np.array(body[:body.index(")")].split(), dtype=int)
+    return owner[start:start + n]
+
+
+def test_dense_material_leaves_through_the_outlet_without_a_blow_up(tmp_path, smoke_scene):
+    """The flat silo at R = 15 mm (smoke): the first material to reach the outlet
+    is dense (phi > phi_min), which with the viscosity evaluated on the outlet face
+    (mu(I) at the face's strain rate -> maxNut) blew up the outlet's axis cell at
+    t = 0.10 s.  On open boundaries nut is the cell's: the run passes t = 0.2 s and
+    the outlet's nut equals its cells'."""
+    scene = smoke_scene.with_overrides(
+        geometry={"R_m": 0.015},
+        run={"end_time_s": 0.2, "write_interval_s": 0.2, "stop_when_steady": False,
+             "crash_retries": 0})
+    path = tmp_path / "R15"
+    case.write(scene, path)
+    record = run.run(path)
+    assert record.status not in ("crashed", "diverged"), record
+    nut = read_field(path, "0.2", "nut.particles", ("outlet",))
+    cells = _outlet_face_cells(path)
+    assert np.allclose(nut[-len(cells):], nut[cells], rtol=1e-9, atol=0)
