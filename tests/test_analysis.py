@@ -148,3 +148,27 @@ def test_noisy_constant_rate_is_stationary():
     w = steady_window(t, 0.14 + rng.normal(0, 0.02, t.size), min_window_s=1.5)
     assert w.steady and w.stationary and w.reason == ""
     assert len(w.thirds_kg_s) == 3 and all(e > 0 for e in w.thirds_err_kg_s)
+
+
+def test_correlation_time_of_an_ar1_rate_and_the_window_it_asks_for():
+    """An AR(1) rate with coefficient phi per 5 ms bin has tau = bin (1/2 + phi/(1 - phi))
+    (summed up to the first zero crossing, so a little less); a window shorter than
+    window_taus x tau is not steady, a long enough one is."""
+    from hopperfoam.analysis import TAU_BIN_S, cumulative, correlation_time_s
+
+    rng = np.random.default_rng(3)
+    phi, n = 0.9, 4000  # tau = 0.005 (0.5 + 9) = 47.5 ms
+    x = np.zeros(n)
+    for i in range(1, n):
+        x[i] = phi * x[i - 1] + rng.normal(0, 0.01)
+    t = TAU_BIN_S * np.arange(1, n + 1)
+    W = 0.2 + x
+    mass = cumulative(t, W)
+    tau = correlation_time_s(t, mass, float(t[0]), float(t[-1]))
+    assert 0.030 < tau < 0.050, tau
+    # a constant rate has no correlation time to speak of
+    assert correlation_time_s(t, 0.2 * t, float(t[0]), float(t[-1])) == 0.0
+    short = steady_window(t[:200], W[:200], min_window_s=0.2, window_taus=100)  # 1 s < 100 tau
+    assert short is not None and not short.steady and "correlation times" in short.reason
+    long = steady_window(t, W, min_window_s=0.2, window_taus=10)
+    assert long.tau_s == pytest.approx(tau, rel=0.5) and "correlation" not in long.reason

@@ -11,8 +11,10 @@ is the mass it discharged divided by its duration.
    and truncate where the MSER statistic (White's Marginal Standard Error
    Rule: sum of squared deviations of the remaining batch means / (count)^2)
    is smallest, searching the first half of the series only.
-2. The window [t_s, t_end] from there on must be at least ``min_window`` long,
-   else the series is not (yet) steady.
+2. The window [t_s, t_end] from there on must be at least ``min_window`` long
+   and, with ``window_taus`` > 0, at least ``window_taus`` integrated
+   correlation times of W(t) (measured on the window itself, detrended, in
+   TAU_BIN_S bins), else the series is not (yet) steady.
 3. Split it into ``n_batches`` = 10 equal batches: W is the window mean, its
    uncertainty the batch-means standard error (inflated by
    sqrt((1 + r1) / (1 - r1)) when the lag-1 autocorrelation r1 of the batch
@@ -82,6 +84,8 @@ class SteadyWindow:
     450 -> 220 g/s) beyond their error, a change no linear trend sees."""
     reason: str = ""
     """Why the window is not steady (empty when it is)."""
+    tau_s: float = math.nan
+    """Integrated correlation time of W(t) in the window (when the rule asks for it)."""
 
     @property
     def length_s(self) -> float:
@@ -198,9 +202,33 @@ def mser_truncation(means: np.ndarray) -> int:
     return best_d
 
 
+TAU_BIN_S = 0.005
+"""Bin of the W(t) samples the correlation time is measured on."""
+
+
+def correlation_time_s(t: np.ndarray, mass: np.ndarray, t_start: float, t_end: float,
+                       bin_s: float = TAU_BIN_S) -> float:
+    """Integrated autocorrelation time of the rate (mass discharged per bin) over
+    [t_start, t_end], after removing its linear trend: tau = bin (1/2 + sum of the
+    autocorrelation up to its first zero crossing).  0 for a constant rate."""
+    n = int((t_end - t_start) / bin_s)
+    if n < 8:
+        return math.nan
+    edges = t_end - bin_s * np.arange(n, -1, -1)
+    rate = np.diff(np.interp(edges, t, mass)) / bin_s
+    x = np.arange(n, dtype=float)
+    resid = rate - np.polyval(np.polyfit(x, rate, 1), x)
+    var = float(np.dot(resid, resid)) / n
+    if var <= 1e-20 * float(np.mean(rate)) ** 2:  # constant up to round-off
+        return 0.0
+    ac = np.correlate(resid, resid, "full")[n - 1:] / (n - np.arange(n)) / var
+    first_zero = int(np.argmax(ac < 0)) if (ac < 0).any() else n
+    return bin_s * (0.5 + float(ac[1:first_zero].sum()))
+
+
 def steady_window(t: np.ndarray, rate: np.ndarray, min_window_s: float,
                   n_batches: int = 10, t_begin: float = 0.0,
-                  drift_tol: float = 0.01) -> SteadyWindow | None:
+                  drift_tol: float = 0.01, window_taus: float = 0.0) -> SteadyWindow | None:
     """W over the steady window found by the rule of the module doc.
 
     Returns None when the series is shorter than ``min_window_s``.
@@ -224,7 +252,16 @@ def steady_window(t: np.ndarray, rate: np.ndarray, min_window_s: float,
         w.reason = (f"the start-up transient ends too late (MSER cut at {t_s:.3g} s) for a "
                     f"{min_window_s:g} s window" + (f"; {w.reason}" if w.reason else ""))
         return w
-    return window_stats(t, mass, t_s, n_batches, drift_tol)
+    w = window_stats(t, mass, t_s, n_batches, drift_tol)
+    if window_taus > 0:
+        w.tau_s = correlation_time_s(t, mass, t_s, float(t[-1]))
+        need = window_taus * w.tau_s
+        if w.length_s < need:
+            w.steady = False
+            w.reason = (f"the window ({w.length_s:.3g} s) is shorter than {window_taus:g} "
+                        f"correlation times of W ({need:.3g} s)"
+                        + (f"; {w.reason}" if w.reason else ""))
+    return w
 
 
 @dataclass

@@ -53,7 +53,8 @@ def analyze(case: Path) -> dict:
     W = out_flux * to_full  # kg/s, full silo
 
     window = steady_window(t, W, scene.run.steady_min_window_s,
-                           drift_tol=scene.run.steady_drift_tol)
+                           drift_tol=scene.run.steady_drift_tol,
+                           window_taus=scene.run.steady_window_taus)
     if window is None:
         raise RunError(
             f"only {t[-1]:.3f} s simulated in {case}: shorter than the steady window "
@@ -93,7 +94,9 @@ def analyze(case: Path) -> dict:
         "steady_drift_kg_s": window.drift_kg_s,
         "batch_se_kg_s": window.batch_se_kg_s,
         "batch_r1": window.batch_r1,
-        "steady_rule": "MSER-truncated start-up, window >= steady_min_window_s, 10 batch "
+        "steady_tau_s": window.tau_s,
+        "steady_rule": "MSER-truncated start-up, window >= steady_min_window_s and >= "
+                       "steady_window_taus correlation times of W, 10 batch "
                        "means without significant or with < steady_drift_tol drift; "
                        "W_err = batch-means SE x sqrt((1+r1)/(1-r1)) for lag-1 "
                        "autocorrelation r1 > 0 (+ drift/sqrt12 if the trend is significant)",

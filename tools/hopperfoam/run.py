@@ -328,7 +328,7 @@ def _steady(case: Path, rc, to_full: float):
     except (FileNotFoundError, ValueError):
         return None
     return steady_window(t, flux * to_full, rc.steady_min_window_s,
-                         drift_tol=rc.steady_drift_tol)
+                         drift_tol=rc.steady_drift_tol, window_taus=rc.steady_window_taus)
 
 
 def _progress(log: Path, case: Path, end_time: float, wall: float, to_full: float, out) -> None:

@@ -477,10 +477,16 @@ class RunControl:
     over the intervals inside its steady window."""
     stop_when_steady: bool = True
     steady_min_window_s: float = 1.5
-    """Shortest steady window that may stop the run: 1.5 s spans more than one
-    period of the slow (~1 s) oscillation of W in steep cones (fill_height.md)."""
+    """Shortest steady window that may stop the run.  1.5 s: shorter windows open
+    before the slow start-up relaxation of W is over (issue 17, validation/
+    performance.md: with 1.0 s, W at 40 deg moves by -1.1 %, 4.5 errors)."""
+    steady_window_taus: float = 10.0
+    """The steady window must also span this many integrated correlation times of
+    W(t), measured on the window (fine level, detrended: 46 ms at 10 deg, 68 at 30,
+    116 at 60, 104 at 90, so within the 1.5 s floor today; 0 = off)."""
     steady_rel_err: float = 0.02
-    """Stop once the uncertainty of W is below this fraction of W."""
+    """Stop once the uncertainty of W (batch means, autocorrelation-corrected) is
+    below this fraction of W."""
     steady_drift_tol: float = 0.01
     """A trend whose drift across the window is below this fraction of W is negligible."""
     write_closures: bool = False
@@ -498,6 +504,9 @@ class RunControl:
         for name in ("end_time_s", "write_interval_s", "steady_min_window_s", "steady_rel_err",
                      "steady_drift_tol"):
             _positive(name, getattr(self, name))
+        if not self.steady_window_taus >= 0:
+            raise SceneError(f"steady_window_taus = {self.steady_window_taus!r}: must be >= 0 "
+                             "(0 switches the correlation-time rule off)")
         if not (isinstance(self.n_procs, int) and self.n_procs >= 1):
             raise SceneError(f"n_procs = {self.n_procs!r}: must be an integer >= 1")
         if not (isinstance(self.crash_retries, int) and self.crash_retries >= 0):
