@@ -1,0 +1,57 @@
+"""validation/performance.py: its levers are valid scenes, the stop-rule replay
+and the table (fake runs)."""
+
+import importlib.util
+import json
+import math
+import sys
+
+import numpy as np
+
+from hopperfoam import REPO
+from hopperfoam.cli import build_parser, scene_from_args
+from hopperfoam.report import RESULTS_JSON
+
+spec = importlib.util.spec_from_file_location("performance", REPO / "validation" / "performance.py")
+performance = importlib.util.module_from_spec(spec)
+sys.modules["performance"] = performance  # its dataclasses look their module up
+spec.loader.exec_module(performance)
+
+
+def test_each_lever_is_a_valid_scene_that_changes_what_it_says():
+    for lever in performance.LEVERS:
+        extra = [a for s in lever.sets for a in ("--set", s)]
+        args = build_parser().parse_args(["all", "--alpha", "30", "--out", "x", *extra])
+        assert scene_from_args(args) != scene_from_args(
+            build_parser().parse_args(["all", "--alpha", "30", "--out", "x"])), lever.name
+
+
+def _fake_case(path, W_of_t, cpu_s=100.0, dt=1e-3, t_end=3.0):
+    path.mkdir(parents=True)
+    t = np.arange(dt, t_end + dt / 2, dt)
+    W = W_of_t(t)
+    np.savetxt(path / "W_t.csv", np.c_[t, W, np.cumsum(W) * dt], delimiter=",",
+               header="t_s,W_kg_s,discharged_kg", comments="")
+    (path / RESULTS_JSON).write_text(json.dumps(
+        {"cells": 1000, "time_steps": t.size, "sim_time_s": t_end, "cpu_time_s": cpu_s,
+         "wall_time_s": cpu_s, "W_g_s": 1e3 * float(W[t > 1.2].mean()), "W_err_g_s": 0.1}))
+
+
+def test_the_replayed_stop_rule_stops_earlier_on_a_steady_rate_and_costs_less(tmp_path):
+    rng = np.random.default_rng(0)
+    for a in performance.ALPHAS:
+        _fake_case(performance.case_dir(tmp_path, "baseline", a),
+                   lambda t: 0.14 + 0.0005 * rng.normal(size=t.size))
+    rows = performance.rows_of(tmp_path, [])
+    replayed = [r for r in rows if r["lever"] == "stop_0.5s"]
+    assert len(replayed) == len(performance.ALPHAS)
+    for r in replayed:
+        assert r["status"] == "done" and r["sim_time_s"] < 3.0
+        assert r["cpu_ratio"] > 1.5 and abs(r["dW_sigma"]) < 3
+    # a lever that did not run is a row that says so, not a number
+    tube = performance.rows_of(tmp_path, list(performance.LEVERS))
+    assert all(r["status"] == "failed" and math.isnan(r["cpu_ratio"])
+               for r in tube if r["lever"] == "tube10mm")
+    performance.write(tube, list(performance.LEVERS), tmp_path / "perf.csv", "cmd")
+    md = (tmp_path / "perf.md").read_text()
+    assert "| tube10mm | 10 | failed or not run |" in md and "stop_0.5s" in md

@@ -1,0 +1,196 @@
+"""What a case costs, and each lever on it, against the same baseline (issue 17).
+
+Every lever is a scene variant run at the default level at 10, 30, 60 and 90 deg
+next to the baseline (today's defaults), in one invocation on this machine; per
+run: cells, time steps, simulated seconds, the solver's CPU seconds, us per
+cell-step, W with its error, and W's change against the baseline in combined
+errors.  The stop-rule lever needs no run of its own: the solver is
+deterministic, so the rule is replayed on the baseline's own W(t) (the first
+check time, every 0.05 s, at which it would have stopped; CPU scaled by the
+share of the steps done by then).
+
+    .venv/bin/python validation/performance.py [-j 2] [--work runs/perf]
+        [--levers tube10mm ...] [--report-only]
+
+Writes validation/performance.{md,csv}.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from hopperfoam import sweep
+from hopperfoam.analysis import steady_window
+from hopperfoam.report import RESULTS_JSON
+
+HERE = Path(__file__).resolve().parent
+ALPHAS = (10.0, 30.0, 60.0, 90.0)
+LEVEL = "fine"
+
+
+@dataclass(frozen=True)
+class Lever:
+    name: str
+    what: str
+    sets: tuple[str, ...] = ()
+    """Scene overrides (GROUP.FIELD=VALUE) of the variant; none for the baseline."""
+    alphas: tuple[float, ...] = ALPHAS
+
+
+BASELINE = Lever("baseline", "today's defaults (fine, 1 d cells, 2 cm free-fall tube, "
+                 "1.5 s minimum steady window, 2 % target error)")
+LEVERS = (
+    Lever("tube10mm", "free-fall tube 1 cm instead of 2 cm: the fastest cells (the jet at "
+          "the tube's bottom, particle Courant 0.36 against 0.22 at the orifice) set dt",
+          ("geometry.tube_length_m=0.01",)),
+    Lever("phi0_058", "fill at phi_0 = 0.58, the flowing bed's own bulk fraction (0.581 at "
+          "90 deg), instead of 0.60: does the start-up relaxation of W shorten?",
+          ("granular.phi_0=0.58",)),
+    Lever("tube40mm", "free-fall tube 4 cm: is W independent of where the outlet is? (a "
+          "domain check, since the 1 cm tube moved W)", ("geometry.tube_length_m=0.04",),
+          (60.0, 90.0)),
+)
+STOP_RULES = {
+    "stop_1.0s": dict(min_window_s=1.0, window_taus=10.0, rel_err=0.01),
+    "stop_0.5s": dict(min_window_s=0.5, window_taus=10.0, rel_err=0.01),
+}
+"""Replayed stop rules: the minimum window, the window in correlation times of W,
+the target relative error of W."""
+
+FIELDS = ["lever", "alpha_deg", "status", "cells", "time_steps", "sim_time_s", "cpu_time_s",
+          "wall_time_s", "us_per_cell_step", "W_g_s", "W_err_g_s", "dW_sigma", "cpu_ratio"]
+
+
+def case_dir(work: Path, lever: str, alpha: float) -> Path:
+    return work / lever / f"alpha{alpha:g}_{LEVEL}"
+
+
+def run(work: Path, levers: list[Lever], jobs: int) -> None:
+    cases = []
+    for lever in levers:
+        extra = [a for s in lever.sets for a in ("--set", s)]
+        for a in lever.alphas:
+            d = case_dir(work, lever.name, a)
+            cases.append(sweep.Case(a, d, d.with_suffix(".log"),
+                                    extra=["--level", LEVEL, "--calibration", "none", *extra]))
+    sweep.run_cases(sweep.unfinished(cases), LEVEL, jobs, resume=True)
+
+
+def _row(lever: str, alpha: float, r: dict) -> dict:
+    cells, steps = r.get("cells", 0), r.get("time_steps", 0)
+    return {"lever": lever, "alpha_deg": alpha, "status": "done" if r else "failed",
+            "cells": cells, "time_steps": steps, "sim_time_s": r.get("sim_time_s", math.nan),
+            "cpu_time_s": r.get("cpu_time_s", math.nan),
+            "wall_time_s": r.get("wall_time_s", math.nan),
+            "us_per_cell_step": (1e6 * r["cpu_time_s"] / (cells * steps)
+                                 if r and cells and steps else math.nan),
+            "W_g_s": r.get("W_g_s", math.nan), "W_err_g_s": r.get("W_err_g_s", math.nan)}
+
+
+def replay(case: Path, rule: dict) -> dict | None:
+    """Where the stop rule would have stopped the case: its window's W and the
+    share of the simulated time, steps and CPU used by then."""
+    r = json.loads((case / RESULTS_JSON).read_text())
+    t, W, _ = np.loadtxt(case / "W_t.csv", delimiter=",", skiprows=1, unpack=True)
+    for t_end in np.arange(0.3, t[-1] + 1e-9, 0.05):
+        sel = t <= t_end
+        w = steady_window(t[sel], W[sel], rule["min_window_s"], drift_tol=0.01,
+                          window_taus=rule["window_taus"])
+        if w is not None and w.steady and w.W_err_kg_s < rule["rel_err"] * abs(w.W_kg_s):
+            share = int(sel.sum()) / len(t)  # W_t has one row per time step
+            return {"cells": r["cells"], "time_steps": int(sel.sum()),
+                    "sim_time_s": float(t_end), "cpu_time_s": r["cpu_time_s"] * share,
+                    "wall_time_s": r["wall_time_s"] * share,
+                    "W_g_s": 1e3 * w.W_kg_s, "W_err_g_s": 1e3 * w.W_err_kg_s}
+    return None
+
+
+def rows_of(work: Path, levers: list[Lever]) -> list[dict]:
+    rows = []
+    base = {}
+    for a in ALPHAS:
+        p = case_dir(work, BASELINE.name, a) / RESULTS_JSON
+        base[a] = json.loads(p.read_text()) if p.exists() else {}
+        rows.append(_row(BASELINE.name, a, base[a]))
+    for lever in levers:
+        for a in lever.alphas:
+            p = case_dir(work, lever.name, a) / RESULTS_JSON
+            rows.append(_row(lever.name, a, json.loads(p.read_text()) if p.exists() else {}))
+    for name, rule in STOP_RULES.items():
+        for a in ALPHAS:
+            d = case_dir(work, BASELINE.name, a)
+            got = replay(d, rule) if base[a] else None
+            rows.append(_row(name, a, got or {}))
+    for row in rows:
+        b = base.get(row["alpha_deg"]) or {}
+        if b and row["status"] == "done":
+            row["dW_sigma"] = (row["W_g_s"] - b["W_g_s"]) / math.hypot(row["W_err_g_s"],
+                                                                       b["W_err_g_s"])
+            row["cpu_ratio"] = b["cpu_time_s"] / row["cpu_time_s"]
+        else:
+            row["dW_sigma"] = row["cpu_ratio"] = math.nan
+    return rows
+
+
+def write(rows: list[dict], levers: list[Lever], out: Path, command: str) -> None:
+    sweep.write_csv(rows, out, FIELDS)
+    what = {BASELINE.name: BASELINE.what, **{lv.name: lv.what for lv in levers},
+            **{n: (f"stop rule replayed on the baseline: window >= {r['min_window_s']:g} s and "
+                   f">= {r['window_taus']:g} correlation times of W, error <= "
+                   f"{100 * r['rel_err']:g} %") for n, r in STOP_RULES.items()}}
+    lines = ["# What a case costs (issue 17)", "",
+             f"Made by `{command}`.  Level {LEVEL} (1 d cells at the orifice), literature "
+             "parameters; CPU = the solver's ExecutionTime (one core per run); dW = W minus the "
+             "baseline's W in combined errors; CPU ratio = baseline CPU / lever CPU.", "",
+             "| lever | what |", "|---|---|",
+             *(f"| {n} | {w} |" for n, w in what.items()), "",
+             "| lever | alpha | cells | steps | sim (s) | CPU (s) | us/cell-step | W (g/s) | "
+             "dW (errors) | CPU ratio |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if r["status"] != "done":
+            lines.append(f"| {r['lever']} | {r['alpha_deg']:g} | failed or not run | | | | | | | |")
+            continue
+        lines.append(f"| {r['lever']} | {r['alpha_deg']:g} | {r['cells']} | {r['time_steps']} | "
+                     f"{r['sim_time_s']:.2f} | {r['cpu_time_s']:.0f} | "
+                     f"{r['us_per_cell_step']:.1f} | {r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | "
+                     f"{r['dW_sigma']:+.1f} | {r['cpu_ratio']:.2f} |")
+    for name in [BASELINE.name, *(lv.name for lv in levers), *STOP_RULES]:
+        mine = [r for r in rows if r["lever"] == name and r["status"] == "done"]
+        if mine:
+            cpu = sum(r["cpu_time_s"] for r in mine)
+            lines.append(f"\n- {name}: {cpu:.0f} s CPU over {len(mine)} angles"
+                         + (f", worst |dW| {max(abs(r['dW_sigma']) for r in mine):.1f} errors"
+                            if name != BASELINE.name else ""))
+    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--work", type=Path, default=Path("runs/perf"))
+    ap.add_argument("--out", type=Path, default=HERE / "performance.csv")
+    ap.add_argument("--levers", nargs="+", default=[lv.name for lv in LEVERS],
+                    choices=[lv.name for lv in LEVERS])
+    ap.add_argument("--report-only", action="store_true",
+                    help="tabulate what has run (and the replays), run nothing")
+    args = ap.parse_args()
+    levers = [lv for lv in LEVERS if lv.name in args.levers]
+    if not args.report_only:
+        run(args.work, [BASELINE, *levers], args.jobs)
+    rows = rows_of(args.work, levers)
+    write(rows, levers, args.out,
+          ".venv/bin/python validation/performance.py " + " ".join(sys.argv[1:]))
+    print(args.out.with_suffix(".md").read_text())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
