@@ -54,9 +54,14 @@ LEVERS = (
     Lever("phi0_058", "fill at phi_0 = 0.58, the flowing bed's own bulk fraction (0.581 at "
           "90 deg), instead of 0.60: does the start-up relaxation of W shorten?",
           ("granular.phi_0=0.58",)),
+    Lever("outer1", "one PIMPLE outer corrector instead of two (pre-issue-16 model: W +3.8 % "
+          "at 90 deg coarse, validation/profile.md)", ("numerics.n_outer=1",)),
     Lever("tube40mm", "free-fall tube 4 cm: is W independent of where the outlet is? (a "
           "domain check, since the 1 cm tube moved W)", ("geometry.tube_length_m=0.04",),
           (60.0, 90.0)),
+    Lever("growth107", "mesh growth ratio 1.07 instead of 1.08: the same cell size at the "
+          "orifice and the same domain, another unstructured mesh -- how much does W owe to "
+          "the mesh's pattern alone?", ("numerics.growth=1.07",), (60.0, 90.0)),
 )
 STOP_RULES = {
     "stop_1.0s": dict(min_window_s=1.0, window_taus=10.0, rel_err=0.01),
