@@ -270,3 +270,32 @@ def test_a_deliberately_unstable_run_is_stopped_with_a_verdict(tmp_path, smoke_s
     assert v["field_name"] == "alpha.particles" and "left [" in v["reason"]
     assert v["time_s"] <= 0.01
     assert not (path / "results.json").exists()
+
+
+def test_a_developed_start_maps_a_finished_case_and_refuses_what_cannot_be_mapped(
+        tmp_path, smoke_run, smoke_scene):
+    """run.start_from: the fields of a finished case of the same geometry replace
+    the homogeneous fill at t = 0; another geometry, or a case never run, is refused
+    with the parameter named."""
+    from hopperfoam import case
+    from hopperfoam.series import read_field, time_dirs
+
+    source, _, _ = smoke_run
+    latest = time_dirs(source)[-1].name
+    scene = smoke_scene.with_overrides(run={"start_from": str(source)})
+    path = tmp_path / "developed"
+    case.write(scene, path)
+    run.prepare(path)
+    mapped = read_field(path, "0", "alpha.particles")
+    assert mapped == pytest.approx(read_field(source, latest, "alpha.particles"), abs=1e-9)
+    assert (mapped < 0.5 * scene.granular.phi_0).any()  # the jet below the orifice: not the fill
+    other = smoke_scene.with_overrides(geometry={"alpha_deg": 60.0},
+                                       run={"start_from": str(source)})
+    with pytest.raises(RunError, match="run.start_from .*geometry differs"):
+        run.developed_source(other)
+    fresh = tmp_path / "never_run"
+    case.write(smoke_scene, fresh)
+    with pytest.raises(RunError, match="no time past 0"):
+        run.developed_source(smoke_scene.with_overrides(run={"start_from": str(fresh)}))
+    with pytest.raises(RunError, match="not a hopperfoam case"):
+        run.developed_source(smoke_scene.with_overrides(run={"start_from": str(tmp_path)}))

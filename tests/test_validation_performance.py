@@ -21,6 +21,8 @@ spec.loader.exec_module(performance)
 def test_each_lever_is_a_valid_scene_that_changes_what_it_says():
     for lever in performance.LEVERS:
         extra = [a for s in lever.sets for a in ("--set", s)]
+        if lever.start_from:
+            extra += ["--set", "run.start_from=" + lever.start_from.format(alpha=30.0)]
         args = build_parser().parse_args(["all", "--alpha", "30", "--out", "x", *extra])
         assert scene_from_args(args) != scene_from_args(
             build_parser().parse_args(["all", "--alpha", "30", "--out", "x"])), lever.name
@@ -55,3 +57,4 @@ def test_the_replayed_stop_rule_stops_earlier_on_a_steady_rate_and_costs_less(tm
     performance.write(tube, list(performance.LEVERS), tmp_path / "perf.csv", "cmd")
     md = (tmp_path / "perf.md").read_text()
     assert "| tube10mm | 10 | failed or not run |" in md and "stop_0.5s" in md
+    assert all(r["source_cpu_s"] == 0.0 for r in rows if r["lever"] == "baseline")

@@ -43,6 +43,8 @@ class Lever:
     sets: tuple[str, ...] = ()
     """Scene overrides (GROUP.FIELD=VALUE) of the variant; none for the baseline."""
     alphas: tuple[float, ...] = ALPHAS
+    start_from: str = ""
+    """A finished case per angle ({alpha:g} in the pattern) whose fields start the run."""
 
 
 BASELINE = Lever("baseline", "today's defaults (fine, 1 d cells, 2 cm free-fall tube, "
@@ -59,6 +61,9 @@ LEVERS = (
     Lever("tube40mm", "free-fall tube 4 cm: is W independent of where the outlet is? (a "
           "domain check, since the 1 cm tube moved W)", ("geometry.tube_length_m=0.04",),
           (60.0, 90.0)),
+    Lever("developed", "a developed start: each angle from the finished coarse (2 d) case of "
+          "validation/error_vs_runtime.md (run.start_from, mapFields), the rest as the baseline",
+          start_from="runs/evr/alpha{alpha:g}_coarse_co0.3"),
     Lever("growth107", "mesh growth ratio 1.07 instead of 1.08: the same cell size at the "
           "orifice and the same domain, another unstructured mesh -- how much does W owe to "
           "the mesh's pattern alone?", ("numerics.growth=1.07",), (60.0, 90.0)),
@@ -71,6 +76,7 @@ STOP_RULES = {
 the target relative error of W."""
 
 FIELDS = ["lever", "alpha_deg", "status", "cells", "time_steps", "sim_time_s", "cpu_time_s",
+          "source_cpu_s",
           "wall_time_s", "us_per_cell_step", "W_g_s", "W_err_g_s", "dW_sigma", "cpu_ratio"]
 
 
@@ -84,14 +90,26 @@ def run(work: Path, levers: list[Lever], jobs: int) -> None:
         extra = [a for s in lever.sets for a in ("--set", s)]
         for a in lever.alphas:
             d = case_dir(work, lever.name, a)
+            start = ([] if not lever.start_from else
+                     ["--set", f"run.start_from={Path(lever.start_from.format(alpha=a)).resolve()}"])
             cases.append(sweep.Case(a, d, d.with_suffix(".log"),
-                                    extra=["--level", LEVEL, "--calibration", "none", *extra]))
+                                    extra=["--level", LEVEL, "--calibration", "none", *extra,
+                                           *start]))
     sweep.run_cases(sweep.unfinished(cases), LEVEL, jobs, resume=True)
 
 
-def _row(lever: str, alpha: float, r: dict) -> dict:
+def _source_cpu(case: Path | None) -> float:
+    """CPU of the case a developed start was mapped from (0 for the fill)."""
+    scene = case / "scene.json" if case else None
+    src = json.loads(scene.read_text())["run"].get("start_from", "") if scene and scene.exists() else ""
+    p = Path(src) / RESULTS_JSON if src else None
+    return json.loads(p.read_text()).get("cpu_time_s", math.nan) if p and p.exists() else 0.0
+
+
+def _row(lever: str, alpha: float, r: dict, case: Path | None = None) -> dict:
     cells, steps = r.get("cells", 0), r.get("time_steps", 0)
     return {"lever": lever, "alpha_deg": alpha, "status": "done" if r else "failed",
+            "source_cpu_s": _source_cpu(case) if r else math.nan,
             "cells": cells, "time_steps": steps, "sim_time_s": r.get("sim_time_s", math.nan),
             "cpu_time_s": r.get("cpu_time_s", math.nan),
             "wall_time_s": r.get("wall_time_s", math.nan),
@@ -128,7 +146,8 @@ def rows_of(work: Path, levers: list[Lever]) -> list[dict]:
     for lever in levers:
         for a in lever.alphas:
             p = case_dir(work, lever.name, a) / RESULTS_JSON
-            rows.append(_row(lever.name, a, json.loads(p.read_text()) if p.exists() else {}))
+            rows.append(_row(lever.name, a, json.loads(p.read_text()) if p.exists() else {},
+                             p.parent))
     for name, rule in STOP_RULES.items():
         for a in ALPHAS:
             d = case_dir(work, BASELINE.name, a)
@@ -154,18 +173,19 @@ def write(rows: list[dict], levers: list[Lever], out: Path, command: str) -> Non
     lines = ["# What a case costs (issue 17)", "",
              f"Made by `{command}`.  Level {LEVEL} (1 d cells at the orifice), literature "
              "parameters; CPU = the solver's ExecutionTime (one core per run); dW = W minus the "
-             "baseline's W in combined errors; CPU ratio = baseline CPU / lever CPU.", "",
+             "baseline's W in combined errors; CPU ratio = baseline CPU / lever CPU (the run alone; a developed "
+             "start's source run is the '+ source' column, paid once per angle and level).", "",
              "| lever | what |", "|---|---|",
              *(f"| {n} | {w} |" for n, w in what.items()), "",
-             "| lever | alpha | cells | steps | sim (s) | CPU (s) | us/cell-step | W (g/s) | "
-             "dW (errors) | CPU ratio |", "|---|---|---|---|---|---|---|---|---|---|"]
+             "| lever | alpha | cells | steps | sim (s) | CPU (s) | + source CPU (s) | us/cell-step | "
+             "W (g/s) | dW (errors) | CPU ratio |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if r["status"] != "done":
-            lines.append(f"| {r['lever']} | {r['alpha_deg']:g} | failed or not run | | | | | | | |")
+            lines.append(f"| {r['lever']} | {r['alpha_deg']:g} | failed or not run | | | | | | | | |")
             continue
         lines.append(f"| {r['lever']} | {r['alpha_deg']:g} | {r['cells']} | {r['time_steps']} | "
                      f"{r['sim_time_s']:.2f} | {r['cpu_time_s']:.0f} | "
-                     f"{r['us_per_cell_step']:.1f} | {r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | "
+                     f"{r['source_cpu_s']:.0f} | {r['us_per_cell_step']:.1f} | {r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | "
                      f"{r['dW_sigma']:+.1f} | {r['cpu_ratio']:.2f} |")
     for name in [BASELINE.name, *(lv.name for lv in levers), *STOP_RULES]:
         mine = [r for r in rows if r["lever"] == name and r["status"] == "done"]

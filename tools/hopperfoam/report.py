@@ -104,7 +104,9 @@ def analyze(case: Path) -> dict:
         "mass_initial_kg": balance.initial_kg,
         "mass_final_kg": balance.final_kg,
         "mass_discharged_kg": balance.discharged_kg,
-        "fill_mass_vs_analytic": balance.initial_kg / fill_analytic_kg - 1.0,
+        # a developed start (run.start_from) is not the homogeneous fill
+        "fill_mass_vs_analytic": (balance.initial_kg / fill_analytic_kg - 1.0
+                                  if not scene.run.start_from else float("nan")),
         "alpha_min": float(alpha.min.min()),
         "alpha_max": float(alpha.max.max()),
         "phi_max": scene.granular.phi_max,

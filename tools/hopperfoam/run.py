@@ -94,8 +94,38 @@ def prepare(case: Path) -> None:
     shutil.rmtree(case / "0", ignore_errors=True)
     shutil.copytree(case / "0.orig", case / "0")
     foam.run_step(case, ["setFields"], overwrite=True)
+    if scene.run.start_from:
+        source = developed_source(scene)
+        # same domain, same patch names, but gmsh may order the patches differently
+        # from mesh to mesh, which -consistent refuses: map them by name
+        names = ("outlet", "top", "tubeWall", "hopperWall", "siloWall")
+        (case / "system" / "mapFieldsDict").write_text(
+            "FoamFile { version 2.0; format ascii; class dictionary; object mapFieldsDict; }\n"
+            "// written by hopperfoam run.prepare (run.start_from): patches mapped by name\n"
+            f"patchMap ( {' '.join(f'{n} {n}' for n in names)} );\ncuttingPatches ( );\n")
+        foam.run_step(case, ["mapFields", str(source), "-sourceTime", "latestTime"],
+                      overwrite=True)
     if scene.run.n_procs > 1:
         foam.run_step(case, ["decomposePar", "-force"], overwrite=True)
+
+
+def developed_source(scene) -> Path:
+    """The case ``run.start_from`` names, checked: a hopperfoam case of the same
+    geometry with a time directory past 0 (its latest is mapped)."""
+    source = Path(scene.run.start_from).resolve()
+    try:
+        other = read_scene(source)
+    except (FileNotFoundError, ValueError, KeyError) as err:
+        raise RunError(f"run.start_from = {scene.run.start_from!r}: not a hopperfoam case "
+                       f"({err}); give a finished case folder") from None
+    if other.geometry != scene.geometry:
+        raise RunError(f"run.start_from = {scene.run.start_from!r}: its geometry differs from "
+                       "this scene's (the mapping needs the same domain): start from "
+                       "a case of the same angle and sizes")
+    if not any(float(d.name) > 0 for d in time_dirs(source)):
+        raise RunError(f"run.start_from = {scene.run.start_from!r}: it has no time past 0 to "
+                       "start from: run it first")
+    return source
 
 
 def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,

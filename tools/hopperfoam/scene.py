@@ -492,6 +492,11 @@ class RunControl:
     write_closures: bool = False
     """Also write gs0, g0prime, pf and pfPrime of the particles
     (ChialvoSundaresanKineticTheory only; the box checks use them)."""
+    start_from: str = ""
+    """A finished case of the same geometry (any level) whose latest fields start
+    this run (mapFields, patches by name) instead of the homogeneous fill at rest: a
+    developed start (issue 17: the fine 90 deg case from the coarse one's fields
+    opens its steady window at 0.18 s instead of 1.2 s, W the same).  Empty: the fill."""
     crash_retries: int = 2
     """A solver crash (signal or error exit) restarts the run from its latest complete
     time directory, at most this often (0: a crash ends the run)."""
