@@ -72,3 +72,20 @@ def test_eq7_factors_multiply_to_the_eq7_ratio_and_name_the_carrier():
         return d["phi_c"] * d["v_c_m_s"] / (1 + d["a"] + d["b"])
     assert math.prod(f.values()) == pytest.approx(eq7(cone) / eq7(flat))
     assert all(math.isnan(v) for v in sweep.eq7_factors(cone, {}).values())
+
+
+def test_a_developed_start_takes_the_same_levels_case_else_the_finest(tmp_path):
+    from hopperfoam.report import RESULTS_JSON
+    from hopperfoam.sweep import developed_source
+
+    for name in ("alpha30_coarse", "alpha30_medium", "alpha60_fine", "alpha90_R15mm_fine",
+                 "alpha90_smoke"):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / RESULTS_JSON).write_text("{}")
+    (tmp_path / "alpha60_medium").mkdir()  # never finished: not a source
+    assert developed_source(tmp_path, 30.0, "coarse").name == "alpha30_coarse"
+    assert developed_source(tmp_path, 30.0, "fine").name == "alpha30_medium"  # the finest there
+    assert developed_source(tmp_path, 60.0, "medium").name == "alpha60_fine"
+    assert developed_source(tmp_path, 90.0, "fine").name == "alpha90_smoke"  # not the R = 15 mm one
+    assert developed_source(tmp_path, 90.0, "fine", 0.015).name == "alpha90_R15mm_fine"
+    assert developed_source(tmp_path, 10.0, "fine") is None

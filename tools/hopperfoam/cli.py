@@ -167,6 +167,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", action="store_true",
                    help="keep a case whose folder holds a finished run of the same scene, "
                         "continue one cut short (a session's end), run the others")
+    p.add_argument("--start-from", type=Path, default=None, metavar="DIR",
+                   help="a sweep folder of finished cases (any level): each angle starts from "
+                        "its case there (run.start_from, a developed start) instead of the "
+                        "fill at rest; an angle without one starts from the fill")
     p.add_argument("--csv", type=Path, default=None,
                    help="table (default validation/W_alpha.csv, or validation/flat_R.csv "
                    "with several --R; a .md with the command is written beside it)")
@@ -299,8 +303,11 @@ def _dispatch(args: argparse.Namespace) -> int:
         by_size = args.R is not None and len(args.R) > 1
         args.csv = args.csv or Path("validation/flat_R.csv" if by_size else "validation/W_alpha.csv")
         args.png = args.png or args.csv.with_suffix(".png")
+        if args.start_from is not None and not args.start_from.is_dir():
+            raise SceneError(f"--start-from {args.start_from}: no such folder (give a sweep "
+                             "folder of finished cases, e.g. runs/sweep)")
         cases = sweep_mod.run(args.alpha, args.level, args.work, jobs, extra, radii_m=args.R,
-                              resume=args.resume)
+                              resume=args.resume, start_from=args.start_from)
         if by_size:
             return _orifice_report(cases, args, f"flat silo, {args.level}")
         rows = sweep_mod.table(cases)

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from . import REPO
 from .laws import brown_richards_ratio, jenike_conical_mass_flow_limit_deg
-from .scene import WALL_FRICTION_BAND_DEG
+from .scene import LEVELS, WALL_FRICTION_BAND_DEG
 from .report import RESULTS_JSON
 
 ANGLES_DEG = (90, 80, 70, 60, 50, 40, 30, 20, 10)
@@ -62,15 +62,39 @@ def case_name(alpha_deg: float, level: str, R_m: float | None = None) -> str:
     return f"alpha{alpha_deg:g}_R{R_m * 1e3:g}mm_{level}"
 
 
+def developed_source(start: Path, alpha_deg: float, level: str,
+                     R_m: float | None = None) -> Path | None:
+    """The finished case of ``alpha_deg`` (and ``R_m``) in the sweep folder ``start``
+    a developed start maps from: the same level's if it finished, else any level's
+    (the finest first); None if there is none."""
+    prefix = case_name(alpha_deg, "", R_m)  # 'alpha30_' or 'alpha90_R15mm_'
+    found = [d for d in Path(start).glob(f"{prefix}*")
+             if d.is_dir() and (d / RESULTS_JSON).exists()
+             and d.name[len(prefix):] in LEVELS]
+    if not found:
+        return None
+    return min(found, key=lambda d: (d.name[len(prefix):] != level,
+                                     LEVELS[d.name[len(prefix):]]))
+
+
 def run(alphas: list[float], level: str, work: Path, jobs: int = 1, extra_args: list[str] = (),
         report_s: float = 30.0, out=sys.stdout, radii_m: list[float] | None = None,
-        resume: bool = False) -> list[Case]:
+        resume: bool = False, start_from: Path | None = None) -> list[Case]:
     """Run one case per angle (and orifice radius, if ``radii_m`` is given; at
     most ``jobs`` at once); never raises for a failed case.  ``resume``: keep the
-    finished runs of the same scene, continue the ones cut short."""
+    finished runs of the same scene, continue the ones cut short.  ``start_from``:
+    a sweep folder whose finished case of each angle starts that angle's run
+    (run.start_from; an angle without one starts from the fill)."""
     work = Path(work)
     cases = [Case(a, work / case_name(a, level, R), work / f"{case_name(a, level, R)}.log", R_m=R)
              for a in alphas for R in (radii_m or [None])]
+    for c in cases if start_from is not None else ():
+        source = developed_source(start_from, c.alpha_deg, level, c.R_m)
+        if source is None:
+            print(f"[sweep] {c.path.name}: no finished case in {start_from}: starts from "
+                  "the fill", file=out, flush=True)
+        else:
+            c.extra += ["--set", f"run.start_from={source.resolve()}"]
     return run_cases(cases, level, jobs, extra_args, report_s, out, resume=resume)
 
 
