@@ -58,3 +58,12 @@ def test_the_replayed_stop_rule_stops_earlier_on_a_steady_rate_and_costs_less(tm
     md = (tmp_path / "perf.md").read_text()
     assert "| tube10mm | 10 | failed or not run |" in md and "stop_0.5s" in md
     assert all(r["source_cpu_s"] == 0.0 for r in rows if r["lever"] == "baseline")
+
+
+def test_two_sweeps_compared_angle_by_angle(tmp_path):
+    for folder, W, cpu in (("base", 0.1386, 180.0), ("new", 0.1387, 90.0)):
+        _fake_case(tmp_path / folder / "alpha90_fine", lambda t, W=W: W + 0 * t, cpu_s=cpu)
+    rows = performance.compare_sweeps(tmp_path / "base", tmp_path / "new", tmp_path / "c.csv", "cmd")
+    assert len(rows) == 1 and rows[0]["cpu_ratio"] == 2.0
+    assert rows[0]["dW_sigma"] > 0
+    assert "Total CPU 90 s against 180 s (2.00x)" in (tmp_path / "c.md").read_text()

@@ -197,6 +197,43 @@ def write(rows: list[dict], levers: list[Lever], out: Path, command: str) -> Non
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
 
 
+def compare_sweeps(base: Path, new: Path, out: Path, command: str) -> list[dict]:
+    """Angle by angle, a sweep folder against a baseline sweep folder: W, its change
+    in combined errors, and the CPU."""
+    rows = []
+    for d in sorted(Path(new).glob(f"alpha*_{LEVEL}"), key=lambda p: -float(
+            p.name.split("_")[0][5:])):
+        b, r = (json.loads((x / RESULTS_JSON).read_text()) if (x / RESULTS_JSON).exists()
+                else {} for x in (Path(base) / d.name, d))
+        a = float(d.name.split("_")[0][5:])
+        row = _row(new.name, a, r, d)
+        if b and r:
+            row["dW_sigma"] = (r["W_g_s"] - b["W_g_s"]) / math.hypot(r["W_err_g_s"], b["W_err_g_s"])
+            row["cpu_ratio"] = b["cpu_time_s"] / r["cpu_time_s"]
+            row["base_W_g_s"], row["base_cpu_s"] = b["W_g_s"], b["cpu_time_s"]
+        rows.append(row)
+    sweep.write_csv(rows, out, [*FIELDS, "base_W_g_s", "base_cpu_s"])
+    lines = [f"# A sweep against the baseline sweep", "", f"Made by `{command}`: {new} against "
+             f"{base}, level {LEVEL}; dW in combined errors.", "",
+             "| alpha | steps | sim (s) | CPU (s) | baseline CPU (s) | W (g/s) | baseline W | dW (errors) | CPU ratio |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if "base_W_g_s" not in r:
+            lines.append(f"| {r['alpha_deg']:g} | failed or not in both | | | | | | | |")
+            continue
+        lines.append(f"| {r['alpha_deg']:g} | {r['time_steps']} | {r['sim_time_s']:.2f} | "
+                     f"{r['cpu_time_s']:.0f} | {r['base_cpu_s']:.0f} | {r['W_g_s']:.1f} +- "
+                     f"{r['W_err_g_s']:.1f} | {r['base_W_g_s']:.1f} | {r['dW_sigma']:+.1f} | "
+                     f"{r['cpu_ratio']:.2f} |")
+    done = [r for r in rows if "base_W_g_s" in r]
+    if done:
+        cpu, base_cpu = sum(r["cpu_time_s"] for r in done), sum(r["base_cpu_s"] for r in done)
+        lines += ["", f"Total CPU {cpu:.0f} s against {base_cpu:.0f} s ({base_cpu / cpu:.2f}x); "
+                  f"worst |dW| {max(abs(r['dW_sigma']) for r in done):.1f} errors."]
+    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    return rows
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
@@ -206,7 +243,14 @@ def main() -> int:
                     choices=[lv.name for lv in LEVERS])
     ap.add_argument("--report-only", action="store_true",
                     help="tabulate what has run (and the replays), run nothing")
+    ap.add_argument("--compare", type=Path, nargs=2, metavar=("BASE", "NEW"), default=None,
+                    help="compare two sweep folders angle by angle instead (-> --out)")
     args = ap.parse_args()
+    command = ".venv/bin/python validation/performance.py " + " ".join(sys.argv[1:])
+    if args.compare:
+        compare_sweeps(*args.compare, args.out, command)
+        print(args.out.with_suffix(".md").read_text())
+        return 0
     levers = [lv for lv in LEVERS if lv.name in args.levers]
     if not args.report_only:
         run(args.work, [BASELINE, *levers], args.jobs)
