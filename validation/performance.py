@@ -61,6 +61,8 @@ LEVERS = (
     Lever("tube40mm", "free-fall tube 4 cm: is W independent of where the outlet is? (a "
           "domain check, since the 1 cm tube moved W)", ("geometry.tube_length_m=0.04",),
           (60.0, 90.0)),
+    Lever("co045", "Courant limits 0.45 instead of 0.3 (maxCo = maxAlphaCo)",
+          ("numerics.max_co=0.45", "numerics.max_alpha_co=0.45")),
     Lever("developed", "a developed start: each angle from the finished coarse (2 d) case of "
           "validation/error_vs_runtime.md (run.start_from, mapFields), the rest as the baseline",
           start_from="runs/evr/alpha{alpha:g}_coarse_co0.3"),
