@@ -76,16 +76,16 @@ def test_eq7_factors_multiply_to_the_eq7_ratio_and_name_the_carrier():
 
 def test_a_developed_start_takes_the_same_levels_case_else_the_finest(tmp_path):
     from hopperfoam.report import RESULTS_JSON
-    from hopperfoam.sweep import developed_source
+    from hopperfoam.sweep import start_case
 
     for name in ("alpha30_coarse", "alpha30_medium", "alpha60_fine", "alpha90_R15mm_fine",
                  "alpha90_smoke"):
         (tmp_path / name).mkdir()
         (tmp_path / name / RESULTS_JSON).write_text("{}")
     (tmp_path / "alpha60_medium").mkdir()  # never finished: not a source
-    assert developed_source(tmp_path, 30.0, "coarse").name == "alpha30_coarse"
-    assert developed_source(tmp_path, 30.0, "fine").name == "alpha30_medium"  # the finest there
-    assert developed_source(tmp_path, 60.0, "medium").name == "alpha60_fine"
-    assert developed_source(tmp_path, 90.0, "fine").name == "alpha90_smoke"  # not the R = 15 mm one
-    assert developed_source(tmp_path, 90.0, "fine", 0.015).name == "alpha90_R15mm_fine"
-    assert developed_source(tmp_path, 10.0, "fine") is None
+    assert start_case(tmp_path, 30.0, "coarse").name == "alpha30_coarse"
+    assert start_case(tmp_path, 30.0, "fine").name == "alpha30_medium"  # the finest there
+    assert start_case(tmp_path, 60.0, "medium").name == "alpha60_fine"
+    assert start_case(tmp_path, 90.0, "fine").name == "alpha90_smoke"  # not the R = 15 mm one
+    assert start_case(tmp_path, 90.0, "fine", 0.015).name == "alpha90_R15mm_fine"
+    assert start_case(tmp_path, 10.0, "fine") is None

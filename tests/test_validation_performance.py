@@ -11,6 +11,7 @@ import numpy as np
 from hopperfoam import REPO
 from hopperfoam.cli import build_parser, scene_from_args
 from hopperfoam.report import RESULTS_JSON
+from hopperfoam.scene import Scene
 
 spec = importlib.util.spec_from_file_location("performance", REPO / "validation" / "performance.py")
 performance = importlib.util.module_from_spec(spec)
@@ -30,12 +31,13 @@ def test_each_lever_is_a_valid_scene_that_changes_what_it_says():
 
 def _fake_case(path, W_of_t, cpu_s=100.0, dt=1e-3, t_end=3.0):
     path.mkdir(parents=True)
+    (path / "scene.json").write_text(json.dumps(Scene().to_dict()))
     t = np.arange(dt, t_end + dt / 2, dt)
     W = W_of_t(t)
     np.savetxt(path / "W_t.csv", np.c_[t, W, np.cumsum(W) * dt], delimiter=",",
                header="t_s,W_kg_s,discharged_kg", comments="")
     (path / RESULTS_JSON).write_text(json.dumps(
-        {"cells": 1000, "time_steps": t.size, "sim_time_s": t_end, "cpu_time_s": cpu_s,
+        {"alpha_deg": 90.0, "R_m": 0.01, "cells": 1000, "time_steps": t.size, "sim_time_s": t_end, "cpu_time_s": cpu_s,
          "wall_time_s": cpu_s, "W_g_s": 1e3 * float(W[t > 1.2].mean()), "W_err_g_s": 0.1}))
 
 

@@ -29,6 +29,7 @@ import numpy as np
 
 from hopperfoam import sweep
 from hopperfoam.analysis import steady_window
+from hopperfoam.case import read_scene
 from hopperfoam.report import RESULTS_JSON
 
 HERE = Path(__file__).resolve().parent
@@ -102,8 +103,7 @@ def run(work: Path, levers: list[Lever], jobs: int) -> None:
 
 def _source_cpu(case: Path | None) -> float:
     """CPU of the case a developed start was mapped from (0 for the fill)."""
-    scene = case / "scene.json" if case else None
-    src = json.loads(scene.read_text())["run"].get("start_from", "") if scene and scene.exists() else ""
+    src = read_scene(case).run.start_from if case else ""
     p = Path(src) / RESULTS_JSON if src else None
     return json.loads(p.read_text()).get("cpu_time_s", math.nan) if p and p.exists() else 0.0
 
@@ -202,14 +202,12 @@ def write(rows: list[dict], levers: list[Lever], out: Path, command: str) -> Non
 def compare_sweeps(base: Path, new: Path, out: Path, command: str) -> list[dict]:
     """Angle by angle, a sweep folder against a baseline sweep folder: W, its change
     in combined errors, and the CPU."""
+    base_of = {c.path.name: c.results for c in sweep.collect(base)}
     rows = []
-    for d in sorted(Path(new).glob(f"alpha*_{LEVEL}"), key=lambda p: -float(
-            p.name.split("_")[0][5:])):
-        b, r = (json.loads((x / RESULTS_JSON).read_text()) if (x / RESULTS_JSON).exists()
-                else {} for x in (Path(base) / d.name, d))
-        a = float(d.name.split("_")[0][5:])
-        row = _row(new.name, a, r, d)
-        if b and r:
+    for c in sorted(sweep.collect(new), key=lambda c: -c.alpha_deg):
+        b, r = base_of.get(c.path.name, {}), c.results
+        row = _row(Path(new).name, c.alpha_deg, r, c.path)
+        if b:
             row["dW_sigma"] = (r["W_g_s"] - b["W_g_s"]) / math.hypot(r["W_err_g_s"], b["W_err_g_s"])
             row["cpu_ratio"] = b["cpu_time_s"] / r["cpu_time_s"]
             row["base_W_g_s"], row["base_cpu_s"] = b["W_g_s"], b["cpu_time_s"]

@@ -606,6 +606,7 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
         "# [granular] by default; `--calibration none` for the literature defaults).",
         "",
         "[calibration]",
+        f"calibrated = {_toml_value(record.get('calibrated', True))}",
         f"command = {_toml_value(command)}",
         f"commit = {_toml_value(commit)}",
         f"level = {_toml_value(record['level'])}",
@@ -628,8 +629,6 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
                   "[granular]", "",
                   "[rejected]", "# the objective's minimum, not applied",
                   *(f"{k} = {_toml_value(v)}" for k, v in record["chosen"].items()), ""]
-    lines[lines.index("[calibration]") + 1:lines.index("[calibration]") + 1] = [
-        f"calibrated = {_toml_value(record.get('calibrated', True))}"]
     for name in record["parameters"]:
         p = PARAMETERS[name]
         lines += [f"[ranges.{name}]", f"lo = {_toml_value(p.lo)}", f"hi = {_toml_value(p.hi)}",

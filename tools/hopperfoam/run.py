@@ -24,6 +24,7 @@ from . import foam, monitor, series
 from .analysis import steady_window
 from .case import read_scene
 from .geometry import mesh_fraction
+from .mesh import PATCH_TYPES
 from .series import time_dirs
 
 RUN_JSON = "run.json"
@@ -97,8 +98,9 @@ def prepare(case: Path) -> None:
     if scene.run.start_from:
         source = developed_source(scene)
         # same domain, same patch names, but gmsh may order the patches differently
-        # from mesh to mesh, which -consistent refuses: map them by name
-        names = ("outlet", "top", "tubeWall", "hopperWall", "siloWall")
+        # from mesh to mesh, which -consistent refuses: map them by name (the wedge
+        # planes are constraints, mapped with the cells)
+        names = [n for n, kind in PATCH_TYPES.items() if kind != "wedge"]
         (case / "system" / "mapFieldsDict").write_text(
             "FoamFile { version 2.0; format ascii; class dictionary; object mapFieldsDict; }\n"
             "// written by hopperfoam run.prepare (run.start_from): patches mapped by name\n"

@@ -62,7 +62,7 @@ def case_name(alpha_deg: float, level: str, R_m: float | None = None) -> str:
     return f"alpha{alpha_deg:g}_R{R_m * 1e3:g}mm_{level}"
 
 
-def developed_source(start: Path, alpha_deg: float, level: str,
+def start_case(start: Path, alpha_deg: float, level: str,
                      R_m: float | None = None) -> Path | None:
     """The finished case of ``alpha_deg`` (and ``R_m``) in the sweep folder ``start``
     a developed start maps from: the same level's if it finished, else any level's
@@ -89,7 +89,7 @@ def run(alphas: list[float], level: str, work: Path, jobs: int = 1, extra_args: 
     cases = [Case(a, work / case_name(a, level, R), work / f"{case_name(a, level, R)}.log", R_m=R)
              for a in alphas for R in (radii_m or [None])]
     for c in cases if start_from is not None else ():
-        source = developed_source(start_from, c.alpha_deg, level, c.R_m)
+        source = start_case(start_from, c.alpha_deg, level, c.R_m)
         if source is None:
             print(f"[sweep] {c.path.name}: no finished case in {start_from}: starts from "
                   "the fill", file=out, flush=True)
