@@ -207,8 +207,8 @@ def plot(rows: list[dict], path: Path) -> None:
     ax.set_yscale("log")
     ax.set_xlabel("solver CPU time [s] (one core)")
     ax.set_ylabel("|W - W_ref| / W_ref")
-    ax.set_title("s coarse 2 d, ^ medium 1.4 d, v fine 1 d (maxCo 0.3); D medium maxCo 0.15; "
-                 "+ 0.7 d, x 0.5 d (sub-grain)\n"
+    ax.set_title("s coarse 2 d, ^ medium 1.4 d, v fine 1 d (maxCo 0.3); D medium maxCo 0.15;\n"
+                 "+ 0.7 d, x 0.5 d (sub-grain); "
                  "hollow: on the reference's own mesh (time-step error only)", fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
