@@ -1,3 +1,5 @@
+from pathlib import Path
+
 import pytest
 
 from hopperfoam.cli import main
@@ -95,3 +97,41 @@ def test_all_resume_keeps_a_finished_run_of_the_same_scene_only(tmp_path, capsys
     assert main(["all", "--level", "smoke", "--calibration", "none", "--resume",
                  "--out", str(case)]) == 0
     assert "finished run of this scene: kept" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("from_fill", [False, True])
+def test_all_force_starts_from_the_run_it_replaces_unless_from_fill(tmp_path, monkeypatch,
+                                                                    capsys, from_fill):
+    import json
+
+    from hopperfoam import cli, run
+    from hopperfoam.case import SCENE_JSON
+    from hopperfoam.scene import Scene
+
+    scene = Scene().with_overrides(numerics={"level": "smoke"})
+    case = tmp_path / "sweep" / "c"
+    case.mkdir(parents=True)
+    (case / SCENE_JSON).write_text(json.dumps(scene.to_dict()))
+    (case / "results.json").write_text('{"steady": true}')
+    written = {}
+
+    class Rep:
+        cells = 1
+
+    def fake_write(s, out):
+        written["scene"] = s
+        Path(out).mkdir(parents=True)
+        return Rep()
+
+    monkeypatch.setattr(cli.case_mod, "write", fake_write)
+    monkeypatch.setattr(run, "run", lambda out: None)
+    monkeypatch.setattr(cli, "_analyze", lambda out, wall: None)
+    assert main(["all", "--level", "smoke", "--calibration", "none", "--force",
+                 "--out", str(case), *(["--from-fill"] if from_fill else [])]) == 0
+    kept = tmp_path / "sweep" / "previous" / "c"
+    if from_fill:
+        assert written["scene"].run.start_from == "" and not kept.exists()
+    else:
+        assert written["scene"].run.start_from == str(kept.resolve())
+        assert (kept / "results.json").exists()
+        assert "a developed start" in capsys.readouterr().out

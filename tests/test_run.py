@@ -280,22 +280,76 @@ def test_a_developed_start_maps_a_finished_case_and_refuses_what_cannot_be_mappe
     from hopperfoam import case
     from hopperfoam.series import read_field, time_dirs
 
-    source, _, _ = smoke_run
-    latest = time_dirs(source)[-1].name
+    source, _, results = smoke_run
+    window_start = results["steady_window_s"][0]
+    first = next(d.name for d in time_dirs(source) if float(d.name) >= max(window_start, 1e-9))
     scene = smoke_scene.with_overrides(run={"start_from": str(source)})
     path = tmp_path / "developed"
     case.write(scene, path)
     run.prepare(path)
     mapped = read_field(path, "0", "alpha.particles")
-    assert mapped == pytest.approx(read_field(source, latest, "alpha.particles"), abs=1e-9)
+    assert mapped == pytest.approx(read_field(source, first, "alpha.particles"), abs=1e-9)
     assert (mapped < 0.5 * scene.granular.phi_0).any()  # the jet below the orifice: not the fill
     other = smoke_scene.with_overrides(geometry={"alpha_deg": 60.0},
                                        run={"start_from": str(source)})
     with pytest.raises(RunError, match="run.start_from .*geometry differs"):
         run.developed_source(other)
+    other_model = smoke_scene.with_overrides(granular={"wall_friction_angle_deg": 17.7},
+                                             run={"start_from": str(source)})
+    with pytest.raises(RunError, match=r"model differs .*granular.wall_friction_angle_deg.*fill"):
+        run.developed_source(other_model)
+    assert run.developed_source(other_model.with_overrides(
+        run={"start_from_other_model": True}))[0] == source.resolve()
+    refill = smoke_scene.with_overrides(granular={"phi_0": 0.58}, run={"start_from": str(source)})
+    assert run.developed_source(refill)[0] == source.resolve()  # the fill is not mapped
     fresh = tmp_path / "never_run"
     case.write(smoke_scene, fresh)
     with pytest.raises(RunError, match="no time past 0"):
         run.developed_source(smoke_scene.with_overrides(run={"start_from": str(fresh)}))
     with pytest.raises(RunError, match="not a hopperfoam case"):
         run.developed_source(smoke_scene.with_overrides(run={"start_from": str(tmp_path)}))
+
+
+def test_a_developed_start_maps_the_first_time_of_the_source_window(tmp_path):
+    """Not the latest: a chain of developed starts would drain the silo run by run."""
+    for t in ("0", "0.1", "0.2", "0.3", "0.35"):
+        (tmp_path / t).mkdir()
+    times = [tmp_path / t for t in ("0.1", "0.2", "0.3", "0.35")]
+    assert run.developed_time(tmp_path, times) == "latestTime"  # no analysed window
+    (tmp_path / "results.json").write_text('{"steady_window_s": [0.15, 0.35]}')
+    assert run.developed_time(tmp_path, times) == "0.2"
+    (tmp_path / "results.json").write_text('{"steady_window_s": [0.2, 0.35]}')
+    assert run.developed_time(tmp_path, times) == "0.2"
+    (tmp_path / "results.json").write_text('{"steady_window_s": null}')
+    assert run.developed_time(tmp_path, times) == "latestTime"
+
+
+def _finished_case(path, scene, steady=True):
+    from hopperfoam.case import SCENE_JSON
+
+    path.mkdir(parents=True)
+    (path / SCENE_JSON).write_text(json.dumps(scene.to_dict()))
+    (path / "results.json").write_text(json.dumps({"steady": steady}))
+    return path
+
+
+def test_a_replaced_finished_run_is_kept_as_the_developed_start(tmp_path, smoke_scene):
+    old = _finished_case(tmp_path / "sweep" / "alpha90_smoke", smoke_scene)
+    (tmp_path / "sweep" / "previous" / "alpha90_smoke").mkdir(parents=True)  # an older one
+    new = run.keep_previous(old, smoke_scene.with_overrides(numerics={"max_co": 0.2}))
+    kept = tmp_path / "sweep" / "previous" / "alpha90_smoke"
+    assert not old.exists() and (kept / "results.json").exists()
+    assert new.run.start_from == str(kept.resolve())
+    assert new.run.min_window_s == new.run.steady_min_window_developed_s
+    assert new.numerics.max_co == 0.2
+
+
+@pytest.mark.parametrize("why", ["other geometry", "other model", "not steady", "no results"])
+def test_a_run_that_cannot_start_the_new_one_is_not_kept(tmp_path, smoke_scene, why):
+    old = _finished_case(tmp_path / "c", smoke_scene, steady=why != "not steady")
+    if why == "no results":
+        (old / "results.json").unlink()
+    scene = {"other geometry": smoke_scene.with_overrides(geometry={"alpha_deg": 60.0}),
+             "other model": smoke_scene.with_overrides(material={"e_n": 0.9})}.get(why, smoke_scene)
+    assert run.keep_previous(old, scene) is scene
+    assert old.exists() and not (tmp_path / "previous").exists()

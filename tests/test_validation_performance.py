@@ -20,13 +20,16 @@ spec.loader.exec_module(performance)
 
 
 def test_each_lever_is_a_valid_scene_that_changes_what_it_says():
+    """A lever changes the scene, or else the environment (the allocator)."""
+    base = scene_from_args(build_parser().parse_args(["all", "--alpha", "30", "--out", "x"]))
     for lever in performance.LEVERS:
         extra = [a for s in lever.sets for a in ("--set", s)]
         if lever.start_from:
-            extra += ["--set", "run.start_from=" + lever.start_from.format(alpha=30.0)]
+            extra += ["--set", "run.start_from=" + lever.start_from.format(alpha=30.0, work="w")]
         args = build_parser().parse_args(["all", "--alpha", "30", "--out", "x", *extra])
-        assert scene_from_args(args) != scene_from_args(
-            build_parser().parse_args(["all", "--alpha", "30", "--out", "x"])), lever.name
+        assert (scene_from_args(args) != base
+                or lever.env != performance.BASELINE.env), lever.name
+    assert dict(performance.BASELINE.env) == {"HOPPERFOAM_ALLOCATOR": "glibc"}
 
 
 def _fake_case(path, W_of_t, cpu_s=100.0, dt=1e-3, t_end=3.0):

@@ -37,6 +37,17 @@ ALPHAS = (10.0, 30.0, 60.0, 90.0)
 LEVEL = "fine"
 
 
+GLIBC = (("HOPPERFOAM_ALLOCATOR", "glibc"),)
+TCMALLOC = (("HOPPERFOAM_ALLOCATOR", "tcmalloc"),)
+COARSE = "runs/evr/alpha{alpha:g}_coarse_co0.3"
+"""The finished coarse (2 d) cases of validation/error_vs_runtime.md."""
+RERUN = "{work}/baseline/alpha{alpha:g}_fine"
+"""The baseline's own finished cases."""
+OTHER_MODEL = "runs/sweep_wall17.7_lit/alpha{alpha:g}_fine"
+"""Finished fine cases of another model (wall friction angle 17.7 instead of 15.3 deg,
+W 0.7-1.9 % lower: validation/W_alpha_wall17.7.md), the developed start of a model change."""
+
+
 @dataclass(frozen=True)
 class Lever:
     name: str
@@ -46,10 +57,13 @@ class Lever:
     alphas: tuple[float, ...] = ALPHAS
     start_from: str = ""
     """A finished case per angle ({alpha:g} in the pattern) whose fields start the run."""
+    env: tuple[tuple[str, str], ...] = GLIBC
+    """Environment of the run: the levers measured before tcmalloc ran with glibc's
+    malloc, like the baseline."""
 
 
-BASELINE = Lever("baseline", "today's defaults (fine, 1 d cells, 2 cm free-fall tube, "
-                 "1.5 s minimum steady window, 2 % target error)")
+BASELINE = Lever("baseline", "the defaults before issue 17 (fine, 1 d cells, 2 cm free-fall "
+                 "tube, 1.5 s minimum steady window, 2 % target error, glibc's malloc)")
 LEVERS = (
     Lever("tube10mm", "free-fall tube 1 cm instead of 2 cm: the fastest cells (the jet at "
           "the tube's bottom, particle Courant 0.36 against 0.22 at the orifice) set dt",
@@ -66,7 +80,27 @@ LEVERS = (
           ("numerics.max_co=0.45", "numerics.max_alpha_co=0.45")),
     Lever("developed", "a developed start: each angle from the finished coarse (2 d) case of "
           "validation/error_vs_runtime.md (run.start_from, mapFields), the rest as the baseline",
-          start_from="runs/evr/alpha{alpha:g}_coarse_co0.3"),
+          ("run.steady_min_window_developed_s=1.5",),
+          start_from=COARSE),
+    Lever("tcmalloc", "the baseline with tcmalloc (foam.allocator_name, now the default) instead "
+          "of glibc's malloc: the same fields bit for bit, fewer page faults", env=TCMALLOC),
+    Lever("model_change", "a developed start across a model change (refused unless "
+          "run.start_from_other_model): tcmalloc, from the finished fine cases of another model "
+          "(wall friction 17.7 deg), the steady window >= 0.5 s "
+          "(steady_min_window_developed_s) and >= 10 correlation times",
+          ("run.start_from_other_model=true",), start_from=OTHER_MODEL, env=TCMALLOC),
+    Lever("from_coarse_05", "a finer mesh of the same scene: tcmalloc, a developed start "
+          "from the finished coarse (2 d) case (as lever developed), the steady window >= 0.5 s "
+          "and >= 10 correlation times", ("run.steady_min_window_developed_s=0.5",),
+          start_from=COARSE, env=TCMALLOC),
+    Lever("rerun_05", "a rerun of the same scene (`hopperfoam all --force` keeps the run it "
+          "replaces in previous/ and starts from it): tcmalloc, from the baseline's own finished "
+          "case, the steady window >= 0.5 s and >= 10 correlation times",
+          ("run.steady_min_window_developed_s=0.5",), start_from=RERUN, env=TCMALLOC),
+    Lever("from_coarse", "today's defaults for a finer mesh of the same scene: as from_coarse_05 "
+          "with the default developed window, >= 1.0 s", start_from=COARSE, env=TCMALLOC),
+    Lever("rerun", "today's defaults for a rerun of the same scene: as rerun_05 with the "
+          "default developed window, >= 1.0 s", start_from=RERUN, env=TCMALLOC),
     Lever("growth107", "mesh growth ratio 1.07 instead of 1.08: the same cell size at the "
           "orifice and the same domain, another unstructured mesh -- how much does W owe to "
           "the mesh's pattern alone?", ("numerics.growth=1.07",), (60.0, 90.0)),
@@ -94,10 +128,11 @@ def run(work: Path, levers: list[Lever], jobs: int) -> None:
         for a in lever.alphas:
             d = case_dir(work, lever.name, a)
             start = ([] if not lever.start_from else
-                     ["--set", f"run.start_from={Path(lever.start_from.format(alpha=a)).resolve()}"])
+                     ["--set", "run.start_from="
+                      f"{Path(lever.start_from.format(alpha=a, work=work)).resolve()}"])
             cases.append(sweep.Case(a, d, d.with_suffix(".log"),
                                     extra=["--level", LEVEL, "--calibration", "none", *extra,
-                                           *start]))
+                                           *start], env=dict(lever.env)))
     sweep.run_cases(sweep.unfinished(cases), LEVEL, jobs, resume=True)
 
 

@@ -243,7 +243,7 @@ class Evaluator:
 
     def _case(self, values: dict[str, float], R_m: float | None = None) -> sweep.Case:
         name = run_name(values) if R_m is None else f"R{R_m * 1e3:g}mm_{run_name(values)}"
-        extra = ["--calibration", "none", *sweep.set_args("granular", values)]
+        extra = ["--calibration", "none", "--from-fill", *sweep.set_args("granular", values)]
         return sweep.Case(90.0, self.work / name, self.work / f"{name}.log", R_m=R_m, extra=extra)
 
 

@@ -78,6 +78,13 @@ def _out_args(p: argparse.ArgumentParser) -> None:
                    help="replace --out if it already holds a hopperfoam case")
 
 
+def _from_fill_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--from-fill", action="store_true",
+                   help="start from the fill at rest even where --force replaces a finished "
+                        "run of the same geometry (by default that run is kept in "
+                        "<folder>/../previous/ and its developed fields start the new one)")
+
+
 def scene_from_args(args: argparse.Namespace) -> Scene:
     overrides: dict[str, dict] = {"geometry": {"alpha_deg": args.alpha},
                                   "numerics": {"level": args.level}}
@@ -167,6 +174,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", action="store_true",
                    help="keep a case whose folder holds a finished run of the same scene, "
                         "continue one cut short (a session's end), run the others")
+    _from_fill_arg(p)
     p.add_argument("--start-from", type=Path, default=None, metavar="DIR",
                    help="a sweep folder of finished cases (any level): each angle starts from "
                         "its case there (run.start_from, a developed start) instead of the "
@@ -235,6 +243,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("all", help="case + run + analyze in one go")
     _scene_args(p)
     _out_args(p)
+    _from_fill_arg(p)
     p.add_argument("--resume", action="store_true",
                    help="if --out holds an unfinished run of the same scene, continue it "
                         "from its latest complete time instead of starting again")
@@ -274,7 +283,14 @@ def _dispatch(args: argparse.Namespace) -> int:
             _analyze(args.out, time.monotonic() - t0)
             return 0
         if args.force and (args.out / case_mod.SCENE_JSON).exists():
-            shutil.rmtree(args.out)
+            if args.command == "all" and not args.from_fill and not scene.run.start_from:
+                scene = run_mod.keep_previous(args.out, scene)
+                if scene.run.start_from:
+                    print(f"case {args.out}: its finished run of the same geometry is kept in "
+                          f"{scene.run.start_from} and starts this one (a developed start; "
+                          "--from-fill for the fill at rest)")
+            if args.out.exists():
+                shutil.rmtree(args.out)
         rep = case_mod.write(scene, args.out)
         print(f"case {args.out} ({scene.name}): {rep.cells} cells, "
               f"e_eff = {scene.material.e_eff:.4f}")
@@ -298,6 +314,7 @@ def _dispatch(args: argparse.Namespace) -> int:
         from . import calibrate
         print(f"[sweep] calibration: {cal or calibrate.none_reason()}", flush=True)
         extra += [a for item in args.set for a in ("--set", item)]
+        extra += ["--from-fill"] if args.from_fill else []
         t0 = time.monotonic()
         jobs = args.jobs or max(1, (os.cpu_count() or 1) // args.np)
         by_size = args.R is not None and len(args.R) > 1

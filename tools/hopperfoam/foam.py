@@ -11,10 +11,19 @@ defect (tools/build-native, cached), plus the project's libraries (the
 Johnson-Jackson wall conditions); or ``stock``, Debian's binaries as
 shipped (only for demonstrating the defect), chosen by HOPPERFOAM_BUILD.
 All other utilities (gmshToFoam, checkMesh, setFields, ...) are Debian's.
+
+Which allocator: ``tcmalloc`` (default, Debian's libtcmalloc-minimal4, preloaded)
+or ``glibc``, chosen by HOPPERFOAM_ALLOCATOR.  OpenFOAM allocates and frees every
+temporary field of every step; glibc hands the memory back to the kernel and
+faults it in again (1.3 million page faults in 1012 steps of the fine 90 deg case,
+18 000 with tcmalloc), which cost 1.1-1.4x the solver's CPU on this machine and
+made it vary by +-15 % from run to run (validation/performance.md).  The fields
+are bit for bit the same with either.
 """
 
 from __future__ import annotations
 
+import ctypes.util
 import functools
 import os
 import shutil
@@ -29,6 +38,9 @@ FOAM_ENV = {
     "WM_PROJECT_VERSION": "v1912",
 }
 BUILDS = ("native", "stock")
+ALLOCATORS = ("tcmalloc", "glibc")
+TCMALLOC = "libtcmalloc_minimal.so.4"
+"""The loader finds it in the default library path (Debian: libtcmalloc-minimal4)."""
 
 
 class FoamError(RuntimeError):
@@ -57,6 +69,25 @@ def build_name() -> str:
     return build
 
 
+def allocator_name() -> str:
+    """The allocator the OpenFOAM commands run with: HOPPERFOAM_ALLOCATOR if set,
+    else tcmalloc where it is installed, else glibc's."""
+    name = os.environ.get("HOPPERFOAM_ALLOCATOR", "")
+    if name and name not in ALLOCATORS:
+        raise FoamError(f"HOPPERFOAM_ALLOCATOR={name!r}: use one of {', '.join(ALLOCATORS)}")
+    if name == "glibc" or not tcmalloc_installed():
+        if name == "tcmalloc":
+            raise FoamError(f"HOPPERFOAM_ALLOCATOR=tcmalloc but {TCMALLOC} is not installed: "
+                            "run tools/bootstrap (Debian's libtcmalloc-minimal4)")
+        return "glibc"
+    return "tcmalloc"
+
+
+@functools.lru_cache(maxsize=None)
+def tcmalloc_installed() -> bool:
+    return ctypes.util.find_library("tcmalloc_minimal") is not None
+
+
 def build_paths(build: str | None = None) -> tuple[list[Path], list[Path]]:
     """(PATH entries, LD_LIBRARY_PATH entries) to put first for a build."""
     build = build or build_name()
@@ -78,6 +109,8 @@ def foam_env(cwd: Path | None = None, build: str | None = None) -> dict[str, str
     # Debian's build traps floating-point exceptions only when asked: ask, so a
     # division by zero stops the run instead of spreading NaN.
     env.setdefault("FOAM_SIGFPE", "true")
+    if allocator_name() == "tcmalloc":
+        env["LD_PRELOAD"] = " ".join(filter(None, [TCMALLOC, env.get("LD_PRELOAD")]))
     return env
 
 
@@ -90,6 +123,8 @@ def shell_exports(build: str | None = None) -> str:
     lines.append(f'export LD_LIBRARY_PATH={":".join(map(str, libs))}'
                  '${LD_LIBRARY_PATH:+:"$LD_LIBRARY_PATH"}')
     lines.append("export FOAM_SIGFPE=true")
+    if allocator_name() == "tcmalloc":
+        lines.append(f'export LD_PRELOAD={TCMALLOC}' '${LD_PRELOAD:+" $LD_PRELOAD"}')
     return "\n".join(lines) + "\n"
 
 

@@ -52,13 +52,13 @@ def analyze(case: Path) -> dict:
     t_inv, inv = series.vol_integral(case, "solidsInventory")
     W = out_flux * to_full  # kg/s, full silo
 
-    window = steady_window(t, W, scene.run.steady_min_window_s,
+    window = steady_window(t, W, scene.run.min_window_s,
                            drift_tol=scene.run.steady_drift_tol,
                            window_taus=scene.run.steady_window_taus)
     if window is None:
         raise RunError(
             f"only {t[-1]:.3f} s simulated in {case}: shorter than the steady window "
-            f"({scene.run.steady_min_window_s} s); raise end_time_s"
+            f"({scene.run.min_window_s} s); raise end_time_s"
         )
 
     balance, discharged = _balance(t, W, t_top, top_flux * to_full, inv * rho * to_full)
@@ -95,7 +95,8 @@ def analyze(case: Path) -> dict:
         "batch_se_kg_s": window.batch_se_kg_s,
         "batch_r1": window.batch_r1,
         "steady_tau_s": window.tau_s,
-        "steady_rule": "MSER-truncated start-up, window >= steady_min_window_s and >= "
+        "steady_rule": "MSER-truncated start-up, window >= steady_min_window_s (after a "
+                       "developed start steady_min_window_developed_s) and >= "
                        "steady_window_taus correlation times of W, 10 batch "
                        "means without significant or with < steady_drift_tol drift; "
                        "W_err = batch-means SE x sqrt((1+r1)/(1-r1)) for lag-1 "
@@ -126,6 +127,7 @@ def analyze(case: Path) -> dict:
         "drag": scene.granular.drag,
         "solver": run["solver"],
         "build": run.get("build", "unknown"),
+        "allocator": run.get("allocator", "glibc"),
         "commit": _commit(),
     }
     results.update(_flow_keys(case, scene, window))

@@ -17,7 +17,7 @@ import signal
 import subprocess
 import sys
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
 from . import foam, monitor, series
@@ -50,6 +50,8 @@ class RunRecord:
     cpu_time_s: float = 0.0
     """Solver CPU time (OpenFOAM's ExecutionTime, x cores), summed over attempts:
     the cost measure that other jobs on the machine do not inflate."""
+    allocator: str = "glibc"
+    """The allocator the solver ran with (foam.allocator_name)."""
 
     def write(self, case: Path) -> None:
         (Path(case) / RUN_JSON).write_text(json.dumps(asdict(self), indent=2) + "\n")
@@ -96,7 +98,7 @@ def prepare(case: Path) -> None:
     shutil.copytree(case / "0.orig", case / "0")
     foam.run_step(case, ["setFields"], overwrite=True)
     if scene.run.start_from:
-        source = developed_source(scene)
+        source, t_source = developed_source(scene)
         # same domain, same patch names, but gmsh may order the patches differently
         # from mesh to mesh, which -consistent refuses: map them by name (the wedge
         # planes are constraints, mapped with the cells)
@@ -105,15 +107,18 @@ def prepare(case: Path) -> None:
             "FoamFile { version 2.0; format ascii; class dictionary; object mapFieldsDict; }\n"
             "// written by hopperfoam run.prepare (run.start_from): patches mapped by name\n"
             f"patchMap ( {' '.join(f'{n} {n}' for n in names)} );\ncuttingPatches ( );\n")
-        foam.run_step(case, ["mapFields", str(source), "-sourceTime", "latestTime"],
+        foam.run_step(case, ["mapFields", str(source), "-sourceTime", t_source],
                       overwrite=True)
     if scene.run.n_procs > 1:
         foam.run_step(case, ["decomposePar", "-force"], overwrite=True)
 
 
-def developed_source(scene) -> Path:
-    """The case ``run.start_from`` names, checked: a hopperfoam case of the same
-    geometry with a time directory past 0 (its latest is mapped)."""
+def developed_source(scene) -> tuple[Path, str]:
+    """The case ``run.start_from`` names, checked (a hopperfoam case of the same
+    geometry with a time directory past 0), and which of its times to map: the
+    first written time of its steady window if it was analysed, else its latest.
+    The window's first time, not the last: a developed start from a developed
+    start does not drain the silo further, generation after generation."""
     source = Path(scene.run.start_from).resolve()
     try:
         other = read_scene(source)
@@ -124,10 +129,69 @@ def developed_source(scene) -> Path:
         raise RunError(f"run.start_from = {scene.run.start_from!r}: its geometry differs from "
                        "this scene's (the mapping needs the same domain): start from "
                        "a case of the same angle and sizes")
-    if not any(float(d.name) > 0 for d in time_dirs(source)):
+    changed = model_changes(other, scene)
+    if changed and not scene.run.start_from_other_model:
+        raise RunError(f"run.start_from = {scene.run.start_from!r}: its model differs from this "
+                       f"scene's ({', '.join(changed)}), and a flow keeps the old model's "
+                       "stagnant zones (see RunControl.start_from_other_model): start from "
+                       "the fill (no run.start_from), or from a case of the same parameters")
+    times = [d for d in time_dirs(source) if float(d.name) > 0]
+    if not times:
         raise RunError(f"run.start_from = {scene.run.start_from!r}: it has no time past 0 to "
                        "start from: run it first")
-    return source
+    return source, developed_time(source, times)
+
+
+def model_changes(a, b) -> list[str]:
+    """The material and granular parameters in which scenes ``a`` and ``b`` differ
+    (GROUP.FIELD names): what a developed start must not carry over."""
+    out = []
+    for group in ("material", "granular"):
+        x, y = getattr(a, group), getattr(b, group)
+        out += [f"{group}.{f.name}" for f in fields(x)
+                if getattr(x, f.name) != getattr(y, f.name)]
+    return [name for name in out if name != "granular.phi_0"]  # the fill: not mapped
+
+
+PREVIOUS_DIR = "previous"
+"""Where `hopperfoam all --force` keeps the finished run it replaces:
+<parent>/previous/<case name>, the developed start of the new run."""
+
+
+def keep_previous(case: Path, scene):
+    """Before a case folder is replaced: if it holds a finished, steady run of the
+    same geometry and model (material, granular), move it to <parent>/previous/<name> (replacing an older one
+    there) and return ``scene`` with run.start_from set to it, a developed start;
+    otherwise return ``scene`` unchanged and leave the folder alone."""
+    from .report import RESULTS_JSON  # report imports run: a module-level import cycles
+
+    case = Path(case)
+    try:
+        finished = json.loads((case / RESULTS_JSON).read_text()).get("steady") is True
+        other = read_scene(case)
+        same = other.geometry == scene.geometry and not model_changes(other, scene)
+    except (FileNotFoundError, ValueError, KeyError, TypeError, AttributeError):
+        return scene
+    if not (finished and same):
+        return scene
+    kept = case.parent / PREVIOUS_DIR / case.name
+    shutil.rmtree(kept, ignore_errors=True)
+    kept.parent.mkdir(parents=True, exist_ok=True)
+    case.replace(kept)
+    return scene.with_overrides(run={"start_from": str(kept.resolve())})
+
+
+def developed_time(source: Path, times: list[Path]) -> str:
+    """The first of ``times`` (the written times past 0 of ``source``) inside its
+    steady window; the latest if it has no analysed window."""
+    from .report import RESULTS_JSON  # report imports run: a module-level import cycles
+
+    try:
+        t0 = float(json.loads((source / RESULTS_JSON).read_text())["steady_window_s"][0])
+    except (FileNotFoundError, ValueError, KeyError, TypeError, IndexError):
+        return "latestTime"
+    inside = [d for d in times if float(d.name) >= t0 - 1e-9]
+    return inside[0].name if inside else "latestTime"
 
 
 def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
@@ -185,7 +249,8 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     wall = time.monotonic() - t_wall0
     record = RunRecord(status, reason, exe, foam.build_name(), wall, summary.sim_time_s,
                        steps_done + summary.time_steps, retries,
-                       cpu_time_s=cpu_done + summary.execution_time_s * rc.n_procs)
+                       cpu_time_s=cpu_done + summary.execution_time_s * rc.n_procs,
+                       allocator=foam.allocator_name())
     record.write(case)
     _verdict(case, status, reason, mon, retries, rc.n_procs > 1).write(case)
     if status == "failed":
@@ -209,7 +274,7 @@ def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co
         proc = subprocess.Popen(command, cwd=case, env=env,
                                 stdout=fh, stderr=subprocess.STDOUT)
     status, reason = "endTime", f"reached endTime = {rc.end_time_s:g} s"
-    last_report = last_check = last_balance = 0.0
+    last_report = last_balance = 0.0
     stop_requested = False
     log_tail, minmax_tail = monitor.Tail(log), None
     diverged = None
@@ -235,8 +300,9 @@ def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co
             if now - last_report >= report_s:
                 last_report = now
                 _progress(log, case, rc.end_time_s, now, to_full, out)
-            if rc.stop_when_steady and not stop_requested and now - last_check >= 5 * poll_s:
-                last_check = now
+            # every poll: the check costs ~4 ms, and every 5 polls (10 s) it cost a
+            # short run (30-50 s of CPU after a developed start) 5 s on average
+            if rc.stop_when_steady and not stop_requested:
                 w = _steady(case, rc, to_full)
                 if w is not None and w.steady and w.W_err_kg_s < rc.steady_rel_err * abs(w.W_kg_s):
                     set_stop_at(case, "writeNow")
@@ -359,7 +425,7 @@ def _steady(case: Path, rc, to_full: float):
         t, flux = series.patch_flux(case, "solidsOutlet")
     except (FileNotFoundError, ValueError):
         return None
-    return steady_window(t, flux * to_full, rc.steady_min_window_s,
+    return steady_window(t, flux * to_full, rc.min_window_s,
                          drift_tol=rc.steady_drift_tol, window_taus=rc.steady_window_taus)
 
 

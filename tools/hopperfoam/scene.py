@@ -480,6 +480,13 @@ class RunControl:
     """Shortest steady window that may stop the run.  1.5 s: shorter windows open
     before the slow start-up relaxation of W is over (issue 17, validation/
     performance.md: with 1.0 s, W at 40 deg moves by -1.1 %, 4.5 errors)."""
+    steady_min_window_developed_s: float = 1.0
+    """The same after a developed start (run.start_from): no start-up relaxation to
+    outwait, so the window may be shorter.  1.0 s: the nine-angle sweep rerun that way
+    has W within 1.5 errors of the baseline at every angle (validation/
+    performance_sweep.md); 0.5 s is too short for the funnel flow at 60 deg, whose W
+    swings by +-1 % with a period of about a second (from the coarse case: W60 -1.2 %,
+    3.3 errors; validation/performance.md, lever from_coarse)."""
     steady_window_taus: float = 10.0
     """The steady window must also span this many integrated correlation times of
     W(t), measured on the window (fine level, detrended: 46 ms at 10 deg, 68 at 30,
@@ -493,10 +500,19 @@ class RunControl:
     """Also write gs0, g0prime, pf and pfPrime of the particles
     (ChialvoSundaresanKineticTheory only; the box checks use them)."""
     start_from: str = ""
-    """A finished case of the same geometry (any level) whose latest fields start
-    this run (mapFields, patches by name) instead of the homogeneous fill at rest: a
-    developed start (issue 17: the fine 90 deg case from the coarse one's fields
-    opens its steady window at 0.18 s instead of 1.2 s, W the same).  Empty: the fill."""
+    """A finished case of the same geometry (any level) whose fields start this run
+    (mapFields, patches by name; the first written time of its steady window) instead
+    of the homogeneous fill at rest: a developed start (issue 17: the fine 90 deg case
+    from the coarse one's fields opens its steady window at 0.18 s instead of 1.2 s,
+    W the same).  `hopperfoam all --force` sets it to the finished run it replaces
+    (kept in ../previous/), unless --from-fill.  Empty: the fill."""
+    start_from_other_model: bool = False
+    """Allow run.start_from to name a case of other material or granular parameters.
+    Off, because the flow keeps the other model's memory: the flat silo started from
+    the fine case of a wall friction angle of 17.7 instead of 15.3 deg gave W = 135.5
+    +- 0.1 g/s over its whole window, against 138.6 from the fill (issue 17,
+    validation/performance.md, lever model_change): its stagnant zone, shaped by
+    the old friction, does not yield.  For measuring that memory, not for results."""
     crash_retries: int = 2
     """A solver crash (signal or error exit) restarts the run from its latest complete
     time directory, at most this often (0: a crash ends the run)."""
@@ -506,8 +522,8 @@ class RunControl:
     """... until this much simulated time past the crash, then restored."""
 
     def __post_init__(self) -> None:
-        for name in ("end_time_s", "write_interval_s", "steady_min_window_s", "steady_rel_err",
-                     "steady_drift_tol"):
+        for name in ("end_time_s", "write_interval_s", "steady_min_window_s",
+                     "steady_min_window_developed_s", "steady_rel_err", "steady_drift_tol"):
             _positive(name, getattr(self, name))
         if not self.steady_window_taus >= 0:
             raise SceneError(f"steady_window_taus = {self.steady_window_taus!r}: must be >= 0 "
@@ -519,6 +535,11 @@ class RunControl:
         if not 0.0 < self.retry_co_factor < 1.0:
             raise SceneError(f"retry_co_factor = {self.retry_co_factor}: must be in (0, 1)")
         _positive("retry_calm_s", self.retry_calm_s)
+
+    @property
+    def min_window_s(self) -> float:
+        """The shortest steady window of this run: after the fill or a developed start."""
+        return self.steady_min_window_developed_s if self.start_from else self.steady_min_window_s
 
 
 @dataclass(frozen=True)

@@ -82,8 +82,9 @@ RECOMMENDED_TEXT = ("Courant limits halved (maxCo = maxAlphaCo = 0.15) and the c
 
 def common_options(end_time_s: float) -> list[str]:
     """A short run, no steady stop, analysed over its last third."""
-    return list(_set(run__end_time_s=end_time_s, run__stop_when_steady="false",
-                     run__steady_min_window_s=end_time_s / 3, run__crash_retries=0))
+    return [*_set(run__end_time_s=end_time_s, run__stop_when_steady="false",
+                  run__steady_min_window_s=end_time_s / 3, run__crash_retries=0),
+            "--from-fill"]  # a rerun tests the start-up from rest again
 
 
 def run(level: str, end_time_s: float, work: Path, jobs: int, names=NAMES,

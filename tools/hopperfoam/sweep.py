@@ -12,6 +12,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
 import subprocess
 import sys
 import time
@@ -41,6 +42,8 @@ class Case:
     """Orifice radius of this case (None: the scene's default)."""
     extra: list[str] = field(default_factory=list)
     """`hopperfoam all` options of this case alone (after the sweep's common ones)."""
+    env: dict[str, str] = field(default_factory=dict)
+    """Environment variables of this case's process (on top of the driver's)."""
 
 
 def set_args(group: str, values: dict) -> list[str]:
@@ -120,7 +123,8 @@ def run_cases(cases: list[Case], level: str, jobs: int = 1, extra_args: list[str
                 cmd += ["--R", f"{c.R_m:g}"]
             c.log.write_text(" ".join(cmd) + "\n")
             with open(c.log, "a") as log:  # the child keeps its own descriptor
-                c.proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=REPO)
+                c.proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=REPO,
+                                          env={**os.environ, **c.env} if c.env else None)
             c.status, c.t_start = "running", time.monotonic()
             running.append(c)
         time.sleep(1.0)
