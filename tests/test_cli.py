@@ -90,7 +90,10 @@ def test_all_resume_keeps_a_finished_run_of_the_same_scene_only(tmp_path, capsys
     case.mkdir()
     (case / SCENE_JSON).write_text(json.dumps(scene.to_dict()))
     assert not _finished(case, scene)  # not analysed yet
-    (case / RESULTS_JSON).write_text("{}")
+    for damaged in ("{}", '{"W_g_s": 1', "not json"):  # no W, cut short, garbage
+        (case / RESULTS_JSON).write_text(damaged)
+        assert not _finished(case, scene), damaged
+    (case / RESULTS_JSON).write_text('{"W_g_s": 138.6}')
     assert _finished(case, scene)
     assert not _finished(case, scene.with_overrides(granular={"specularity": 0.2}))
     # the sweep's --resume passes through `all --resume`: nothing is run again
@@ -135,3 +138,67 @@ def test_all_force_starts_from_the_run_it_replaces_unless_from_fill(tmp_path, mo
         assert written["scene"].run.start_from == str(kept.resolve())
         assert (kept / "results.json").exists()
         assert "a developed start" in capsys.readouterr().out
+
+
+def _one_line_error(capsys, *parts):
+    err = capsys.readouterr().err.strip()
+    assert "Traceback" not in err and len(err.splitlines()) == 1, err
+    for p in parts:
+        assert p in err, err
+    return err
+
+
+def test_a_text_in_a_numeric_set_value_is_one_line(tmp_path, capsys):
+    assert main(["case", "--out", str(tmp_path / "c"), "--calibration", "none",
+                 "--set", "material.e_n=abc"]) == 2
+    _one_line_error(capsys, "material.e_n = 'abc': expected a number")
+    assert not (tmp_path / "c").exists()
+
+
+@pytest.mark.parametrize("text, words", [
+    ("[granular\nFr0_Pa = ", ["cal.toml", "not valid TOML"]),
+    ('[granular]\nFr0_Pa = "high"\n', ["granular.Fr0_Pa = 'high'", "expected a number"]),
+    ("[geometry]\nR_m = 0.01\n", ["cal.toml", "no [granular] table"]),
+    (None, ["cal.toml", "a directory"]),
+])
+def test_a_bad_calibration_file_is_one_line(tmp_path, capsys, text, words):
+    path = tmp_path / "cal.toml"
+    if text is None:
+        path.mkdir()
+    else:
+        path.write_text(text)
+    assert main(["case", "--out", str(tmp_path / "c"), "--calibration", str(path)]) == 2
+    _one_line_error(capsys, *words)
+
+
+def test_a_corrupt_scene_json_is_one_line(tmp_path, capsys):
+    case = tmp_path / "c"
+    case.mkdir()
+    (case / "scene.json").write_text('{"geometry": {"alpha_deg": 3')
+    assert main(["run", str(case)]) == 2
+    _one_line_error(capsys, "scene.json: not valid JSON")
+
+
+def test_a_full_disk_is_one_line(tmp_path, capsys, monkeypatch):
+    import errno
+
+    from hopperfoam import cli
+
+    def full(scene, out):
+        raise OSError(errno.ENOSPC, "No space left on device", str(out))
+
+    monkeypatch.setattr(cli.case_mod, "write", full)
+    assert main(["case", "--out", str(tmp_path / "c"), "--calibration", "none"]) == 2
+    _one_line_error(capsys, "No space left on device", str(tmp_path / "c"), "free space")
+
+
+def test_case_warns_when_the_run_ends_before_the_steady_window(tmp_path, capsys, monkeypatch):
+    from hopperfoam import cli
+
+    class Rep:
+        cells = 1
+
+    monkeypatch.setattr(cli.case_mod, "write", lambda scene, out: Rep())
+    assert main(["case", "--out", str(tmp_path / "c"), "--calibration", "none",
+                 "--set", "run.end_time_s=0.5"]) == 0
+    assert "shorter than the steady window (1.5 s)" in capsys.readouterr().err

@@ -132,3 +132,34 @@ def test_fill_head_sets_the_default_fill_and_must_fit():
     assert g.fill_m == pytest.approx(g.hopper_height_m + 0.3)
     with pytest.raises(SceneError, match="fill_head_m"):
         Geometry(fill_head_m=0.2, cylinder_height_m=0.18)
+
+
+@pytest.mark.parametrize("group, values, message", [
+    ("material", {"e_n": "abc"}, r"material.e_n = 'abc': expected a number"),
+    ("run", {"n_procs": 1.5}, r"run.n_procs = 1.5: expected an integer"),
+    ("run", {"stop_when_steady": "maybe"}, r"run.stop_when_steady = 'maybe': expected true or false"),
+    ("geometry", {"R_m": True}, r"geometry.R_m = True: expected a number"),
+    ("granular", {"no_such": 1}, r"granular.no_such: no such field"),
+])
+def test_a_wrongly_typed_value_names_the_field(group, values, message):
+    with pytest.raises(SceneError, match=message):
+        Scene().with_overrides(**{group: values})
+
+
+def test_values_take_their_fields_types():
+    s = Scene().with_overrides(run={"stop_when_steady": "no", "end_time_s": 3},
+                               geometry={"fill_height_m": None})
+    assert s.run.stop_when_steady is False and isinstance(s.run.end_time_s, float)
+    assert Scene().with_overrides(run={"stop_when_steady": "yes"}).run.stop_when_steady is True
+    assert Scene.from_dict(s.to_dict()) == s
+
+
+@pytest.mark.parametrize("overrides, message", [
+    ({"geometry": {"R_m": 0.002}}, r"R_m = 0.002 m: the orifice \(D = 2R = 4 grains"),
+    ({"geometry": {"R_m": 0.0005}}, r"narrower than 5 grains"),
+    ({"material": {"d_p_m": 0.05}}, r"narrower than 5 grains.*smaller grains"),
+    ({"geometry": {"Rs_m": 0.008, "R_m": 0.003}}, r"Rs_m = 0.008 m: the silo is only 16"),
+])
+def test_sizes_a_continuum_cannot_describe_are_refused(overrides, message):
+    with pytest.raises(SceneError, match=message):
+        Scene().with_overrides(**overrides)

@@ -54,6 +54,7 @@ from typing import Callable
 import numpy as np
 
 from . import REPO, sweep
+from .records import read_toml
 from .report import RESULTS_JSON
 from .scene import Scene, SceneError
 
@@ -723,9 +724,14 @@ def load(path: Path | None) -> dict[str, float]:
     if not path.exists():
         raise SceneError(f"--calibration {path}: no such file (run `hopperfoam calibrate`, "
                          "or pass --calibration none)")
-    with open(path, "rb") as fh:
-        data = tomllib.load(fh)
+    data = read_toml(path, "--calibration")
     granular = data.get("granular", {})
+    if not isinstance(granular, dict):
+        raise SceneError(f"{path}: [granular] must be a table of fields")
+    if not granular and not data.get("calibration") and not data.get("rejected"):
+        raise SceneError(f"{path}: no [granular] table (the calibrated parameters), only "
+                         f"{', '.join(f'[{k}]' for k in data) or 'nothing'}: not a calibration "
+                         "file (make one with `hopperfoam calibrate`, or pass --calibration none)")
     unknown = sorted(set(granular) - {f.name for f in dataclasses.fields(Scene().granular)})
     if unknown:
         raise SceneError(f"{path}: [granular] has unknown fields {', '.join(unknown)}")
@@ -737,8 +743,7 @@ def default_path() -> Path | None:
     (literature defaults)."""
     if not DEFAULT_TOML.exists():
         return None
-    with open(DEFAULT_TOML, "rb") as fh:
-        calibrated = tomllib.load(fh).get("calibration", {}).get("calibrated", True)
+    calibrated = read_toml(DEFAULT_TOML, "calibration").get("calibration", {}).get("calibrated", True)
     return DEFAULT_TOML if calibrated else None
 
 

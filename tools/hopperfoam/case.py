@@ -14,6 +14,7 @@ import shutil
 from pathlib import Path
 
 from . import CASE_TEMPLATE, mesh
+from .records import read_json
 from .scene import CONVECTION_SCHEMES, Scene
 
 SCENE_JSON = "scene.json"
@@ -135,5 +136,5 @@ def read_scene(case: Path) -> Scene:
     if not path.exists():
         raise FileNotFoundError(f"{path} not found: {case} is not a hopperfoam case "
                                 "(create one with `hopperfoam case`)")
-    return Scene.from_dict(json.loads(path.read_text()))
+    return Scene.from_dict(read_json(path, "write the case again (`hopperfoam case --force`)"))
 

@@ -15,6 +15,8 @@ from . import REPO
 from . import case as case_mod
 from . import mesh as mesh_mod
 from . import report, run as run_mod
+from .lock import CaseBusy, owned
+from .records import CorruptRecord, read_json
 from . import sweep as sweep_mod
 from . import foam
 from .foam import FoamError
@@ -251,12 +253,28 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+OWNED = {"case": "out", "all": "out", "run": "case", "analyze": "case", "clean": "case"}
+"""The commands that write into one case folder (and the argument naming it): each
+holds the folder's lock (hopperfoam.lock) while it works."""
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
+        if args.command in OWNED:
+            if args.command in ("case", "all") and args.out is None:
+                args.out = Path("runs") / scene_from_args(args).name
+            with owned(getattr(args, OWNED[args.command]), args.command):
+                return _dispatch(args)
         return _dispatch(args)
-    except (SceneError, FoamError, RunError, FileExistsError, FileNotFoundError) as err:
+    except (SceneError, FoamError, RunError, CaseBusy, CorruptRecord, FileExistsError,
+            FileNotFoundError) as err:
         print(f"hopperfoam {args.command}: error: {err}", file=sys.stderr)
+        return 2
+    except OSError as err:  # a read-only or full disk, a directory where a file belongs
+        print(f"hopperfoam {args.command}: error: {err.strerror or err}"
+              f"{f': {err.filename}' if err.filename else ''} (check the folder's "
+              "permissions and free space)", file=sys.stderr)
         return 2
 
 
@@ -294,6 +312,12 @@ def _dispatch(args: argparse.Namespace) -> int:
         rep = case_mod.write(scene, args.out)
         print(f"case {args.out} ({scene.name}): {rep.cells} cells, "
               f"e_eff = {scene.material.e_eff:.4f}")
+        if scene.run.stop_when_steady and scene.run.end_time_s < scene.run.min_window_s:
+            print(f"case {args.out}: warning: run.end_time_s = {scene.run.end_time_s:g} s is "
+                  f"shorter than the steady window ({scene.run.min_window_s:g} s): the run will "
+                  "end before W can be measured; raise end_time_s, or set "
+                  "run.stop_when_steady=false and a shorter run.steady_min_window_s",
+                  file=sys.stderr)
         if args.command == "all":
             run_mod.run(args.out)
             _analyze(args.out, time.monotonic() - t0)
@@ -414,12 +438,19 @@ def _dispatch(args: argparse.Namespace) -> int:
 
 def _same_scene(case: Path, scene: Scene) -> bool:
     return (case / case_mod.SCENE_JSON).exists() and \
-        json.loads((case / case_mod.SCENE_JSON).read_text()) == json.loads(json.dumps(scene.to_dict()))
+        read_json(case / case_mod.SCENE_JSON) == json.loads(json.dumps(scene.to_dict()))
 
 
 def _finished(case: Path, scene: Scene) -> bool:
-    """``case`` holds a finished and analysed run of exactly ``scene``."""
-    return (case / report.RESULTS_JSON).exists() and _same_scene(case, scene)
+    """``case`` holds a finished and analysed run of exactly ``scene`` (a results.json
+    that reads and has W; a damaged one is not a finished run)."""
+    path = case / report.RESULTS_JSON
+    if not (path.exists() and _same_scene(case, scene)):
+        return False
+    try:
+        return "W_g_s" in read_json(path)
+    except CorruptRecord:
+        return False
 
 
 def _resumable(case: Path, scene: Scene) -> bool:

@@ -30,6 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .records import write_json
+
 VERDICT_JSON = "verdict.json"
 
 
@@ -58,7 +60,7 @@ class Verdict:
     checks: dict = field(default_factory=dict)
 
     def write(self, case: Path) -> None:
-        (Path(case) / VERDICT_JSON).write_text(json.dumps(asdict(self), indent=2) + "\n")
+        write_json(Path(case) / VERDICT_JSON, asdict(self))
 
 
 _TIME = re.compile(r"^Time = (\S+)\s*$")

@@ -21,6 +21,7 @@ from .case import read_scene
 from .geometry import fill_volume_m3, mesh_fraction
 from .scene import WALL_MODELS
 from .monitor import VERDICT_JSON
+from .records import read_json
 from .run import RUN_JSON, RunError
 
 RESULTS_JSON = "results.json"
@@ -41,7 +42,7 @@ def analyze(case: Path) -> dict:
     run_path = case / RUN_JSON
     if not run_path.exists():
         raise RunError(f"{run_path} not found: run the case first (`hopperfoam run {case}`)")
-    run = json.loads(run_path.read_text())
+    run = read_json(run_path, "run the case again")
     if run["status"] == "failed":
         raise RunError(f"the run in {case} failed ({run['reason']}): no result to analyze")
 

@@ -20,11 +20,12 @@ import time
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
-from . import foam, monitor, series
+from . import faults, foam, monitor, series
 from .analysis import steady_window
 from .case import read_scene
 from .geometry import mesh_fraction
 from .mesh import PATCH_TYPES
+from .records import read_json, write_json
 from .series import time_dirs
 
 RUN_JSON = "run.json"
@@ -52,9 +53,11 @@ class RunRecord:
     the cost measure that other jobs on the machine do not inflate."""
     allocator: str = "glibc"
     """The allocator the solver ran with (foam.allocator_name)."""
+    fault: str = ""
+    """What ended a failed run, one of faults.KINDS (empty if it did not fail)."""
 
     def write(self, case: Path) -> None:
-        (Path(case) / RUN_JSON).write_text(json.dumps(asdict(self), indent=2) + "\n")
+        write_json(Path(case) / RUN_JSON, asdict(self))
 
 
 _STOP_AT = re.compile(r"^stopAt\s+\w+;", re.M)
@@ -219,12 +222,35 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     cpu_done = 0.0
     calm_until = None
     limits = monitor.Limits(phi_max=scene.granular.phi_max)
+    fault_kind = ""
     while True:
         mon = monitor.Monitor(limits)
         status, reason, summary = _attempt(case, command, env, rc, to_full, t_wall0, poll_s,
                                            report_s, out, co, calm_until, mon)
-        if status != "failed" or len(retries) >= rc.crash_retries:
+        if status != "failed":
             break
+        fault = faults.classify(log.read_text(errors="replace"), reason, case)
+        fault_kind = fault.kind
+        if not fault.retry:  # a smaller step cannot cure it: stop with the cause
+            reason = fault.reason
+            break
+        if len(retries) >= rc.crash_retries:
+            break
+        if fault.kind == "corrupt":
+            set_aside = _set_aside_time(case, fault.file)
+            restart = latest_complete_time(case, parallel=rc.n_procs > 1) or case / "0"
+            discard_output_from(case, float(restart.name), f"attempt{len(retries) + 1}")
+            steps_done += summary.time_steps
+            cpu_done += summary.execution_time_s * rc.n_procs
+            kept = log.with_name(f"{log.name}.attempt{len(retries) + 1}")
+            log.replace(kept)
+            retries.append({"crash_s": summary.sim_time_s, "reason": fault.reason,
+                            "restart_s": float(restart.name), "fault": "corrupt",
+                            "set_aside": set_aside, "log": kept.name})
+            print(f"[hopperfoam] {fault.reason}: that time is set aside in {set_aside}; "
+                  f"restarting from t = {restart.name} s with the scene's Courant limits "
+                  f"(retry {len(retries)} of {rc.crash_retries})", file=out, flush=True)
+            continue
         # the latest complete write, or the initial state if the crash came before one
         restart = latest_complete_time(case, parallel=rc.n_procs > 1) or case / "0"
         previous = retries[-1]["restart_s"] if retries else -1.0
@@ -250,7 +276,7 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     record = RunRecord(status, reason, exe, foam.build_name(), wall, summary.sim_time_s,
                        steps_done + summary.time_steps, retries,
                        cpu_time_s=cpu_done + summary.execution_time_s * rc.n_procs,
-                       allocator=foam.allocator_name())
+                       allocator=foam.allocator_name(), fault=fault_kind if status == "failed" else "")
     record.write(case)
     _verdict(case, status, reason, mon, retries, rc.n_procs > 1).write(case)
     if status == "failed":
@@ -400,6 +426,26 @@ def discard_output_from(case: Path, t_s: float, tag: str) -> None:
                 shutil.move(str(start), str(dest))
 
 
+CORRUPT_DIR = "corrupt"
+"""Where a time directory with an unreadable field is set aside: <case>/corrupt/."""
+
+
+def _set_aside_time(case: Path, bad_file: Path) -> str:
+    """Move the time directory holding ``bad_file`` (and the same time of every
+    processor directory) to <case>/corrupt/; the moved path, relative to the case."""
+    case = Path(case).resolve()
+    rel = bad_file.resolve().relative_to(case).parts
+    time_name = rel[1] if rel[0].startswith("processor") else rel[0]
+    dest = case / CORRUPT_DIR
+    for root in [case, *sorted(case.glob("processor*"))]:
+        if (root / time_name).is_dir():
+            target = dest / (root.name if root != case else "") / time_name
+            target.parent.mkdir(parents=True, exist_ok=True)
+            shutil.rmtree(target, ignore_errors=True)
+            (root / time_name).replace(target)
+    return f"{CORRUPT_DIR}/{time_name}"
+
+
 def latest_complete_time(case: Path, parallel: bool = False) -> Path | None:
     """The latest time directory > 0 that holds every file the one before it holds
     (a directory cut short by a crash or a kill is never restarted from; it is
@@ -468,7 +514,7 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
     if start is None:
         raise RunError(f"{case} has no complete time directory after 0 to resume from: "
                        "run it from the start (`hopperfoam run`)")
-    previous = json.loads((case / RUN_JSON).read_text()) if (case / RUN_JSON).exists() else {}
+    previous = read_json(case / RUN_JSON, "run the case again") if (case / RUN_JSON).exists() else {}
     log = case / series.SOLVER_LOG
     steps_before = previous.get("time_steps", 0)
     if log.exists():
@@ -483,7 +529,7 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
     try:
         solve(case, out=out)
     finally:  # the record of the whole run, also when the resumed part fails
-        record = RunRecord(**json.loads((case / RUN_JSON).read_text()))
+        record = RunRecord(**read_json(case / RUN_JSON, "run the case again"))
         record.time_steps += steps_before
         record.wall_time_s += previous.get("wall_time_s", 0.0)
         record.cpu_time_s += previous.get("cpu_time_s", 0.0)

@@ -391,6 +391,13 @@ MIN_ORIFICE_CELLS = 4
 """Fewest cells across the orifice radius the quad mesher takes (3 left an
 unassigned 'defaultFaces' patch at R = 6 mm, 2 d cells)."""
 SUBGRAIN_LEVELS = tuple(k for k, v in LEVELS.items() if v < 1.0)
+MIN_ORIFICE_GRAINS = 5.0
+"""Narrowest orifice diameter, in grains: below about 5 d real silos clog
+intermittently (arches; Zuriguel et al. 2005, To et al. 2001), so there is no
+steady discharge for a continuum model to predict."""
+MIN_SILO_GRAINS = 20.0
+"""Narrowest silo diameter, in grains, that a continuum (cells of 1 d, walls
+several cells apart) can describe."""
 
 
 @dataclass(frozen=True)
@@ -551,6 +558,18 @@ class Scene:
     run: RunControl = field(default_factory=RunControl)
 
     def __post_init__(self) -> None:
+        d, g = self.material.d_p_m, self.geometry
+        if 2.0 * g.R_m < MIN_ORIFICE_GRAINS * d:
+            raise SceneError(
+                f"geometry.R_m = {g.R_m:g} m: the orifice (D = 2R = {2 * g.R_m / d:.3g} grains of "
+                f"d_p = {d:g} m) is narrower than {MIN_ORIFICE_GRAINS:g} grains, where real silos "
+                "clog (arches form) and a continuum of a few grains is not one; use R_m >= "
+                f"{MIN_ORIFICE_GRAINS * d / 2:g} m, or smaller grains (material.d_p_m)")
+        if 2.0 * g.Rs_m < MIN_SILO_GRAINS * d:
+            raise SceneError(
+                f"geometry.Rs_m = {g.Rs_m:g} m: the silo is only {2 * g.Rs_m / d:.3g} grains of "
+                f"d_p = {d:g} m wide; a continuum model needs grains small against the silo "
+                f"(at least {MIN_SILO_GRAINS:g} across): use a larger silo or smaller grains")
         cells = self.geometry.R_m / self.h0_m
         if cells < MIN_ORIFICE_CELLS - 1e-9:
             raise SceneError(
@@ -579,13 +598,60 @@ class Scene:
         for f in dataclasses.fields(cls):
             sub_cls = {"geometry": Geometry, "material": Material, "granular": Granular,
                        "numerics": Numerics, "run": RunControl}[f.name]
-            parts[f.name] = sub_cls(**data.get(f.name, {}))
+            parts[f.name] = sub_cls(**typed_values(f.name, sub_cls, data.get(f.name, {})))
         return cls(**parts)
 
     def with_overrides(self, **groups: dict) -> "Scene":
         """A copy with some fields replaced, e.g. ``geometry={"alpha_deg": 30}``."""
         parts = {
-            f.name: dataclasses.replace(getattr(self, f.name), **groups.get(f.name, {}))
+            f.name: dataclasses.replace(
+                getattr(self, f.name),
+                **typed_values(f.name, type(getattr(self, f.name)), groups.get(f.name, {})))
             for f in dataclasses.fields(self)
         }
         return Scene(**parts)
+
+
+_TRUE, _FALSE = {"true", "yes", "on"}, {"false", "no", "off"}
+_EXPECTED = {"bool": "true or false", "int": "an integer", "float": "a number",
+             "str": "a text"}
+
+
+def typed_values(group: str, cls: type, values: dict) -> dict:
+    """``values`` (field name -> value) checked against the fields ``cls`` declares
+    and converted to their types ('no' -> False for a flag, 1 -> 1.0 for a number);
+    a SceneError names the field and what it takes."""
+    if not isinstance(values, dict):
+        raise SceneError(f"{group}: expected a table of fields, got {values!r}")
+    declared = {f.name: f for f in dataclasses.fields(cls)}
+    out = {}
+    for name, value in values.items():
+        if name not in declared:
+            raise SceneError(f"{group}.{name}: no such field; fields: {', '.join(declared)}")
+        out[name] = _typed(f"{group}.{name}", str(declared[name].type), value)
+    return out
+
+
+def _typed(name: str, annotation: str, value):
+    optional = annotation.replace(" ", "").endswith("|None")
+    base = annotation.replace(" ", "").removesuffix("|None")
+    if value is None and optional:
+        return None
+    if base == "bool":
+        if isinstance(value, bool):
+            return value
+        if isinstance(value, str) and value.lower() in _TRUE | _FALSE:
+            return value.lower() in _TRUE
+    elif base == "int":
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+    elif base == "float":
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return float(value)
+    elif base == "str":
+        if isinstance(value, str):
+            return value
+    else:
+        return value  # other declared types check themselves
+    raise SceneError(f"{name} = {value!r}: expected {_EXPECTED[base]}"
+                     f"{' or null' if optional else ''}")

@@ -22,6 +22,7 @@ from pathlib import Path
 from . import REPO
 from .laws import brown_richards_ratio, jenike_conical_mass_flow_limit_deg
 from .scene import LEVELS, WALL_FRICTION_BAND_DEG
+from .records import read_json
 from .report import RESULTS_JSON
 
 ANGLES_DEG = (90, 80, 70, 60, 50, 40, 30, 20, 10)
@@ -149,7 +150,7 @@ def run_cases(cases: list[Case], level: str, jobs: int = 1, extra_args: list[str
 def _finish(c: Case) -> None:
     res = c.path / RESULTS_JSON
     if c.proc.returncode == 0 and res.exists():
-        c.status, c.results = "done", json.loads(res.read_text())
+        c.status, c.results = "done", read_json(res, "analyse the case again (`hopperfoam analyze`)")
         return
     c.status = "failed"
     lines = [ln for ln in c.log.read_text(errors="replace").splitlines() if ln.strip()]
@@ -196,7 +197,7 @@ def collect(work: Path) -> list[Case]:
     """The finished cases of a sweep folder (each <work>/<case>/results.json), by angle."""
     cases = []
     for res in sorted(Path(work).glob(f"*/{RESULTS_JSON}")):
-        r = json.loads(res.read_text())
+        r = read_json(res, "analyse the case again (`hopperfoam analyze`)")
         c = Case(float(r["alpha_deg"]), res.parent, res.parent.with_suffix(".log"),
                  status="done", results=r, wall_s=float(r.get("wall_time_s", math.nan)),
                  R_m=float(r["R_m"]))

@@ -1,0 +1,123 @@
+"""Failures told apart from the end of the solver's log."""
+
+import pytest
+
+from hopperfoam.faults import classify
+
+IO_ERROR = """Time = 1.10048
+
+--> FOAM FATAL IO ERROR:
+Expected a ')' while reading List, found on line 3762 the word 'x'
+
+file: {case}/1.1/alpha.particles.internalField at line 3762.
+
+    From function Foam::Istream& Foam::UList<T>::readList(Foam::Istream&)
+    in file lnInclude/UListIO.C at line 100.
+
+FOAM exiting
+"""
+
+
+def test_a_truncated_field_in_a_time_directory_is_corrupt_input(tmp_path):
+    (tmp_path / "1.1").mkdir()
+    (tmp_path / "1.1" / "alpha.particles").write_text("truncated")
+    f = classify(IO_ERROR.format(case=tmp_path), "twoPhaseEulerFoam exited with 1", tmp_path)
+    assert f.kind == "corrupt" and f.retry
+    assert f.file == (tmp_path / "1.1" / "alpha.particles").resolve()
+    assert "1.1/alpha.particles cannot be read" in f.reason
+
+
+def test_an_io_error_outside_the_time_directories_is_not_a_corrupt_time(tmp_path):
+    text = IO_ERROR.format(case=tmp_path).replace("/1.1/alpha.particles", "/system/fvSolution")
+    assert classify(text, "exited with 1", tmp_path).kind == "numerical"
+
+
+@pytest.mark.parametrize("line, kind", [
+    ("[2] Write error: No space left on device", "no_space"),
+    ("There are not enough slots available in the system to satisfy the 3", "launch"),
+    ("twoPhaseEulerFoam: error while loading shared libraries: libfoo.so", "launch"),
+    ("sigFpe : Enabling floating point exception trapping", "numerical"),
+])
+def test_other_faults_by_their_words(tmp_path, line, kind):
+    f = classify(f"Time = 0.1\n{line}\n", "exited with 1", tmp_path)
+    assert f.kind == kind
+    assert f.retry == (kind == "numerical")
+    if kind == "launch":
+        assert line.strip()[:40] in f.reason  # MPI's own line, not cut away
+
+
+# --- fault injection on real runs (OpenFOAM) ---------------------------------
+
+import re  # noqa: E402
+import subprocess  # noqa: E402
+import time  # noqa: E402
+
+from conftest import needs_openfoam  # noqa: E402
+
+
+def _wait_for(predicate, timeout_s: float, what: str):
+    t0 = time.monotonic()
+    while not predicate():
+        assert time.monotonic() - t0 < timeout_s, f"timed out waiting for {what}"
+        time.sleep(0.2)
+
+
+@needs_openfoam
+def test_run_control_edits_seconds_apart_are_all_read_by_the_solver(tmp_path, smoke_scene):
+    """The Courant limits lowered and restored within a few seconds, then the
+    steady stop: the solver re-reads controlDict each time (OpenFOAM's 10 s
+    fileModificationSkew hid the second edit) and the Courant number follows."""
+    from hopperfoam import case, foam, run
+
+    scene = smoke_scene.with_overrides(run={"end_time_s": 5.0, "stop_when_steady": False})
+    path = tmp_path / "c"
+    case.write(scene, path)
+    run.prepare(path)
+    env = foam.foam_env(path)
+    log = path / "log.solver"
+    with open(log, "w") as fh:
+        proc = subprocess.Popen([foam.require("twoPhaseEulerFoam", env)], cwd=path, env=env,
+                                stdout=fh, stderr=subprocess.STDOUT)
+    rereads = lambda: log.read_text(errors="replace").count("Re-reading object controlDict")
+    try:
+        _wait_for(lambda: log.read_text(errors="replace").count("\nTime = ") > 30, 60, "steps")
+        run.set_courant(path, 0.05, 0.05)
+        _wait_for(lambda: rereads() >= 1, 30, "the first re-read")
+        run.set_courant(path, scene.numerics.max_co, scene.numerics.max_alpha_co)  # at once
+        _wait_for(lambda: rereads() >= 2, 30, "the second re-read, seconds after the first")
+        mark = len(log.read_text(errors="replace"))
+        _wait_for(lambda: log.read_text(errors="replace")[mark:].count("\nTime = ") > 30, 60,
+                  "steps after the restore")
+        run.set_stop_at(path, "writeNow")
+        proc.wait(timeout=60)
+    finally:
+        proc.kill()
+        proc.wait()
+    assert proc.returncode == 0
+    cos = [float(x) for x in re.findall(r"Courant Number mean: \S+ max: (\S+)",
+                                                      log.read_text()[mark:])]
+    assert max(cos[-10:]) > 0.1, "the restored Courant limit was not applied"
+
+
+@needs_openfoam
+def test_a_truncated_latest_field_is_set_aside_and_the_run_resumes_before_it(tmp_path,
+                                                                           smoke_scene):
+    from hopperfoam import case, run
+
+    scene = smoke_scene.with_overrides(run={"end_time_s": 0.2, "write_interval_s": 0.1,
+                                            "stop_when_steady": False})
+    path = tmp_path / "c"
+    case.write(scene, path)
+    run.run(path)
+    field = path / "0.2" / "alpha.particles"
+    field.write_bytes(field.read_bytes()[: len(field.read_bytes()) // 2])  # cut short
+    run._edit_entries(path / "constant" / "sceneDict",
+                      [("endTime", re.compile(r"^endTime(\s+)[^;]+;", re.M),
+                        lambda m: f"endTime{m.group(1)}0.3;")])
+    record = run.resume(path)
+    assert record.status == "endTime" and record.fault == ""
+    assert record.retries[-1]["fault"] == "corrupt"
+    assert record.retries[-1]["restart_s"] == pytest.approx(0.1)
+    assert (path / "corrupt" / "0.2" / "alpha.particles").exists()
+    assert (path / "0.3" / "alpha.particles").exists()
+    assert (path / "0.2").is_dir()  # written again by the resumed run
