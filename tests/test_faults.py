@@ -109,6 +109,7 @@ def test_a_truncated_latest_field_is_set_aside_and_the_run_resumes_before_it(tmp
     path = tmp_path / "c"
     case.write(scene, path)
     run.run(path)
+    (path / "run.json").unlink()  # as if killed at t = 0.2 s, before its record
     field = path / "0.2" / "alpha.particles"
     field.write_bytes(field.read_bytes()[: len(field.read_bytes()) // 2])  # cut short
     run._edit_entries(path / "constant" / "sceneDict",
@@ -121,3 +122,23 @@ def test_a_truncated_latest_field_is_set_aside_and_the_run_resumes_before_it(tmp
     assert (path / "corrupt" / "0.2" / "alpha.particles").exists()
     assert (path / "0.3" / "alpha.particles").exists()
     assert (path / "0.2").is_dir()  # written again by the resumed run
+
+
+@needs_openfoam
+def test_more_ranks_than_cores_stops_at_once_with_mpis_reason(tmp_path, smoke_scene):
+    """MPI refuses --np above the cores: told as a launch fault, not retried as a crash."""
+    import os
+
+    from hopperfoam import case, run
+
+    n = (os.cpu_count() or 1) + 1
+    scene = smoke_scene.with_overrides(run={"end_time_s": 0.05, "stop_when_steady": False,
+                                            "n_procs": n})
+    path = tmp_path / "c"
+    case.write(scene, path)
+    t0 = time.monotonic()
+    with pytest.raises(run.RunError, match=r"could not be started: .*not enough slots.*at most"):
+        run.run(path)
+    assert time.monotonic() - t0 < 60
+    record = run.RunRecord(**run.read_json(path / "run.json"))
+    assert record.fault == "launch" and record.retries == []

@@ -218,9 +218,20 @@ def test_a_killed_run_resumes_from_its_last_complete_time(tmp_path, smoke_scene)
     proc.wait()
     killed_at = max(float(d.name) for d in run.time_dirs(path))
     assert killed_at < 0.3
+    from hopperfoam.series import SOLVER_LOG, log_summary
+    killed = log_summary((path / SOLVER_LOG).read_text())
+    assert killed.execution_time_s > 0  # (ClockTime is whole seconds: it may still read 0)
 
     record = run.resume(path)
     assert record.status == "endTime"
+    resumed = log_summary((path / SOLVER_LOG).read_text())
+    # the killed part's cost is not lost: it comes from its log
+    assert record.cpu_time_s == pytest.approx(killed.execution_time_s + resumed.execution_time_s)
+    assert record.wall_time_s >= killed.clock_time_s
+    with pytest.raises(RunError, match="has finished .*nothing to resume"):
+        run.resume(path)  # a finished run is not run again (it kept sim_time_s = 0.3)
+    assert run.RunRecord(**json.loads((path / "run.json").read_text())).sim_time_s == \
+        pytest.approx(0.3, abs=1e-6)
     assert record.sim_time_s == pytest.approx(0.3, abs=1e-6)
     assert 0.15 <= record.resumed_from_s[0] <= killed_at
     assert list(path.glob("log.twoPhaseEulerFoam.resumed1"))

@@ -296,6 +296,10 @@ def _dispatch(args: argparse.Namespace) -> int:
             print(f"case {args.out} ({scene.name}): a finished run of this scene: kept")
             return 0
         if args.command == "all" and args.resume and _resumable(args.out, scene):
+            if run_mod.has_finished(args.out):  # run, but not analysed
+                print(f"case {args.out} ({scene.name}): its run has finished: analysing it")
+                _analyze(args.out, time.monotonic() - t0)
+                return 0
             print(f"case {args.out} ({scene.name}): resuming its unfinished run")
             run_mod.resume(args.out)
             _analyze(args.out, time.monotonic() - t0)

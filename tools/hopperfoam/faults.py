@@ -17,6 +17,7 @@ Only ``numerical`` and ``corrupt`` are retried.
 
 from __future__ import annotations
 
+import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -55,8 +56,10 @@ def classify(log_text: str, reason: str, case: Path) -> Fault:
                                  "and continue with `hopperfoam run --resume`")
     if _LAUNCH.search(tail):
         lines = [ln.strip() for ln in tail.splitlines() if _LAUNCH.search(ln)]
+        hint = (f"; ask for at most {os.cpu_count()} processes (run.n_procs, --np)"
+                if "slots" in tail else "")
         return Fault("launch", f"{reason}: the processes could not be started: "
-                               f"{' / '.join(lines[:3])}")
+                               f"{' / '.join(lines[:3])}{hint}")
     if _MISSING.search(tail):
         return Fault("missing", f"{reason}: an executable is missing ({_first(tail, _MISSING)}); "
                                 "run tools/bootstrap")

@@ -502,6 +502,13 @@ def run(case: Path, out=sys.stdout) -> RunRecord:
     return solve(case, out=out)
 
 
+def has_finished(case: Path) -> bool:
+    """The solver's run of ``case`` ended at a steady W or at endTime (run.json)."""
+    path = Path(case) / RUN_JSON
+    return path.exists() and read_json(path, "run the case again").get("status") in (
+        "steady", "endTime")
+
+
 def resume(case: Path, out=sys.stdout) -> RunRecord:
     """Continue a stopped, killed or crashed run from its latest complete time
     directory (one cut short is removed first).  The earlier logs are kept
@@ -515,11 +522,18 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
         raise RunError(f"{case} has no complete time directory after 0 to resume from: "
                        "run it from the start (`hopperfoam run`)")
     previous = read_json(case / RUN_JSON, "run the case again") if (case / RUN_JSON).exists() else {}
+    if has_finished(case):
+        raise RunError(f"{case} has finished ({previous.get('reason', previous['status'])}, "
+                       f"t = {previous.get('sim_time_s', float('nan')):g} s): nothing to resume; "
+                       "`hopperfoam analyze` reads it again, `hopperfoam clean` and `run` start over")
     log = case / series.SOLVER_LOG
     steps_before = previous.get("time_steps", 0)
     if log.exists():
-        if not previous:
-            steps_before = series.log_summary(log.read_text(errors="replace")).time_steps
+        if not previous:  # killed with its driver: what the log says it did
+            killed = series.log_summary(log.read_text(errors="replace"))
+            steps_before = killed.time_steps
+            previous = {"wall_time_s": killed.clock_time_s,
+                        "cpu_time_s": killed.execution_time_s * scene.run.n_procs}
         n = 1 + len(list(case.glob(f"{log.name}.resumed*")))
         log.replace(log.with_name(f"{log.name}.resumed{n}"))
     set_stop_at(case, "endTime")

@@ -135,11 +135,14 @@ class LogSummary:
     sim_time_s: float
     execution_time_s: float
     last_dt_s: float
+    clock_time_s: float = 0.0
+    """The solver's last ClockTime (wall seconds since its start)."""
 
 
 _TIME = re.compile(r"^Time = (\S+)$", re.M)
 _DT = re.compile(r"^deltaT = (\S+)$", re.M)
 _EXEC = re.compile(r"ExecutionTime = (\S+) s")
+_CLOCK = re.compile(r"ClockTime = (\S+) s")
 
 
 def log_summary(text: str) -> LogSummary:
@@ -151,4 +154,5 @@ def log_summary(text: str) -> LogSummary:
         sim_time_s=float(times[-1]) if times else 0.0,
         execution_time_s=float(execs[-1]) if execs else 0.0,
         last_dt_s=float(dts[-1]) if dts else float("nan"),
+        clock_time_s=float(clocks[-1]) if (clocks := _CLOCK.findall(text)) else 0.0,
     )
