@@ -273,10 +273,12 @@ def test_a_deliberately_unstable_run_is_stopped_with_a_verdict(tmp_path, smoke_s
     path = tmp_path / "unstable"
     case.write(scene, path)
     t0 = time.monotonic()
-    with pytest.raises(RunError):
+    with pytest.raises(RunError) as err:
         run.run(path)
     assert time.monotonic() - t0 < 60
     v = json.loads((path / VERDICT_JSON).read_text())
+    # the message and verdict.json give the same time (the solver ran on a little)
+    assert f"at t = {v['time_s']:g} s" in str(err.value).splitlines()[0]
     assert v["verdict"] in ("diverged", "crashed")
     assert v["field_name"] == "alpha.particles" and "left [" in v["reason"]
     assert v["time_s"] <= 0.01

@@ -45,3 +45,16 @@ def test_field_min_max_parallel_format(tmp_path):
           "0.02\talpha.particles \t0.0\t(1 2 3)\t0\t5.9e-01\t(4 5 6)\t1\n")
     mm = field_min_max(tmp_path, "alpha.particles")
     assert mm.max[0] == 0.59 and mm.max_location == ["(4 5 6)"]
+
+
+def test_a_restart_keeps_the_sample_at_its_own_time(tmp_path):
+    """A restart from the write at t = 0.2 starts its output at the next step: the
+    step that ended at 0.2 comes from the run before (it was dropped, and with it
+    one step's discharge)."""
+    write(tmp_path / "postProcessing/solidsOutlet/0/surfaceFieldValue.dat",
+          "# Time sum\n0.1 1\n0.2 2\n0.25 99\n")  # 0.25: after the restart time, replaced
+    write(tmp_path / "postProcessing/solidsOutlet/0.2/surfaceFieldValue.dat",
+          "# Time sum\n0.3 3\n0.4 4\n")
+    t, f = patch_flux(tmp_path, "solidsOutlet")
+    assert np.allclose(t, [0.1, 0.2, 0.3, 0.4])
+    assert np.allclose(f, [1, 2, 3, 4])

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import csv
 import math
+import sys
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
@@ -201,10 +202,16 @@ def analyze(case: Path, scene: Scene, window_s: tuple[float, float],
             W_measured_kg_s: float) -> FlowAnalysis:
     """Read the window means of a case, analyse them and write the three CSVs."""
     case = Path(case)
-    means, n_intervals = sampling.window_mean(case, *window_s)
+    means, n_intervals, gap_s = sampling.window_mean(
+        case, *window_s, interval_s=scene.run.write_interval_s)
     flow = analyze_fields(scene, sampling.cell_centres(case), means["alpha.particlesMean"],
                           means["U.particlesMean"], W_measured_kg_s)
     flow.keys["profile_intervals"] = n_intervals
+    flow.keys["profile_uncovered_s"] = gap_s
+    if gap_s > 0:
+        print(f"[hopperfoam] warning: {gap_s:.3g} s of the steady window {window_s[0]:.3g}-"
+              f"{window_s[1]:.3g} s has no written mean (a time directory is missing): the "
+              f"profiles average over {n_intervals} intervals of the rest", file=sys.stderr)
     _write_table(case / OUTLET_CSV, flow.outlet)
     _write_table(case / CENTRELINE_CSV, flow.centreline)
     rows = {k: np.concatenate([np.full(b["r_m"].size, b[k]) if np.isscalar(b[k]) else b[k]

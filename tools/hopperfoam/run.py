@@ -11,6 +11,7 @@ to write and stop (``stopAt writeNow``, picked up through runTimeModifiable).
 from __future__ import annotations
 
 import json
+import math
 import re
 import shutil
 import signal
@@ -278,9 +279,14 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
                        cpu_time_s=cpu_done + summary.execution_time_s * rc.n_procs,
                        allocator=foam.allocator_name(), fault=fault_kind if status == "failed" else "")
     record.write(case)
-    _verdict(case, status, reason, mon, retries, rc.n_procs > 1).write(case)
+    verdict = _verdict(case, status, reason, mon, retries, rc.n_procs > 1)
+    verdict.write(case)
     if status == "failed":
-        raise RunError(f"{reason} at t = {summary.sim_time_s:g} s; last lines of {log}:\n"
+        # the time the fault was seen (verdict.json's), and where the solver stopped
+        seen = verdict.time_s if math.isfinite(verdict.time_s) else summary.sim_time_s
+        stopped = (f" (the solver stopped at t = {summary.sim_time_s:g} s)"
+                   if abs(seen - summary.sim_time_s) > 1e-12 else "")
+        raise RunError(f"{reason} at t = {seen:g} s{stopped}; last lines of {log}:\n"
                        f"{foam.tail(log)}")
     if rc.n_procs > 1:  # every written time as a serial case (ParaView, field readers)
         foam.run_step(case, ["reconstructPar"], overwrite=True)  # every time: the interval means

@@ -21,6 +21,7 @@ masked, so no value is made up across a wall.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -36,17 +37,21 @@ WALLS = ("tubeWall", "hopperWall", "siloWall")
 """Patches whose face values join the cell values (the mesh's walls)."""
 
 
-def window_weights(times: list[float], t_start_s: float, t_end_s: float) -> np.ndarray:
+def window_weights(times: list[float], t_start_s: float, t_end_s: float,
+                   interval_s: float = math.inf) -> np.ndarray:
     """Weight of each write time's interval (t_prev, t_k]: its length if it lies
     inside the window (a part-overlapping interval would bring in the start-up),
-    else 0.  The first interval starts at 0.  Weights sum to 1; ValueError when
-    no interval lies inside the window.
+    else 0.  The first interval starts at 0.  A mean written at t_k covers at most
+    ``interval_s`` (the write interval: the means restart at every write), so a
+    missing time directory leaves a gap instead of doubling its successor's
+    weight (see :func:`uncovered_s`).  Weights sum to 1; ValueError when no
+    interval lies inside the window.
     """
     t = np.asarray(times, float)
     prev = np.concatenate([[0.0], t[:-1]])
     tol = 1e-6 * max(t_end_s, 1e-12)
     inside = (prev >= t_start_s - tol) & (t <= t_end_s + tol)
-    length = np.where(inside, t - prev, 0.0)
+    length = np.where(inside, np.minimum(t - prev, interval_s), 0.0)
     if length.sum() <= 0:
         raise ValueError(f"no written interval lies inside the window [{t_start_s:g}, {t_end_s:g}] s "
                          f"(written times: {', '.join(f'{v:g}' for v in t)}): write more "
@@ -54,17 +59,33 @@ def window_weights(times: list[float], t_start_s: float, t_end_s: float) -> np.n
     return length / length.sum()
 
 
+def uncovered_s(times: list[float], t_start_s: float, t_end_s: float,
+                interval_s: float) -> float:
+    """Simulated time inside the window that no written mean covers (a time
+    directory deleted or lost): the profiles average over less than the window."""
+    t = np.asarray(times, float)
+    prev = np.concatenate([[0.0], t[:-1]])
+    tol = 1e-6 * max(t_end_s, 1e-12)
+    inside = (prev >= t_start_s - tol) & (t <= t_end_s + tol)
+    gap = np.where(inside, t - prev - interval_s, 0.0)
+    return float(np.sum(gap[gap > 1e-6 * interval_s]))
+
+
 def window_mean(case: Path, t_start_s: float, t_end_s: float,
-                names: tuple[str, ...] = MEAN_FIELDS) -> tuple[dict[str, np.ndarray], int]:
+                names: tuple[str, ...] = MEAN_FIELDS, interval_s: float = math.inf
+                ) -> tuple[dict[str, np.ndarray], int, float]:
     """Cell (then wall-face) values of each field averaged over the window
-    (interval means, weighted), and the number of intervals used."""
+    (interval means, weighted), the number of intervals used, and the time of the
+    window no mean covers (:func:`uncovered_s`)."""
     dirs = [(float(d.name), d.name) for d in time_dirs(case)
             if float(d.name) > 0 and (d / names[0]).exists()]
     if not dirs:
         raise FileNotFoundError(
             f"{case}: no time directory holds {names[0]}: the case ran without the "
             "intervalMeans function object (re-create it with `hopperfoam case`)")
-    w = window_weights([t for t, _ in dirs], t_start_s, t_end_s)
+    w = window_weights([t for t, _ in dirs], t_start_s, t_end_s, interval_s)
+    gap = (uncovered_s([t for t, _ in dirs], t_start_s, t_end_s, interval_s)
+           if math.isfinite(interval_s) else 0.0)
     out: dict[str, np.ndarray] = {}
     for name in names:
         acc = None
@@ -74,7 +95,7 @@ def window_mean(case: Path, t_start_s: float, t_end_s: float,
             v = wk * read_field(case, d, name, WALLS)
             acc = v if acc is None else acc + v
         out[name] = acc
-    return out, int(np.count_nonzero(w))
+    return out, int(np.count_nonzero(w)), gap
 
 
 def cell_centres(case: Path) -> np.ndarray:

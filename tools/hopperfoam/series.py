@@ -71,9 +71,9 @@ def read_dat(case: Path, name: str, filename: str) -> np.ndarray:
         data = np.loadtxt(f, comments="#", ndmin=2)
         if data.size == 0:
             continue
-        if blocks:
-            start = float(d.name)
-            blocks = [b[b[:, 0] < start] for b in blocks]
+        if blocks:  # a restart at ``start``: its first row is the step after it,
+            start = float(d.name)  # so the earlier run's row at ``start`` itself stays
+            blocks = [b[b[:, 0] <= start + 1e-9 * max(1.0, abs(start))] for b in blocks]
         blocks.append(data)
     if not blocks:
         raise FileNotFoundError(
