@@ -142,3 +142,31 @@ def test_more_ranks_than_cores_stops_at_once_with_mpis_reason(tmp_path, smoke_sc
     assert time.monotonic() - t0 < 60
     record = run.RunRecord(**run.read_json(path / "run.json"))
     assert record.fault == "launch" and record.retries == []
+
+
+@pytest.fixture
+def tiny_disk(tmp_path):
+    """A 3 MB tmpfs (root only): a case on it fills it within a few writes."""
+    mnt = tmp_path / "tiny"
+    mnt.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=3m", "tmpfs", str(mnt)],
+                      capture_output=True).returncode != 0:
+        pytest.skip("cannot mount a tmpfs here (needs root)")
+    yield mnt
+    subprocess.run(["umount", str(mnt)], capture_output=True)
+
+
+@needs_openfoam
+def test_a_full_disk_stops_the_run_with_that_cause_and_no_retry(tiny_disk, smoke_scene):
+    """The solver dies writing (SIGSEGV, no word in its log) when the disk fills:
+    told as no space, not retried as a crash or a corrupt time."""
+    from hopperfoam import case, run
+
+    scene = smoke_scene.with_overrides(run={"end_time_s": 1.0, "write_interval_s": 0.01,
+                                            "stop_when_steady": False})
+    path = tiny_disk / "c"
+    case.write(scene, path)
+    with pytest.raises(run.RunError, match="no space left on the device") as err:
+        run.run(path)
+    assert "restart" not in str(err.value).splitlines()[0]
+    assert not list(path.glob("log.*.attempt*"))  # no retry

@@ -272,8 +272,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"hopperfoam {args.command}: error: {err}", file=sys.stderr)
         return 2
     except OSError as err:  # a read-only or full disk, a directory where a file belongs
+        where = err.filename or getattr(args, OWNED.get(args.command, ""), None)
         print(f"hopperfoam {args.command}: error: {err.strerror or err}"
-              f"{f': {err.filename}' if err.filename else ''} (check the folder's "
+              f"{f': {where}' if where else ''} (check the folder's "
               "permissions and free space)", file=sys.stderr)
         return 2
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -49,9 +50,11 @@ class Fault:
 
 def classify(log_text: str, reason: str, case: Path) -> Fault:
     """The fault behind a failed attempt: ``log_text`` is its log, ``reason`` what
-    the run loop saw (a signal, an exit code, a divergence), ``case`` the folder."""
+    the run loop saw (a signal, an exit code, a divergence), ``case`` the folder.
+    A full disk often leaves no word in the log (the solver dies writing, by
+    SIGSEGV), so the free space beside the case is looked at too."""
     tail = log_text[-20000:]
-    if _NO_SPACE.search(tail):
+    if _NO_SPACE.search(tail) or disk_full(Path(case)):
         return Fault("no_space", f"{reason}: no space left on the device of {case}; free some "
                                  "and continue with `hopperfoam run --resume`")
     if _LAUNCH.search(tail):
@@ -69,6 +72,19 @@ def classify(log_text: str, reason: str, case: Path) -> Fault:
             return Fault("corrupt", f"{reason}: {bad.relative_to(Path(case).resolve())} cannot be "
                                     "read (truncated or damaged)", bad)
     return Fault("numerical", reason)
+
+
+def disk_full(case: Path) -> bool:
+    """Less free space on the case's disk than two of its latest time directories."""
+    try:
+        free = shutil.disk_usage(case).free
+        times = sorted((d for d in case.iterdir() if d.is_dir() and _is_time(d.name)),
+                       key=lambda d: float(d.name))
+    except OSError:
+        return False
+    latest = times[-1] if times else None
+    need = sum(f.stat().st_size for f in latest.rglob("*") if f.is_file()) if latest else 0
+    return free < max(2 * need, 1 << 20)
 
 
 def _first(text: str, pattern: re.Pattern) -> str:

@@ -272,15 +272,20 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
               f"t = {restart.name} s with the Courant limits x {rc.retry_co_factor:g} until "
               f"t = {calm_until:g} s (retry {len(retries)} of {rc.crash_retries}; "
               f"log of the crash: {kept.name})", file=out, flush=True)
-    set_courant(case, *co)
     wall = time.monotonic() - t_wall0
     record = RunRecord(status, reason, exe, foam.build_name(), wall, summary.sim_time_s,
                        steps_done + summary.time_steps, retries,
                        cpu_time_s=cpu_done + summary.execution_time_s * rc.n_procs,
                        allocator=foam.allocator_name(), fault=fault_kind if status == "failed" else "")
-    record.write(case)
     verdict = _verdict(case, status, reason, mon, retries, rc.n_procs > 1)
-    verdict.write(case)
+    try:
+        set_courant(case, *co)
+        record.write(case)
+        verdict.write(case)
+    except OSError as err:  # a full disk: say why the run ended, not only that it cannot write
+        raise RunError(f"{reason} at t = {summary.sim_time_s:g} s; the case's records could not "
+                       f"be written ({err.strerror}): free space on the disk of {case}, then "
+                       "`hopperfoam run --resume`") from None
     if status == "failed":
         # the time the fault was seen (verdict.json's), and where the solver stopped
         seen = verdict.time_s if math.isfinite(verdict.time_s) else summary.sim_time_s
@@ -297,6 +302,10 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     return record
 
 
+STALL_S = 10.0
+"""A solver whose log has not grown for this long on a full disk is stopped."""
+
+
 def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co, calm_until,
              mon: monitor.Monitor):
     """One solver process from the latest time: (status, reason, log summary).
@@ -310,10 +319,21 @@ def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co
     stop_requested = False
     log_tail, minmax_tail = monitor.Tail(log), None
     diverged = None
+    log_size, log_grew = 0, time.monotonic()
     try:
         while proc.poll() is None:
             time.sleep(poll_s)
             now = time.monotonic() - t_wall0
+            size = log.stat().st_size
+            if size != log_size:
+                log_size, log_grew = size, time.monotonic()
+            elif time.monotonic() - log_grew > STALL_S and faults.disk_full(case):
+                # a solver that dies writing to a full disk can hang for minutes
+                # in its stack-trace handler: no output, no exit
+                proc.kill()
+                proc.wait()
+                return ("failed", f"{Path(command[0]).name} stopped writing with the disk full",
+                        series.log_summary(log.read_text(errors="replace")))
             minmax_tail = _min_max_tail(case, minmax_tail)
             diverged = (mon.feed_log(log_tail.new_lines())
                         or (minmax_tail and mon.feed_min_max(minmax_tail.new_lines())))
