@@ -202,3 +202,11 @@ def test_case_warns_when_the_run_ends_before_the_steady_window(tmp_path, capsys,
     assert main(["case", "--out", str(tmp_path / "c"), "--calibration", "none",
                  "--set", "run.end_time_s=0.5"]) == 0
     assert "shorter than the steady window (1.5 s)" in capsys.readouterr().err
+
+
+def test_report_on_a_corrupt_results_json_is_one_line(tmp_path, capsys):
+    case = tmp_path / "sweep" / "alpha90_fine"
+    case.mkdir(parents=True)
+    (case / "results.json").write_text('{"alpha_deg": 90, "W_g_s": 13')
+    assert main(["report", str(tmp_path / "sweep")]) == 2
+    _one_line_error(capsys, "results.json: not valid JSON", "hopperfoam analyze")

@@ -137,8 +137,9 @@ def test_more_ranks_than_cores_stops_at_once_with_mpis_reason(tmp_path, smoke_sc
     path = tmp_path / "c"
     case.write(scene, path)
     t0 = time.monotonic()
-    with pytest.raises(run.RunError, match=r"could not be started: .*not enough slots.*at most"):
+    with pytest.raises(run.RunError, match=r"could not be started: .*not enough slots.*at most") as err:
         run.run(path)
+    assert len(str(err.value).splitlines()) == 1  # the cause, not a page of MPI's advice
     assert time.monotonic() - t0 < 60
     record = run.RunRecord(**run.read_json(path / "run.json"))
     assert record.fault == "launch" and record.retries == []
@@ -168,5 +169,26 @@ def test_a_full_disk_stops_the_run_with_that_cause_and_no_retry(tiny_disk, smoke
     case.write(scene, path)
     with pytest.raises(run.RunError, match="no space left on the device") as err:
         run.run(path)
-    assert "restart" not in str(err.value).splitlines()[0]
+    assert len(str(err.value).splitlines()) == 1 and "restarting" not in str(err.value)
     assert not list(path.glob("log.*.attempt*"))  # no retry
+
+
+@pytest.fixture
+def read_only_dir(tmp_path):
+    mnt = tmp_path / "ro"
+    mnt.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "ro,size=1m", "tmpfs", str(mnt)],
+                      capture_output=True).returncode != 0:
+        pytest.skip("cannot mount a tmpfs here (needs root)")
+    yield mnt
+    subprocess.run(["umount", str(mnt)], capture_output=True)
+
+
+def test_a_read_only_output_folder_is_one_line(read_only_dir, capsys):
+    from hopperfoam.cli import main
+
+    assert main(["case", "--level", "smoke", "--calibration", "none",
+                 "--out", str(read_only_dir / "c")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "Read-only file system" in err, err
+    assert str(read_only_dir / "c") in err

@@ -276,7 +276,8 @@ def test_a_deliberately_unstable_run_is_stopped_with_a_verdict(tmp_path, smoke_s
     with pytest.raises(RunError) as err:
         run.run(path)
     assert time.monotonic() - t0 < 60
-    v = json.loads((path / VERDICT_JSON).read_text())
+    v = json.loads((path / VERDICT_JSON).read_text(),  # strict JSON: no bare NaN
+                   parse_constant=lambda c: pytest.fail(f"verdict.json holds a bare {c}"))
     # the message and verdict.json give the same time (the solver ran on a little)
     assert f"at t = {v['time_s']:g} s" in str(err.value).splitlines()[0]
     assert v["verdict"] in ("diverged", "crashed")

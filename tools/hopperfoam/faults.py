@@ -55,8 +55,8 @@ def classify(log_text: str, reason: str, case: Path) -> Fault:
     SIGSEGV), so the free space beside the case is looked at too."""
     tail = log_text[-20000:]
     if _NO_SPACE.search(tail) or disk_full(Path(case)):
-        return Fault("no_space", f"{reason}: no space left on the device of {case}; free some "
-                                 "and continue with `hopperfoam run --resume`")
+        return Fault("no_space", f"{reason}: no space left on the device of {case}: free some, "
+                                 "then continue with `hopperfoam run --resume`")
     if _LAUNCH.search(tail):
         lines = [ln.strip() for ln in tail.splitlines() if _LAUNCH.search(ln)]
         hint = (f"; ask for at most {os.cpu_count()} processes (run.n_procs, --np)"

@@ -30,8 +30,11 @@ def lock_path(case: Path) -> Path:
 def owned(case: Path, command: str):
     """Hold ``case`` for the duration of the block; CaseBusy if another process does."""
     path = lock_path(case)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError as err:  # a read-only or full disk: name the case, not the lock
+        raise OSError(err.errno, err.strerror, str(Path(case))) from None
     try:
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)

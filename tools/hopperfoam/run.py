@@ -291,6 +291,8 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
         seen = verdict.time_s if math.isfinite(verdict.time_s) else summary.sim_time_s
         stopped = (f" (the solver stopped at t = {summary.sim_time_s:g} s)"
                    if abs(seen - summary.sim_time_s) > 1e-12 else "")
+        if fault_kind in ("no_space", "launch", "missing"):  # the cause is in the line
+            raise RunError(f"{reason} (at t = {seen:g} s; the solver's log: {log})")
         raise RunError(f"{reason} at t = {seen:g} s{stopped}; last lines of {log}:\n"
                        f"{foam.tail(log)}")
     if rc.n_procs > 1:  # every written time as a serial case (ParaView, field readers)
