@@ -145,16 +145,20 @@ def test_more_ranks_than_cores_stops_at_once_with_mpis_reason(tmp_path, smoke_sc
     assert record.fault == "launch" and record.retries == []
 
 
-@pytest.fixture
-def tiny_disk(tmp_path):
-    """A 3 MB tmpfs (root only): a case on it fills it within a few writes."""
-    mnt = tmp_path / "tiny"
-    mnt.mkdir()
-    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=3m", "tmpfs", str(mnt)],
+def _tmpfs(path, options: str):
+    """A tmpfs mounted at ``path`` (root only; the test is skipped elsewhere)."""
+    path.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(path)],
                       capture_output=True).returncode != 0:
         pytest.skip("cannot mount a tmpfs here (needs root)")
-    yield mnt
-    subprocess.run(["umount", str(mnt)], capture_output=True)
+    yield path
+    subprocess.run(["umount", str(path)], capture_output=True)
+
+
+@pytest.fixture
+def tiny_disk(tmp_path):
+    """A 3 MB disk: a case on it fills it within a few writes."""
+    yield from _tmpfs(tmp_path / "tiny", "size=3m")
 
 
 @needs_openfoam
@@ -175,13 +179,7 @@ def test_a_full_disk_stops_the_run_with_that_cause_and_no_retry(tiny_disk, smoke
 
 @pytest.fixture
 def read_only_dir(tmp_path):
-    mnt = tmp_path / "ro"
-    mnt.mkdir()
-    if subprocess.run(["mount", "-t", "tmpfs", "-o", "ro,size=1m", "tmpfs", str(mnt)],
-                      capture_output=True).returncode != 0:
-        pytest.skip("cannot mount a tmpfs here (needs root)")
-    yield mnt
-    subprocess.run(["umount", str(mnt)], capture_output=True)
+    yield from _tmpfs(tmp_path / "ro", "ro,size=1m")
 
 
 def test_a_read_only_output_folder_is_one_line(read_only_dir, capsys):
