@@ -210,3 +210,35 @@ def test_report_on_a_corrupt_results_json_is_one_line(tmp_path, capsys):
     (case / "results.json").write_text('{"alpha_deg": 90, "W_g_s": 13')
     assert main(["report", str(tmp_path / "sweep")]) == 2
     _one_line_error(capsys, "results.json: not valid JSON", "hopperfoam analyze")
+
+
+def test_the_help_examples_parse_into_valid_scenes():
+    """Each `hopperfoam all/case` example of --help makes a scene whose run can end
+    with a measured W (the old example stopped before the steady window: exit 2)."""
+    import shlex
+
+    from hopperfoam.cli import EPILOG, build_parser, scene_from_args
+
+    text = EPILOG.replace("\\\n", " ")
+    examples = [ln.split("#")[0].split("&&")[0].strip() for ln in text.splitlines()
+                if ln.strip().startswith(("hopperfoam all", "hopperfoam case"))]
+    assert examples
+    for ex in examples:
+        args = build_parser().parse_args(shlex.split(ex)[1:])
+        scene = scene_from_args(args)
+        assert not scene.run.stop_when_steady or scene.run.end_time_s >= scene.run.min_window_s, ex
+
+
+def test_resume_with_a_corrupt_run_json_is_one_line(tmp_path, capsys):
+    import json
+
+    from hopperfoam.scene import Scene
+
+    case = tmp_path / "c"
+    for t in ("0", "0.1"):
+        (case / t).mkdir(parents=True)
+        (case / t / "U.particles").write_text("x")
+    (case / "scene.json").write_text(json.dumps(Scene().to_dict()))
+    (case / "run.json").write_text('{"status": "fail')
+    assert main(["run", str(case), "--resume"]) == 2
+    _one_line_error(capsys, "run.json: not valid JSON")

@@ -26,7 +26,9 @@ from .scene import LEVELS, MESHERS, Numerics, Scene, SceneError
 EPILOG = """examples:
   hopperfoam case --alpha 90 --level coarse --out runs/flat
   hopperfoam run runs/flat && hopperfoam analyze runs/flat
-  hopperfoam all --alpha 90 --level smoke --out runs/smoke --set run.end_time_s=0.5
+  hopperfoam all --alpha 90 --level smoke --out runs/smoke     # about a minute, until W is steady
+  hopperfoam all --alpha 30 --level smoke --out runs/look --set run.end_time_s=0.5 \
+      --set run.stop_when_steady=false --set run.steady_min_window_s=0.2  # a 0.5 s look
 """
 
 
