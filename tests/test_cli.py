@@ -242,3 +242,37 @@ def test_resume_with_a_corrupt_run_json_is_one_line(tmp_path, capsys):
     (case / "run.json").write_text('{"status": "fail')
     assert main(["run", str(case), "--resume"]) == 2
     _one_line_error(capsys, "run.json: not valid JSON")
+
+
+@pytest.mark.parametrize("record, text, words", [
+    ("run.json", "{}", ["run.json: no status", "not a run record"]),
+    ("scene.json", "{}", ["scene.json: no geometry", "not a scene record"]),
+])
+def test_analyze_with_a_damaged_record(tmp_path, capsys, record, text, words):
+    """A damaged run.json or scene.json is refused in one line."""
+    import json
+
+    from hopperfoam.scene import Scene
+
+    case = tmp_path / "c"
+    case.mkdir()
+    (case / "scene.json").write_text(json.dumps(Scene().to_dict()))
+    (case / "run.json").write_text(json.dumps({
+        "status": "endTime", "reason": "r", "solver": "s", "wall_time_s": 1.0,
+        "sim_time_s": 0.1, "time_steps": 1}))
+    (case / record).write_text(text)
+    assert main(["analyze", str(case)]) == 2
+    _one_line_error(capsys, *words)
+
+
+def test_analyze_writes_a_damaged_results_json_anew(tmp_path, capsys, smoke_run):
+    import json
+    import shutil
+
+    source, _, results = smoke_run
+    case = tmp_path / "c"
+    shutil.copytree(source, case)
+    (case / "results.json").write_text('{"a": 1, x')
+    assert main(["analyze", str(case)]) == 0
+    assert "results.json: not valid JSON" in capsys.readouterr().err
+    assert json.loads((case / "results.json").read_text())["W_g_s"] == results["W_g_s"]

@@ -94,6 +94,7 @@ def test_run_control_edits_seconds_apart_are_all_read_by_the_solver(tmp_path, sm
         proc.kill()
         proc.wait()
     assert proc.returncode == 0
+    assert "Re-reading object turbulenceProperties" not in log.read_text()  # only controlDict
     cos = [float(x) for x in re.findall(r"Courant Number mean: \S+ max: (\S+)",
                                                       log.read_text()[mark:])]
     assert max(cos[-10:]) > 0.1, "the restored Courant limit was not applied"
@@ -132,8 +133,8 @@ def test_more_ranks_than_cores_stops_at_once_with_mpis_reason(tmp_path, smoke_sc
     from hopperfoam import case, run
 
     n = (os.cpu_count() or 1) + 1
-    scene = smoke_scene.with_overrides(run={"end_time_s": 0.05, "stop_when_steady": False,
-                                            "n_procs": n})
+    scene = smoke_scene.with_overrides(run={"end_time_s": 0.05, "write_interval_s": 0.05,
+                                            "stop_when_steady": False, "n_procs": n})
     path = tmp_path / "c"
     case.write(scene, path)
     t0 = time.monotonic()

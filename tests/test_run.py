@@ -171,22 +171,23 @@ def test_latest_complete_time_of_a_decomposed_case(tmp_path):
     assert not (tmp_path / "processor1" / "0.6").exists()
 
 
-def test_set_courant_edits_scene_dict_and_touches_control_dict(tmp_path, smoke_scene):
+def test_set_courant_edits_the_control_dict_not_the_scene_dict(tmp_path, smoke_scene):
+    from hopperfoam import CASE_TEMPLATE
     from hopperfoam.case import scene_dict_text
 
     (tmp_path / "constant").mkdir()
     (tmp_path / "system").mkdir()
-    (tmp_path / "constant" / "sceneDict").write_text(scene_dict_text(smoke_scene))
+    scene_dict = tmp_path / "constant" / "sceneDict"
+    scene_dict.write_text(scene_dict_text(smoke_scene))
+    before = scene_dict.read_text()
     ctrl = tmp_path / "system" / "controlDict"
-    ctrl.write_text("x")
-    import os
-    os.utime(ctrl, (0, 0))
+    ctrl.write_text((CASE_TEMPLATE / "system" / "controlDict").read_text())
     run.set_courant(tmp_path, 0.15, 0.125)
-    text = (tmp_path / "constant" / "sceneDict").read_text()
+    text = ctrl.read_text()
     assert re.search(r"^maxCo\s+0.15;", text, re.M)
     assert re.search(r"^maxAlphaCo\s+0.125;", text, re.M)
-    assert "Courant limit" in text  # the comment survives
-    assert ctrl.stat().st_mtime > 0
+    assert "functions" in text  # the rest survives
+    assert scene_dict.read_text() == before  # the scene's own values stay
 
 
 def test_a_killed_run_resumes_from_its_last_complete_time(tmp_path, smoke_scene):

@@ -163,3 +163,15 @@ def test_values_take_their_fields_types():
 def test_sizes_a_continuum_cannot_describe_are_refused(overrides, message):
     with pytest.raises(SceneError, match=message):
         Scene().with_overrides(**overrides)
+
+
+def test_grains_far_smaller_than_the_orifice_are_refused_before_meshing():
+    """d_p = 1e-9 m made the mesher fill gigabytes without a word."""
+    with pytest.raises(SceneError, match=r"would take about .* cells .*larger grains"):
+        Scene().with_overrides(material={"d_p_m": 1e-9})
+    Scene().with_overrides(material={"d_p_m": 1e-4})  # a fine powder still meshes
+
+
+def test_a_write_interval_longer_than_the_run_is_refused():
+    with pytest.raises(SceneError, match=r"write_interval_s = 0.1 s is longer than end_time_s"):
+        Scene().with_overrides(run={"end_time_s": 0.05})

@@ -14,7 +14,7 @@ import shutil
 from pathlib import Path
 
 from . import CASE_TEMPLATE, mesh
-from .records import read_json
+from .records import CorruptRecord, read_json
 from .scene import CONVECTION_SCHEMES, Scene
 
 SCENE_JSON = "scene.json"
@@ -136,5 +136,11 @@ def read_scene(case: Path) -> Scene:
     if not path.exists():
         raise FileNotFoundError(f"{path} not found: {case} is not a hopperfoam case "
                                 "(create one with `hopperfoam case`)")
-    return Scene.from_dict(read_json(path, "write the case again (`hopperfoam case --force`)"))
+    data = read_json(path, "write the case again (`hopperfoam case --force`)")
+    missing = [g for g in ("geometry", "material", "granular", "numerics", "run")
+               if not isinstance(data.get(g), dict)]
+    if missing:
+        raise CorruptRecord(f"{path}: no {', '.join(missing)} table: not a scene record; write "
+                            "the case again (`hopperfoam case --force`)")
+    return Scene.from_dict(data)
 

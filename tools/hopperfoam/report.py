@@ -10,6 +10,7 @@ from __future__ import annotations
 import csv
 import json
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -21,8 +22,8 @@ from .case import read_scene
 from .geometry import fill_volume_m3, mesh_fraction
 from .scene import WALL_MODELS
 from .monitor import VERDICT_JSON
-from .records import read_json
-from .run import RUN_JSON, RunError
+from .records import CorruptRecord, read_json
+from .run import RUN_JSON, RUN_KEYS, RunError
 
 RESULTS_JSON = "results.json"
 MEASURED_FLAT_W_G_S = 142.33
@@ -43,6 +44,10 @@ def analyze(case: Path) -> dict:
     if not run_path.exists():
         raise RunError(f"{run_path} not found: run the case first (`hopperfoam run {case}`)")
     run = read_json(run_path, "run the case again")
+    missing = [k for k in RUN_KEYS if k not in run]
+    if missing:
+        raise CorruptRecord(f"{run_path}: no {', '.join(missing)}: not a run record; run the "
+                            "case again (`hopperfoam clean`, then `hopperfoam run`)")
     if run["status"] == "failed":
         raise RunError(f"the run in {case} failed ({run['reason']}): no result to analyze")
 
@@ -137,7 +142,11 @@ def analyze(case: Path) -> dict:
     except (FileNotFoundError, ValueError) as err:  # nothing written after t = 0
         results["viscosity_cap"] = {"error": str(err)}
     old = case / RESULTS_JSON
-    merged = json.loads(old.read_text()) if old.exists() else {}
+    try:
+        merged = read_json(old) if old.exists() else {}
+    except CorruptRecord as err:  # the analysis writes it anew
+        print(f"[hopperfoam] warning: {err}; writing it anew", file=sys.stderr)
+        merged = {}
     merged.update(results)
     old.write_text(json.dumps(merged, indent=2) + "\n")
     write_w_csv(case / W_CSV, t, W, discharged)

@@ -26,10 +26,12 @@ from .analysis import steady_window
 from .case import read_scene
 from .geometry import mesh_fraction
 from .mesh import PATCH_TYPES
-from .records import read_json, write_json
+from .records import CorruptRecord, read_json, write_json
 from .series import time_dirs
 
 RUN_JSON = "run.json"
+RUN_KEYS = ("status", "reason", "solver", "wall_time_s", "sim_time_s", "time_steps")
+"""What a run.json must hold to be one."""
 
 
 class RunError(RuntimeError):
@@ -273,6 +275,9 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
               f"t = {calm_until:g} s (retry {len(retries)} of {rc.crash_retries}; "
               f"log of the crash: {kept.name})", file=out, flush=True)
     wall = time.monotonic() - t_wall0
+    if summary.time_steps == 0:  # it stopped at once: it stands where it started
+        start = latest_complete_time(case, parallel=rc.n_procs > 1)
+        summary.sim_time_s = float(start.name) if start is not None else 0.0
     record = RunRecord(status, reason, exe, foam.build_name(), wall, summary.sim_time_s,
                        steps_done + summary.time_steps, retries,
                        cpu_time_s=cpu_done + summary.execution_time_s * rc.n_procs,
@@ -427,12 +432,14 @@ _COURANT = {name: re.compile(rf"^{name}(\s+)[^;]+;", re.M) for name in ("maxCo",
 
 
 def set_courant(case: Path, max_co: float, max_alpha_co: float) -> None:
-    """Set the Courant limits in constant/sceneDict and touch controlDict, which
-    includes it: the running solver re-reads both (runTimeModifiable)."""
-    _edit_entries(Path(case) / "constant" / "sceneDict",
+    """Set the Courant limits in system/controlDict (its maxCo and maxAlphaCo
+    entries, ``$maxCo`` from sceneDict until then), which the running solver
+    re-reads (runTimeModifiable).  Not in constant/sceneDict: every dictionary
+    includes that file, and an edit of it made the solver re-read
+    turbulenceProperties at every later step.  sceneDict keeps the scene's values."""
+    _edit_entries(Path(case) / "system" / "controlDict",
                   [(name, _COURANT[name], lambda m, v=value, k=name: f"{k}{m.group(1)}{v:g};")
                    for name, value in (("maxCo", max_co), ("maxAlphaCo", max_alpha_co))])
-    (Path(case) / "system" / "controlDict").touch()
 
 
 def discard_output_from(case: Path, t_s: float, tag: str) -> None:
@@ -550,6 +557,9 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
         raise RunError(f"{case} has no complete time directory after 0 to resume from: "
                        "run it from the start (`hopperfoam run`)")
     previous = read_json(case / RUN_JSON, "run the case again") if (case / RUN_JSON).exists() else {}
+    if (case / RUN_JSON).exists() and any(k not in previous for k in RUN_KEYS):
+        raise CorruptRecord(f"{case / RUN_JSON}: no {', '.join(k for k in RUN_KEYS if k not in previous)}"
+                            ": not a run record; delete it to resume from the solver's log")
     if has_finished(case):
         raise RunError(f"{case} has finished ({previous.get('reason', previous['status'])}, "
                        f"t = {previous.get('sim_time_s', float('nan')):g} s): nothing to resume; "

@@ -395,6 +395,9 @@ MIN_ORIFICE_GRAINS = 5.0
 """Narrowest orifice diameter, in grains: below about 5 d real silos clog
 intermittently (arches; Zuriguel et al. 2005, To et al. 2001), so there is no
 steady discharge for a continuum model to predict."""
+MAX_ORIFICE_REGION_CELLS = 2.0e5
+"""Most profile cells the orifice and the tube (uniform cells of h0) may take:
+grains far smaller than the orifice make the mesher run out of memory."""
 MIN_SILO_GRAINS = 20.0
 """Narrowest silo diameter, in grains, that a continuum (cells of 1 d, walls
 several cells apart) can describe."""
@@ -532,6 +535,11 @@ class RunControl:
         for name in ("end_time_s", "write_interval_s", "steady_min_window_s",
                      "steady_min_window_developed_s", "steady_rel_err", "steady_drift_tol"):
             _positive(name, getattr(self, name))
+        if self.write_interval_s > self.end_time_s:
+            raise SceneError(f"write_interval_s = {self.write_interval_s:g} s is longer than "
+                             f"end_time_s = {self.end_time_s:g} s: the run would write no time "
+                             "directory (no profiles, nothing to resume or reconstruct from); "
+                             "choose write_interval_s <= end_time_s")
         if not self.steady_window_taus >= 0:
             raise SceneError(f"steady_window_taus = {self.steady_window_taus!r}: must be >= 0 "
                              "(0 switches the correlation-time rule off)")
@@ -570,6 +578,13 @@ class Scene:
                 f"geometry.Rs_m = {g.Rs_m:g} m: the silo is only {2 * g.Rs_m / d:.3g} grains of "
                 f"d_p = {d:g} m wide; a continuum model needs grains small against the silo "
                 f"(at least {MIN_SILO_GRAINS:g} across): use a larger silo or smaller grains")
+        tube_cells = (g.tube_length_m / self.h0_m + g.R_m / self.h0_m) * (g.R_m / self.h0_m)
+        if tube_cells > MAX_ORIFICE_REGION_CELLS:
+            raise SceneError(
+                f"cells of {self.h0_m:.3g} m ({self.numerics.h0_over_d:g} d of d_p = {d:g} m) on "
+                f"an orifice of R_m = {g.R_m:g} m would take about {tube_cells:.2g} cells in the "
+                f"orifice and the free-fall tube alone, beyond the {MAX_ORIFICE_REGION_CELLS:.0e} "
+                "this tool meshes: use larger grains, a smaller orifice or a coarser level")
         cells = self.geometry.R_m / self.h0_m
         if cells < MIN_ORIFICE_CELLS - 1e-9:
             raise SceneError(
