@@ -151,6 +151,7 @@ def test_values_take_their_fields_types():
                                geometry={"fill_height_m": None})
     assert s.run.stop_when_steady is False and isinstance(s.run.end_time_s, float)
     assert Scene().with_overrides(run={"stop_when_steady": "yes"}).run.stop_when_steady is True
+    assert Scene().with_overrides(run={"stop_when_steady": 0}).run.stop_when_steady is False
     assert Scene.from_dict(s.to_dict()) == s
 
 

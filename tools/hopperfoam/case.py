@@ -116,7 +116,9 @@ def write(scene: Scene, out: Path) -> mesh.MeshReport:
     """Create the case ``out`` for ``scene``: template, sceneDict, mesh."""
     out = Path(out)
     if out.exists() and any(out.iterdir()):
-        raise FileExistsError(f"{out} exists and is not empty: choose a new --out or remove it")
+        other = " (a hopperfoam case of another scene)" if (out / SCENE_JSON).exists() else ""
+        raise FileExistsError(f"{out} exists and is not empty{other}: choose a new --out, or "
+                              "--force to replace it")
     out.mkdir(parents=True, exist_ok=True)
     try:
         for part in ("0.orig", "constant", "system"):

@@ -657,6 +657,8 @@ def _typed(name: str, annotation: str, value):
             return value
         if isinstance(value, str) and value.lower() in _TRUE | _FALSE:
             return value.lower() in _TRUE
+        if isinstance(value, int) and value in (0, 1):  # --set x=0 parses as a number
+            return bool(value)
     elif base == "int":
         if isinstance(value, int) and not isinstance(value, bool):
             return value
