@@ -120,6 +120,7 @@ def test_a_truncated_latest_field_is_set_aside_and_the_run_resumes_before_it(tmp
     assert record.status == "endTime" and record.fault == ""
     assert record.retries[-1]["fault"] == "corrupt"
     assert record.retries[-1]["restart_s"] == pytest.approx(0.1)
+    assert record.retries[-1]["crash_s"] == pytest.approx(0.2)  # where it failed to read
     assert (path / "corrupt" / "0.2" / "alpha.particles").exists()
     assert (path / "0.3" / "alpha.particles").exists()
     assert (path / "0.2").is_dir()  # written again by the resumed run

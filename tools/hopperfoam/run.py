@@ -247,7 +247,9 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
             cpu_done += summary.execution_time_s * rc.n_procs
             kept = log.with_name(f"{log.name}.attempt{len(retries) + 1}")
             log.replace(kept)
-            retries.append({"crash_s": summary.sim_time_s, "reason": fault.reason,
+            # a solver that failed reading its start time logged no step: it crashed there
+            crash_s = summary.sim_time_s if summary.time_steps else float(Path(set_aside).name)
+            retries.append({"crash_s": crash_s, "reason": fault.reason,
                             "restart_s": float(restart.name), "fault": "corrupt",
                             "set_aside": set_aside, "log": kept.name})
             print(f"[hopperfoam] {fault.reason}: that time is set aside in {set_aside}; "
