@@ -274,5 +274,16 @@ def test_analyze_writes_a_damaged_results_json_anew(tmp_path, capsys, smoke_run)
     shutil.copytree(source, case)
     (case / "results.json").write_text('{"a": 1, x')
     assert main(["analyze", str(case)]) == 0
-    assert "results.json: not valid JSON" in capsys.readouterr().err
+    assert "results.json: not valid JSON" in (err := capsys.readouterr().err)
+    assert "writes it anew" in err
     assert json.loads((case / "results.json").read_text())["W_g_s"] == results["W_g_s"]
+
+
+def test_all_resume_on_a_damaged_scene_json_names_it(tmp_path, capsys):
+    case = tmp_path / "c"
+    (case / "0.1").mkdir(parents=True)
+    (case / "scene.json").write_text("{}")
+    assert main(["all", "--level", "smoke", "--calibration", "none", "--resume",
+                 "--out", str(case)]) == 2
+    err = _one_line_error(capsys, "scene.json: no geometry")
+    assert "another scene" not in err

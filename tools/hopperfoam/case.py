@@ -116,7 +116,13 @@ def write(scene: Scene, out: Path) -> mesh.MeshReport:
     """Create the case ``out`` for ``scene``: template, sceneDict, mesh."""
     out = Path(out)
     if out.exists() and any(out.iterdir()):
-        other = " (a hopperfoam case of another scene)" if (out / SCENE_JSON).exists() else ""
+        other = ""
+        if (out / SCENE_JSON).exists():
+            try:
+                read_scene(out)
+                other = " (a hopperfoam case of another scene)"
+            except CorruptRecord as err:
+                other = f" ({err})"
         raise FileExistsError(f"{out} exists and is not empty{other}: choose a new --out, or "
                               "--force to replace it")
     out.mkdir(parents=True, exist_ok=True)

@@ -143,9 +143,9 @@ def analyze(case: Path) -> dict:
         results["viscosity_cap"] = {"error": str(err)}
     old = case / RESULTS_JSON
     try:
-        merged = read_json(old) if old.exists() else {}
-    except CorruptRecord as err:  # the analysis writes it anew
-        print(f"[hopperfoam] warning: {err}; writing it anew", file=sys.stderr)
+        merged = read_json(old, "this analysis writes it anew") if old.exists() else {}
+    except CorruptRecord as err:
+        print(f"[hopperfoam] warning: {err}", file=sys.stderr)
         merged = {}
     merged.update(results)
     old.write_text(json.dumps(merged, indent=2) + "\n")
