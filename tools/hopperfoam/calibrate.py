@@ -46,7 +46,6 @@ import itertools
 import json
 import math
 import sys
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -182,7 +181,8 @@ def _why(case: Path) -> str:
     if not v.exists():
         return "no verdict"
     d = json.loads(v.read_text())
-    return f"{d.get('verdict', '?')} at t = {d.get('time_s', math.nan):.3g} s: {d.get('reason', '')[:120]}"
+    return (f"{d.get('verdict', '?')} at t = {d.get('time_s', math.nan):.3g} s: "
+            f"{d.get('reason', '')[:120]}")
 
 
 # --- runs ---------------------------------------------------------------------
@@ -603,7 +603,8 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
     lines = [
         "# The calibrated parameter set, written by `hopperfoam calibrate`:",
         "# fixed on the flat silo (alpha 90 deg, R 10 mm) against seed 002's W90 (the bulk",
-        "# solid fraction as weighted in J), then used unchanged at every angle (`hopperfoam sweep` applies",
+        "# solid fraction as weighted in J), then used unchanged at every angle "
+        "(`hopperfoam sweep` applies",
         "# [granular] by default; `--calibration none` for the literature defaults).",
         "",
         "[calibration]",
@@ -611,7 +612,9 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
         f"command = {_toml_value(command)}",
         f"commit = {_toml_value(commit)}",
         f"level = {_toml_value(record['level'])}",
-        f"objective = {_toml_value(f'J = ((W90 - 142.33)/0.47)^2 + {PHI_BULK_WEIGHT:g} x ((phi_b - 0.62)/0.02)^2, minimised on a screened surrogate, corrected by the runs at the level')}",
+        "objective = " + _toml_value(
+            f"J = ((W90 - 142.33)/0.47)^2 + {PHI_BULK_WEIGHT:g} x ((phi_b - 0.62)/0.02)^2, "
+            "minimised on a screened surrogate, corrected by the runs at the level"),
         f"screen_level = {_toml_value(record['screen_level'])}",
         f"J = {_toml_value(record['J'])}",
         f"W90_g_s = {_toml_value(record['final']['W_g_s'])}",
@@ -638,7 +641,8 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
         lines += [f"[sensitivity.{name}]", "# change from the low to the high end of the range",
                   f"phi_bulk = {_toml_value(s['phi_bulk'])}", f"W_g_s = {_toml_value(s['W_g_s'])}", ""]
     for name, pr in record.get("probe", {}).items():
-        lines += [f"[probe.{name}]", "# the chosen set with this parameter at the other end of its range",
+        lines += [f"[probe.{name}]",
+                  "# the chosen set with this parameter at the other end of its range",
                   *(f"{k} = {_toml_value(v)}" for k, v in pr.items() if k != "note"), ""]
     check = record.get("check", {})
     if not check:
@@ -681,7 +685,8 @@ def write_markdown(record: dict, path: Path, command: str) -> None:
                   f"{record['in_effect_run']['W_err_g_s']:.2f} g/s "
                   f"({record['in_effect_run']['W_g_s'] / W90_G_S - 1:+.1%} from {W90_G_S})"
                   if record.get("in_effect_run") else "") + ".\n\n"),
-             ("**Chosen**: " if record.get("calibrated", True) else "**Objective's minimum (rejected)**: ")
+             ("**Chosen**: " if record.get("calibrated", True)
+              else "**Objective's minimum (rejected)**: ")
              + ", ".join(f"{k} = {_fmt(v)}" for k, v in record["chosen"].items())
              + f": W90 = {f['W_g_s']:.2f} +- {f['W_err_g_s']:.2f} g/s (measured {W90_G_S} +- "
              f"{W90_ERR_G_S}), phi_b = {f['phi_bulk']:.4f} (measured {PHI_BULK} +- {PHI_BULK_ERR}), "
@@ -689,7 +694,8 @@ def write_markdown(record: dict, path: Path, command: str) -> None:
              "| parameter | range | source |", "|---|---|---|",
              *(f"| {n} | {PARAMETERS[n].lo:g} - {PARAMETERS[n].hi:g}"
                f"{' (log)' if PARAMETERS[n].log else ''} | {PARAMETERS[n].source} |" for n in names),
-             "", "| stage | level | " + " | ".join(names) + " | W90 (g/s) | phi_b | gamma | J | CPU (s) |",
+             "", "| stage | level | " + " | ".join(names)
+             + " | W90 (g/s) | phi_b | gamma | J | CPU (s) |",
              "|" + "---|" * (len(names) + 7)]
     for r in record["runs"]:
         J = objective(r["W_g_s"], r["phi_bulk"])

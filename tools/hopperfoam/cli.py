@@ -1,4 +1,5 @@
-"""The ``hopperfoam`` command: mesh, case, run, analyze, all (the four in a row), sweep, report, vtk, env, clean."""
+"""The ``hopperfoam`` command: mesh, case, run, analyze, all (the four in a row), sweep,
+report, vtk, env, clean."""
 
 from __future__ import annotations
 
@@ -11,15 +12,14 @@ import sys
 import time
 from pathlib import Path
 
-from . import REPO
+from . import REPO, foam, report
 from . import case as case_mod
 from . import mesh as mesh_mod
-from . import report, run as run_mod
+from . import run as run_mod
+from . import sweep as sweep_mod
+from .foam import FoamError
 from .lock import CaseBusy, owned
 from .records import CorruptRecord, read_json
-from . import sweep as sweep_mod
-from . import foam
-from .foam import FoamError
 from .run import RunError
 from .scene import LEVELS, MESHERS, Numerics, Scene, SceneError
 
@@ -501,7 +501,8 @@ def _orifice_report(cases, args, title: str) -> int:
     fit = orifice.fits(rows, mat.d_p_m, mat.rho_p_kg_m3)
     args.csv.parent.mkdir(parents=True, exist_ok=True)
     sweep_mod.write_csv(rows, args.csv, orifice.FIELDS)
-    orifice.write_markdown(rows, fit, args.csv.with_suffix(".md"), "hopperfoam " + " ".join(sys.argv[1:]))
+    orifice.write_markdown(rows, fit, args.csv.with_suffix(".md"),
+                           "hopperfoam " + " ".join(sys.argv[1:]))
     orifice.plot(rows, fit, args.png, mat.d_p_m, mat.rho_p_kg_m3, title)
     print(args.csv.with_suffix(".md").read_text())
     return 0 if all(r["status"] == "done" for r in rows) else 1

@@ -1,12 +1,12 @@
 """Axisymmetric wedge mesh of the silo with the gmsh Python API.
 
 Recipe: recombined quad surfaces of the profile in the x-z plane (three
-transfinite blocks, or one unstructured quad-dominant surface for any
-angle), rotated by -theta/2 about z and revolved by theta with one layer; physical groups name every boundary and the volume; MSH 2.2
-ASCII (the only format v1912's gmshToFoam reads); ``gmshToFoam``; patch types
-set in constant/polyMesh/boundary; ``checkMesh``.  Cells touching the axis come
-out as prisms (collapsed hexes), as in blockMesh wedges: no axis patch.
-"""
+transfinite blocks, or one unstructured quad-dominant surface for any angle),
+rotated by -theta/2 about z and revolved by theta with one layer; physical
+groups name every boundary and the volume; MSH 2.2 ASCII (the only format
+v1912's gmshToFoam reads); ``gmshToFoam``; patch types set in
+constant/polyMesh/boundary; ``checkMesh``. Cells touching the axis come out as
+prisms (collapsed hexes), as in blockMesh wedges: no axis patch."""
 
 from __future__ import annotations
 
@@ -200,7 +200,7 @@ def _full_3d(gmsh, scene: Scene) -> None:
     ring blocks, all transfinite) extruded along z with the profile's core
     layers.  Every cell is a hex or, where the profile's recombination left a
     triangle, a prism; none touches the axis."""
-    geo, num = scene.geometry, scene.numerics
+    geo = scene.geometry
     h0 = scene.h0_m
     r_core = 0.5 * geo.R_m
     n_phi = max(8, math.ceil(0.5 * math.pi * geo.R_m / h0))  # cells per quarter
@@ -354,7 +354,8 @@ def parse_check_mesh(text: str, analytic_volume_m3: float, h0_m: float) -> MeshR
         volume_m3=volume,
         analytic_volume_m3=analytic_volume_m3,
         volume_error=(volume - analytic_volume_m3) / analytic_volume_m3,
-        max_non_orthogonality_deg=_number(r"Mesh non-orthogonality Max: ([0-9]*\.?[0-9]+(?:[eE][+-]?[0-9]+)?)", text),
+        max_non_orthogonality_deg=_number(
+            r"Mesh non-orthogonality Max: ([0-9]*\.?[0-9]+(?:[eE][+-]?[0-9]+)?)", text),
         max_skewness=_number(r"Max skewness = ([0-9]*\.?[0-9]+(?:[eE][+-]?[0-9]+)?)", text),
         max_aspect_ratio=_number(r"Max aspect ratio = ([0-9]*\.?[0-9]+(?:[eE][+-]?[0-9]+)?)", text),
         h0_m=h0_m,

@@ -22,7 +22,6 @@ Plain parsing over text, so every rule is tested on synthetic logs.
 
 from __future__ import annotations
 
-import json
 import math
 import re
 from dataclasses import asdict, dataclass, field

@@ -16,14 +16,14 @@ from pathlib import Path
 import numpy as np
 
 from . import REPO, outlet, series
-from .cap import case_cap_stats
 from .analysis import batch_means, cumulative, mass_balance, steady_window
+from .cap import case_cap_stats
 from .case import read_scene
 from .geometry import fill_volume_m3, mesh_fraction
-from .scene import WALL_MODELS
 from .monitor import VERDICT_JSON
 from .records import CorruptRecord, read_json
 from .run import RUN_JSON, RUN_KEYS, RunError
+from .scene import WALL_MODELS
 
 RESULTS_JSON = "results.json"
 MEASURED_FLAT_W_G_S = 142.33

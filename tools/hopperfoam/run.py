@@ -166,8 +166,8 @@ PREVIOUS_DIR = "previous"
 
 def keep_previous(case: Path, scene):
     """Before a case folder is replaced: if it holds a finished, steady run of the
-    same geometry and model (material, granular), move it to <parent>/previous/<name> (replacing an older one
-    there) and return ``scene`` with run.start_from set to it, a developed start;
+    same geometry and model (material, granular), move it to <parent>/previous/<name>
+    (replacing an older one there) and return ``scene`` with run.start_from set to it, a developed start;
     otherwise return ``scene`` unchanged and leave the folder alone."""
     from .report import RESULTS_JSON  # report imports run: a module-level import cycles
 
@@ -560,8 +560,9 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
                        "run it from the start (`hopperfoam run`)")
     previous = read_json(case / RUN_JSON, "run the case again") if (case / RUN_JSON).exists() else {}
     if (case / RUN_JSON).exists() and any(k not in previous for k in RUN_KEYS):
-        raise CorruptRecord(f"{case / RUN_JSON}: no {', '.join(k for k in RUN_KEYS if k not in previous)}"
-                            ": not a run record; delete it to resume from the solver's log")
+        missing = ", ".join(k for k in RUN_KEYS if k not in previous)
+        raise CorruptRecord(f"{case / RUN_JSON}: no {missing}: not a run record; delete it to "
+                            "resume from the solver's log")
     if has_finished(case):
         raise RunError(f"{case} has finished ({previous.get('reason', previous['status'])}, "
                        f"t = {previous.get('sim_time_s', float('nan')):g} s): nothing to resume; "

@@ -9,15 +9,14 @@ length-weighted mean of the intervals that overlap it.
 Fields are read with PyFoam at the cell centres OpenFOAM writes
 (``writeCellCentres``), together with their face values on the walls (so the
 interpolation reaches the walls: without them the half cell next to the slip
-wall of the free-fall tube, 12 % of its area at the coarse level, is lost).  Every case is reduced to the (r, z) half-plane: a
-wedge already is one; the cells of a 3D case that share an (r, z) position
-(the azimuthal copies of the revolved profile) are averaged, which is the
-azimuthal average.  The points are mirrored about the axis (an axisymmetric
-field is even in r, its radial velocity odd), so the axis lies inside the
-data, and interpolated linearly on their Delaunay triangulation
-(matplotlib.tri); triangles whose centroid lies outside the silo are
-masked, so no value is made up across a wall.
-"""
+wall of the free-fall tube, 12 % of its area at the coarse level, is lost).
+Every case is reduced to the (r, z) half-plane: a wedge already is one; the
+cells of a 3D case that share an (r, z) position (the azimuthal copies of the
+revolved profile) are averaged, which is the azimuthal average. The points are
+mirrored about the axis (an axisymmetric field is even in r, its radial velocity
+odd), so the axis lies inside the data, and interpolated linearly on their
+Delaunay triangulation (matplotlib.tri); triangles whose centroid lies outside
+the silo are masked, so no value is made up across a wall."""
 
 from __future__ import annotations
 
@@ -89,7 +88,7 @@ def window_mean(case: Path, t_start_s: float, t_end_s: float,
     out: dict[str, np.ndarray] = {}
     for name in names:
         acc = None
-        for (t, d), wk in zip(dirs, w):
+        for (_, d), wk in zip(dirs, w):
             if wk == 0:
                 continue
             v = wk * read_field(case, d, name, WALLS)

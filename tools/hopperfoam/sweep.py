@@ -10,7 +10,6 @@ results.json when it is done.
 from __future__ import annotations
 
 import csv
-import json
 import math
 import os
 import subprocess
@@ -21,9 +20,9 @@ from pathlib import Path
 
 from . import REPO
 from .laws import brown_richards_ratio, jenike_conical_mass_flow_limit_deg
-from .scene import LEVELS, WALL_FRICTION_BAND_DEG
 from .records import read_json
 from .report import RESULTS_JSON
+from .scene import LEVELS, WALL_FRICTION_BAND_DEG
 
 ANGLES_DEG = (90, 80, 70, 60, 50, 40, 30, 20, 10)
 
@@ -228,7 +227,8 @@ def table(cases: list[Case]) -> list[dict]:
             **eq7_factors(r, flat.results if flat else {}),
             "alpha_deg": c.alpha_deg, "status": c.status, "W_g_s": W, "W_err_g_s": W_err,
             "W_over_W90": ratio,
-            "W_over_W90_err": abs(ratio) * math.hypot(W_err / W, W90_err / W90) if c is not flat else 0.0,
+            "W_over_W90_err": (abs(ratio) * math.hypot(W_err / W, W90_err / W90)
+                               if c is not flat else 0.0),
             "brown_richards_ratio": float(brown_richards_ratio(c.alpha_deg)),
             **{k: r.get(k, math.nan if k != "flow_regime" else "") for k in PROFILE_FIELDS},
             "level": r.get("level", ""), "mesher": r.get("mesher", ""), "cells": r.get("cells", ""),
@@ -347,7 +347,8 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
     lines += ["", f"Jenike: the conical mass-flow boundary (laws.jenike_conical_mass_flow_limit_deg, "
               f"Arnold & McLean's closed form) is {lo:.1f}-{hi:.1f} deg over wall friction "
               f"{WALL_FRICTION_BAND_DEG[0]:g}-{WALL_FRICTION_BAND_DEG[1]:g} deg (seed 000 Table I) and "
-              f"internal friction {INTERNAL_FRICTION_BAND_DEG[0]:g}-{INTERNAL_FRICTION_BAND_DEG[1]:g} deg "
+              f"internal friction {INTERNAL_FRICTION_BAND_DEG[0]:g}-"
+              f"{INTERNAL_FRICTION_BAND_DEG[1]:g} deg "
               "(seed 000 Table I, seed 002); 'flow' is the model's own verdict (a stagnant point "
               "on a wall: funnel flow)."]
     lines += [
