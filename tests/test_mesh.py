@@ -45,6 +45,13 @@ def test_patch_names_and_types(smoke_mesh):
     assert types == PATCH_TYPES
 
 
+def test_the_mesh_picture_is_read_from_the_gmsh_file_by_meshio(smoke_mesh, tmp_path):
+    """meshio reads the .msh gmsh wrote: as many volume cells as OpenFOAM counts."""
+    case, rep = smoke_mesh
+    assert (case / mesh.MESH_PNG).stat().st_size > 10_000
+    assert mesh.plot_profile(case / "silo.msh", tmp_path / "m.png", "smoke") == rep.cells
+
+
 def test_mesh_json_written(smoke_mesh):
     case, rep = smoke_mesh
     data = json.loads((case / "mesh.json").read_text())

@@ -304,6 +304,7 @@ def build(scene: Scene, case: Path) -> MeshReport:
         h0_m=scene.h0_m,
     )
     report.write(case / "mesh.json")
+    plot_profile(msh, case / MESH_PNG, scene.name)
     if not report.mesh_ok:
         hint = (" (the 'blocks' mesher cannot take steep cones: use --set numerics.mesher=quads)"
                 if scene.numerics.mesher == "blocks" and geo.alpha_deg < 90 else "")
@@ -314,6 +315,48 @@ def build(scene: Scene, case: Path) -> MeshReport:
             f"{report.analytic_volume_m3:.6e} m3 by {100 * report.volume_error:.2f} % (> 1 %)"
         )
     return report
+
+
+MESH_PNG = "mesh.png"
+_EDGES = {  # meshio's (VTK's) vertex order
+    "hexahedron": ((0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4),
+                   (0, 4), (1, 5), (2, 6), (3, 7)),
+    "wedge": ((0, 1), (1, 2), (2, 0), (3, 4), (4, 5), (5, 3), (0, 3), (1, 4), (2, 5)),
+}
+
+
+def plot_profile(msh: Path, png: Path, title: str) -> int:
+    """A picture of the mesh in the (r, z) half-plane, read from the gmsh file with
+    meshio: every cell edge projected to (r, z), so a wedge shows its profile and a
+    3D mesh the profile of its revolved cells.  Returns the number of volume cells."""
+    import matplotlib
+    import meshio
+    import numpy as np
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import LineCollection
+
+    m = meshio.read(msh)
+    rz = np.c_[np.hypot(m.points[:, 0], m.points[:, 1]), m.points[:, 2]] * 1e3
+    segments, cells = [], 0
+    for block in m.cells:
+        if block.type in _EDGES:
+            cells += len(block.data)
+            for a, b in _EDGES[block.type]:
+                segments.append(np.stack([rz[block.data[:, a]], rz[block.data[:, b]]], axis=1))
+    fig, ax = plt.subplots(figsize=(4.8, 7.2))
+    ax.add_collection(LineCollection(np.concatenate(segments), linewidths=0.25, colors="k"))
+    ax.set_xlim(0, rz[:, 0].max() * 1.02)
+    ax.set_ylim(rz[:, 1].min() - 2, rz[:, 1].max() + 2)
+    ax.set_aspect("equal")
+    ax.set_xlabel("r (mm)")
+    ax.set_ylabel("z (mm)")
+    ax.set_title(f"{title}: {cells} cells", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(png, dpi=150)
+    plt.close(fig)
+    return cells
 
 
 def set_patch_types(case: Path, full_3d: bool = False) -> None:
