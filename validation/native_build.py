@@ -24,6 +24,7 @@ import numpy as np
 from hopperfoam import case, report, run, series
 from hopperfoam.checks import rotated_copy
 from hopperfoam.geometry import mesh_fraction
+from hopperfoam.reference import W90_G_S
 from hopperfoam.scene import Scene
 
 HERE = Path(__file__).resolve().parent
@@ -130,7 +131,7 @@ def plot(rows: list[dict], work: Path) -> None:
         scene = case.read_scene(path)
         W = 1e3 * flux / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
         ax.plot(t, W, ls, lw=1.2, label=f"{r['run']}: {r['W_g_s']:.1f} ± {r['W_err_g_s']:.1f} g/s")
-    ax.axhline(142.33, color="k", ls="--", lw=0.8, label="measured 142.33 g/s (seed 002)")
+    ax.axhline(W90_G_S, color="k", ls="--", lw=0.8, label=f"measured {W90_G_S} g/s (seed 002)")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("W [g/s]")
     ax.set_ylim(0, 300)

@@ -2,14 +2,11 @@
 
 Only parameters the literature leaves open for this material and model are
 calibrated, each within a stated range (PARAMETERS), once, on the flat silo
-(alpha = 90 deg, R = 10 mm), against seed 002's flat-silo measurements:
+(alpha = 90 deg, R = 10 mm), against seed 002's flat-silo measurements
+(hopperfoam.reference): the discharge rate W90 +- its error and the bulk solid
+fraction phi_b +- its error.  The objective minimised is
 
-    W90     = 142.33 +- 0.47 g/s
-    phi_b   = 0.62 +- 0.02        (bulk solid fraction in the silo)
-
-The objective minimised is
-
-    J = ((W90 - 142.33)/0.47)^2 + w ((phi_b - 0.62)/0.02)^2
+    J = ((W90 - W90_measured)/W90_error)^2 + w ((phi_b - phi_b_measured)/phi_b_error)^2
 
 (each term in units of the measurement's own uncertainty; w = PHI_BULK_WEIGHT,
 0 since issue 16: W90 is fitted, phi_b is reported as a check).  The design is small
@@ -54,15 +51,12 @@ import numpy as np
 
 from . import REPO, sweep
 from .records import read_toml
+from .reference import PHI_BULK, PHI_BULK_ERR, W90_ERR_G_S, W90_G_S
 from .report import RESULTS_JSON
 from .scene import Scene, SceneError
 
 DEFAULT_TOML = REPO / "validation" / "calibrated.toml"
 
-W90_G_S, W90_ERR_G_S = 142.33, 0.47
-"""Seed 002, flat silo at R = 10 mm: three runs 142.16, 142.86, 141.97 g/s."""
-PHI_BULK, PHI_BULK_ERR = 0.62, 0.02
-"""Seed 002: measured bulk solid fraction of the glass beads."""
 
 
 @dataclass(frozen=True)
@@ -613,7 +607,8 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
         f"commit = {_toml_value(commit)}",
         f"level = {_toml_value(record['level'])}",
         "objective = " + _toml_value(
-            f"J = ((W90 - 142.33)/0.47)^2 + {PHI_BULK_WEIGHT:g} x ((phi_b - 0.62)/0.02)^2, "
+            f"J = ((W90 - {W90_G_S})/{W90_ERR_G_S})^2 + {PHI_BULK_WEIGHT:g} x "
+            f"((phi_b - {PHI_BULK})/{PHI_BULK_ERR})^2, "
             "minimised on a screened surrogate, corrected by the runs at the level"),
         f"screen_level = {_toml_value(record['screen_level'])}",
         f"J = {_toml_value(record['J'])}",

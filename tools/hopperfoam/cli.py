@@ -20,6 +20,7 @@ from . import sweep as sweep_mod
 from .foam import FoamError
 from .lock import CaseBusy, owned
 from .records import CorruptRecord, read_json
+from .reference import W90_ERR_G_S, measured_W_g_s
 from .run import RunError
 from .scene import LEVELS, MESHERS, Numerics, Scene, SceneError
 
@@ -511,9 +512,9 @@ def _orifice_report(cases, args, title: str) -> int:
 def _analyze(case: Path, total_wall_s: float | None) -> None:
     res = report.analyze(case)
     print(f"{case}: {report.summary_line(res)}")
-    ref = report.measured_w_g_s(res["alpha_deg"], res["R_m"])
+    ref = measured_W_g_s(res["alpha_deg"], res["R_m"])
     if ref is not None:
-        print(f"  measured (seed 002, flat, R = 10 mm): {ref} +- 0.47 g/s; "
+        print(f"  measured (seed 002, flat, R = 10 mm): {ref} +- {W90_ERR_G_S} g/s; "
               f"this run / measured = {res['W_g_s'] / ref:.3f}")
     if total_wall_s is not None:
         print(f"  total wall time (mesh + run + analysis): {total_wall_s:.0f} s")

@@ -14,9 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from . import profiles
+from .reference import PHI_BULK, W90_G_S, W90_R_M  # PHI_BULK: Beverloo's rho_B = rho_p phi_B
 
-PHI_BULK = 0.62
-"""Bulk solid fraction for Beverloo's rho_B = rho_p phi_B: seed 002's measured 0.62 +- 0.02."""
 SEED_BEVERLOO = (0.58, 1.5)
 SEED_MANKOC = (0.561, 0.578, 0.358)
 FIELDS = ["R_mm", "status", "W_g_s", "W_err_g_s", "W_beverloo_fit_g_s", "phi_c", "phi_c_err",
@@ -133,7 +132,7 @@ def plot(rows: list[dict], fit: dict, path: Path, d_p_m: float, rho_p_kg_m3: flo
         ax.plot(Rf, bev(fit["beverloo_C"], fit["beverloo_k"]), "-", color="C3",
                 label=f"Beverloo fit C = {fit['beverloo_C']:.2f}, k = {fit['beverloo_k']:.2f}")
     ax.plot(Rf, bev(*SEED_BEVERLOO), "k--", lw=1, label="Beverloo C = 0.58, k = 1.5")
-    ax.plot([10], [142.33], "ks", label="measured (seed 002)")
+    ax.plot([1e3 * W90_R_M], [W90_G_S], "ks", label="measured (seed 002)")
     ax.set_xlabel("R [mm]")
     ax.set_ylabel("W [g/s]")
     ax.legend(fontsize=7)

@@ -22,18 +22,12 @@ from .case import read_scene
 from .geometry import fill_volume_m3, mesh_fraction
 from .monitor import VERDICT_JSON
 from .records import CorruptRecord, read_json
+from .reference import measured_W_g_s
 from .run import RUN_JSON, RUN_KEYS, RunError
 from .scene import WALL_MODELS
 
 RESULTS_JSON = "results.json"
-MEASURED_FLAT_W_G_S = 142.33
-"""Seed 002: flat silo, R = 10 mm, mean of three runs (sd 0.47 g/s)."""
 
-
-def measured_w_g_s(alpha_deg: float, R_m: float) -> float | None:
-    """The measured W for this geometry, where seed 002 gives one (the flat silo
-    at R = 10 mm), else None."""
-    return MEASURED_FLAT_W_G_S if alpha_deg == 90.0 and abs(R_m - 0.010) < 1e-9 else None
 W_CSV = "W_t.csv"
 W_PNG = "W_t.png"
 
@@ -151,7 +145,7 @@ def analyze(case: Path) -> dict:
     old.write_text(json.dumps(merged, indent=2) + "\n")
     write_w_csv(case / W_CSV, t, W, discharged)
     plot_w(case / W_PNG, t, W, window, scene.name,
-           reference_g_s=measured_w_g_s(scene.geometry.alpha_deg, scene.geometry.R_m))
+           reference_g_s=measured_W_g_s(scene.geometry.alpha_deg, scene.geometry.R_m))
     return merged
 
 

@@ -1,0 +1,18 @@
+"""The measurements the model is judged against, in one place (seed 002 and
+shared/reference): each value with its error and where it comes from."""
+
+from __future__ import annotations
+
+W90_R_M = 0.010
+"""Orifice radius of the measured flat-silo discharge (seed 002)."""
+W90_G_S, W90_ERR_G_S = 142.33, 0.47
+"""Seed 002, flat silo at R = 10 mm: mean of three runs (142.16, 142.86, 141.97 g/s)
+and their standard deviation."""
+PHI_BULK, PHI_BULK_ERR = 0.62, 0.02
+"""Seed 002: measured bulk solid fraction of the glass beads in the silo."""
+
+
+def measured_W_g_s(alpha_deg: float, R_m: float) -> float | None:
+    """The measured discharge rate of a scene, where there is one (the flat silo
+    at R = 10 mm), else None."""
+    return W90_G_S if alpha_deg == 90.0 and abs(R_m - W90_R_M) < 1e-9 else None
