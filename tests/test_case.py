@@ -99,3 +99,14 @@ def test_convection_schemes_reach_fv_schemes_and_a_bad_name_is_refused():
     assert '"div\\(phi.*,U.*\\)"              $divU;' in schemes
     with pytest.raises(SceneError, match="convection = 'centred'"):
         Scene().with_overrides(numerics={"convection": "centred"})
+
+
+def test_the_layouts_function_objects_are_the_templates():
+    """layout.py names the function objects the case template defines."""
+    import re
+
+    from hopperfoam import CASE_TEMPLATE, layout
+
+    text = (CASE_TEMPLATE / "system" / "controlDict").read_text()
+    defined = set(re.findall(r"^    (\w+)\s*\n    \{", text, re.M))
+    assert set(layout.FUNCTION_OBJECTS) == defined

@@ -219,7 +219,8 @@ def test_a_killed_run_resumes_from_its_last_complete_time(tmp_path, smoke_scene)
     proc.wait()
     killed_at = max(float(d.name) for d in run.time_dirs(path))
     assert killed_at < 0.3
-    from hopperfoam.series import SOLVER_LOG, log_summary
+    from hopperfoam.layout import SOLVER_LOG
+    from hopperfoam.series import log_summary
     killed = log_summary((path / SOLVER_LOG).read_text())
     assert killed.execution_time_s > 0  # (ClockTime is whole seconds: it may still read 0)
 

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from hopperfoam import stability, sweep
-from hopperfoam.report import RESULTS_JSON
+from hopperfoam.layout import RESULTS_JSON
 
 HERE = Path(__file__).resolve().parent
 TARGET_US = 8.0

@@ -24,7 +24,7 @@ import sys
 from pathlib import Path
 
 from hopperfoam import sweep
-from hopperfoam.report import RESULTS_JSON
+from hopperfoam.layout import RESULTS_JSON
 
 HERE = Path(__file__).resolve().parent
 LADDER = [("coarse", 0.3), ("medium", 0.3), ("fine", 0.3), ("medium", 0.15)]

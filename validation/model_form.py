@@ -21,7 +21,7 @@ import sys
 from pathlib import Path
 
 from hopperfoam import laws, sweep
-from hopperfoam.report import RESULTS_JSON
+from hopperfoam.layout import RESULTS_JSON
 
 HERE = Path(__file__).resolve().parent
 ANGLES = (90.0, 60.0, 30.0, 10.0)

@@ -23,7 +23,7 @@ import sys
 from pathlib import Path
 
 from hopperfoam import box, sweep
-from hopperfoam.report import RESULTS_JSON
+from hopperfoam.layout import RESULTS_JSON, VERDICT_JSON
 
 HERE = Path(__file__).resolve().parent
 SETS = {
@@ -56,7 +56,7 @@ def rows_of(alphas, level: str, work: Path) -> list[dict]:
         for models in SETS:
             p = work / name(a, models, level) / RESULTS_JSON
             r = json.loads(p.read_text()) if p.exists() else {}
-            verdict = p.with_name("verdict.json")
+            verdict = p.with_name(VERDICT_JSON)
             why = (json.loads(verdict.read_text()).get("verdict", "") + " at t = "
                    + f"{json.loads(verdict.read_text()).get('time_s', math.nan):.3g} s"
                    if not r and verdict.exists() else "")

@@ -24,6 +24,7 @@ import numpy as np
 from hopperfoam import case, report, run, series
 from hopperfoam.checks import rotated_copy
 from hopperfoam.geometry import mesh_fraction
+from hopperfoam.layout import SOLIDS_OUTLET
 from hopperfoam.reference import W90_G_S
 from hopperfoam.scene import Scene
 
@@ -127,7 +128,7 @@ def plot(rows: list[dict], work: Path) -> None:
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for r, ls in zip(rows, ["-", "--", "-", ":"]):
         path = work / r["run"]
-        t, flux = series.patch_flux(path, "solidsOutlet")
+        t, flux = series.patch_flux(path, SOLIDS_OUTLET)
         scene = case.read_scene(path)
         W = 1e3 * flux / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
         ax.plot(t, W, ls, lw=1.2, label=f"{r['run']}: {r['W_g_s']:.1f} ± {r['W_err_g_s']:.1f} g/s")

@@ -30,7 +30,7 @@ import numpy as np
 from hopperfoam import sweep
 from hopperfoam.analysis import steady_window
 from hopperfoam.case import read_scene
-from hopperfoam.report import RESULTS_JSON
+from hopperfoam.layout import RESULTS_JSON, W_CSV
 
 HERE = Path(__file__).resolve().parent
 ALPHAS = (10.0, 30.0, 60.0, 90.0)
@@ -159,7 +159,7 @@ def replay(case: Path, rule: dict) -> dict | None:
     """Where the stop rule would have stopped the case: its window's W and the
     share of the simulated time, steps and CPU used by then."""
     r = json.loads((case / RESULTS_JSON).read_text())
-    t, W, _ = np.loadtxt(case / "W_t.csv", delimiter=",", skiprows=1, unpack=True)
+    t, W, _ = np.loadtxt(case / W_CSV, delimiter=",", skiprows=1, unpack=True)
     for t_end in np.arange(0.3, t[-1] + 1e-9, 0.05):
         sel = t <= t_end
         w = steady_window(t[sel], W[sel], rule["min_window_s"], drift_tol=0.01,

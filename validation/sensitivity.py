@@ -21,7 +21,7 @@ import sys
 from pathlib import Path
 
 from hopperfoam import calibrate, sweep
-from hopperfoam.report import RESULTS_JSON
+from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import Numerics
 
 HERE = Path(__file__).resolve().parent

@@ -50,9 +50,9 @@ from typing import Callable
 import numpy as np
 
 from . import REPO, sweep
+from .layout import RESULTS_JSON, VERDICT_JSON
 from .records import read_toml
 from .reference import PHI_BULK, PHI_BULK_ERR, W90_ERR_G_S, W90_G_S
-from .report import RESULTS_JSON
 from .scene import Scene, SceneError
 
 DEFAULT_TOML = REPO / "validation" / "calibrated.toml"
@@ -165,13 +165,13 @@ class CalibrationError(RuntimeError):
 def _failed(case: Path) -> bool:
     """The run monitor stopped this case (diverged or crashed); a run that was only
     interrupted (killed with its monitor, a session's end) has no such verdict."""
-    v = case / "verdict.json"
+    v = case / VERDICT_JSON
     return v.exists() and json.loads(v.read_text()).get("verdict") in ("diverged", "crashed")
 
 
 def _why(case: Path) -> str:
     """The run monitor's verdict of a failed case, in a few words."""
-    v = case / "verdict.json"
+    v = case / VERDICT_JSON
     if not v.exists():
         return "no verdict"
     d = json.loads(v.read_text())

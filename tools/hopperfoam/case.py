@@ -14,10 +14,9 @@ import shutil
 from pathlib import Path
 
 from . import CASE_TEMPLATE, mesh
+from .layout import SCENE_JSON
 from .records import CorruptRecord, read_json
 from .scene import CONVECTION_SCHEMES, Scene
-
-SCENE_JSON = "scene.json"
 
 
 def scene_entries(scene: Scene) -> list[tuple[str, str, str]]:

@@ -19,6 +19,7 @@ from pathlib import Path
 
 from . import MESH_SKELETON, foam
 from .geometry import Grading, full_volume_m3, graded_edge, mesh_fraction, profile
+from .layout import MESH_JSON, MESH_PNG
 from .scene import Scene
 
 PATCH_TYPES = {
@@ -303,7 +304,7 @@ def build(scene: Scene, case: Path) -> MeshReport:
         analytic_volume_m3=full_volume_m3(geo) * mesh_fraction(geo, scene.numerics.mesh_3d),
         h0_m=scene.h0_m,
     )
-    report.write(case / "mesh.json")
+    report.write(case / MESH_JSON)
     plot_profile(msh, case / MESH_PNG, scene.name)
     if not report.mesh_ok:
         hint = (" (the 'blocks' mesher cannot take steep cones: use --set numerics.mesher=quads)"
@@ -317,7 +318,6 @@ def build(scene: Scene, case: Path) -> MeshReport:
     return report
 
 
-MESH_PNG = "mesh.png"
 _EDGES = {  # meshio's (VTK's) vertex order
     "hexahedron": ((0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4),
                    (0, 4), (1, 5), (2, 6), (3, 7)),

@@ -29,9 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .layout import VERDICT_JSON
 from .records import write_json
-
-VERDICT_JSON = "verdict.json"
 
 
 @dataclass(frozen=True)

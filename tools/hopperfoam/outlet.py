@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from . import geometry, profiles, sampling
+from .layout import BED_CSV, CENTRELINE_CSV, OUTLET_CSV
 from .scene import Scene
 
 N_OUTLET = 40
@@ -40,9 +41,6 @@ STAGNANT_FRACTION = 0.01
 BED_PHI = 0.3
 """The bed surface is where the centreline phi first falls below this."""
 
-OUTLET_CSV = "outlet_profile.csv"
-CENTRELINE_CSV = "centreline.csv"
-BED_CSV = "bed_profiles.csv"
 
 
 @dataclass

@@ -20,16 +20,13 @@ from .analysis import batch_means, cumulative, mass_balance, steady_window
 from .cap import case_cap_stats
 from .case import read_scene
 from .geometry import fill_volume_m3, mesh_fraction
+from .layout import MESH_JSON, RESULTS_JSON, SOLIDS_INVENTORY, SOLIDS_OUTLET, SOLIDS_TOP, W_CSV, W_PNG
 from .monitor import VERDICT_JSON
 from .records import CorruptRecord, read_json
 from .reference import measured_W_g_s
 from .run import RUN_JSON, RUN_KEYS, RunError
 from .scene import WALL_MODELS
 
-RESULTS_JSON = "results.json"
-
-W_CSV = "W_t.csv"
-W_PNG = "W_t.png"
 
 def analyze(case: Path) -> dict:
     case = Path(case)
@@ -47,9 +44,9 @@ def analyze(case: Path) -> dict:
 
     to_full = 1.0 / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
     rho = scene.material.rho_p_kg_m3
-    t, out_flux = series.patch_flux(case, "solidsOutlet")
-    t_top, top_flux = series.patch_flux(case, "solidsTop")
-    t_inv, inv = series.vol_integral(case, "solidsInventory")
+    t, out_flux = series.patch_flux(case, SOLIDS_OUTLET)
+    t_top, top_flux = series.patch_flux(case, SOLIDS_TOP)
+    t_inv, inv = series.vol_integral(case, SOLIDS_INVENTORY)
     W = out_flux * to_full  # kg/s, full silo
 
     window = steady_window(t, W, scene.run.min_window_s,
@@ -71,7 +68,7 @@ def analyze(case: Path) -> dict:
                          "inside the window" + (f"; {window.reason}" if window.reason else ""))
     alpha = series.field_min_max(case, "alpha.particles")
     speed = series.field_min_max(case, "mag(U.particles)")
-    mesh_report = json.loads((case / "mesh.json").read_text())
+    mesh_report = json.loads((case / MESH_JSON).read_text())
 
     results = {
         "case": str(case),
@@ -180,9 +177,9 @@ def case_mass_balance(case: Path):
     scene = read_scene(case)
     to_full = 1.0 / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
     rho = scene.material.rho_p_kg_m3
-    t, out_flux = series.patch_flux(case, "solidsOutlet")
-    t_top, top_flux = series.patch_flux(case, "solidsTop")
-    _, inv = series.vol_integral(case, "solidsInventory")
+    t, out_flux = series.patch_flux(case, SOLIDS_OUTLET)
+    t_top, top_flux = series.patch_flux(case, SOLIDS_TOP)
+    _, inv = series.vol_integral(case, SOLIDS_INVENTORY)
     return _balance(t, out_flux * to_full, t_top, top_flux * to_full, inv * rho * to_full)[0]
 
 

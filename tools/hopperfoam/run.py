@@ -25,11 +25,21 @@ from . import faults, foam, monitor, series
 from .analysis import steady_window
 from .case import read_scene
 from .geometry import mesh_fraction
+from .layout import (
+    ALPHA_RANGE,
+    CORRUPT_DIR,
+    PREVIOUS_DIR,
+    RESULTS_JSON,
+    RUN_JSON,
+    SOLIDS_OUTLET,
+    SOLVER_LOG,
+    W_CSV,
+    W_PNG,
+)
 from .mesh import PATCH_TYPES
 from .records import CorruptRecord, read_json, write_json
 from .series import time_dirs
 
-RUN_JSON = "run.json"
 RUN_KEYS = ("status", "reason", "solver", "wall_time_s", "sim_time_s", "time_steps")
 """What a run.json must hold to be one."""
 
@@ -95,7 +105,7 @@ def prepare(case: Path) -> None:
     """Fresh 0/ from 0.orig and the initial fill (setFields)."""
     case = Path(case)
     scene = read_scene(case)  # refuses a directory that is not a hopperfoam case
-    if (case / series.SOLVER_LOG).exists() or any(float(d.name) > 0 for d in time_dirs(case)):
+    if (case / SOLVER_LOG).exists() or any(float(d.name) > 0 for d in time_dirs(case)):
         raise RunError(
             f"{case} has already been run (log or time directories present): "
             "run `hopperfoam clean DIR` first, or create a new case"
@@ -159,9 +169,6 @@ def model_changes(a, b) -> list[str]:
     return [name for name in out if name != "granular.phi_0"]  # the fill: not mapped
 
 
-PREVIOUS_DIR = "previous"
-"""Where `hopperfoam all --force` keeps the finished run it replaces:
-<parent>/previous/<case name>, the developed start of the new run."""
 
 
 def keep_previous(case: Path, scene):
@@ -169,8 +176,6 @@ def keep_previous(case: Path, scene):
     same geometry and model (material, granular), move it to <parent>/previous/<name>
     (replacing an older one there) and return ``scene`` with run.start_from set to it, a developed start;
     otherwise return ``scene`` unchanged and leave the folder alone."""
-    from .report import RESULTS_JSON  # report imports run: a module-level import cycles
-
     case = Path(case)
     try:
         finished = json.loads((case / RESULTS_JSON).read_text()).get("steady") is True
@@ -190,8 +195,6 @@ def keep_previous(case: Path, scene):
 def developed_time(source: Path, times: list[Path]) -> str:
     """The first of ``times`` (the written times past 0 of ``source``) inside its
     steady window; the latest if it has no analysed window."""
-    from .report import RESULTS_JSON  # report imports run: a module-level import cycles
-
     try:
         t0 = float(json.loads((source / RESULTS_JSON).read_text())["steady_window_s"][0])
     except (FileNotFoundError, ValueError, KeyError, TypeError, IndexError):
@@ -215,7 +218,7 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     if rc.n_procs > 1:
         command = [foam.require("mpirun", env), "-np", str(rc.n_procs), exe, "-parallel"]
         env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    log = case / series.SOLVER_LOG
+    log = case / SOLVER_LOG
     to_full = 1.0 / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
     co = (scene.numerics.max_co, scene.numerics.max_alpha_co)
 
@@ -319,7 +322,7 @@ def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co
              mon: monitor.Monitor):
     """One solver process from the latest time: (status, reason, log summary).
     ``mon`` watches it; a divergence stops the solver (status "failed")."""
-    log = case / series.SOLVER_LOG
+    log = case / SOLVER_LOG
     with open(log, "w") as fh:
         proc = subprocess.Popen(command, cwd=case, env=env,
                                 stdout=fh, stderr=subprocess.STDOUT)
@@ -410,7 +413,7 @@ def _verdict(case: Path, status: str, reason: str, mon: monitor.Monitor, retries
 
 def _min_max_tail(case: Path, current):
     """A Tail on the newest fieldMinMax.dat (a restart opens a new start-time folder)."""
-    root = case / "postProcessing" / "alphaRange"
+    root = case / "postProcessing" / ALPHA_RANGE
     if not root.is_dir():
         return current
     starts = sorted((d for d in root.iterdir() if d.is_dir()), key=lambda d: float(d.name))
@@ -463,8 +466,6 @@ def discard_output_from(case: Path, t_s: float, tag: str) -> None:
                 shutil.move(str(start), str(dest))
 
 
-CORRUPT_DIR = "corrupt"
-"""Where a time directory with an unreadable field is set aside: <case>/corrupt/."""
 
 
 def _set_aside_time(case: Path, bad_file: Path) -> str:
@@ -505,7 +506,7 @@ def latest_complete_time(case: Path, parallel: bool = False) -> Path | None:
 
 def _steady(case: Path, rc, to_full: float):
     try:
-        t, flux = series.patch_flux(case, "solidsOutlet")
+        t, flux = series.patch_flux(case, SOLIDS_OUTLET)
     except (FileNotFoundError, ValueError):
         return None
     return steady_window(t, flux * to_full, rc.min_window_s,
@@ -518,7 +519,7 @@ def _progress(log: Path, case: Path, end_time: float, wall: float, to_full: floa
         return
     eta = wall * (end_time - s.sim_time_s) / s.sim_time_s
     try:
-        _, flux = series.patch_flux(case, "solidsOutlet")
+        _, flux = series.patch_flux(case, SOLIDS_OUTLET)
         w = f"W = {1e3 * flux[-1] * to_full:7.1f} g/s"
     except (FileNotFoundError, ValueError, IndexError):
         w = ""
@@ -567,7 +568,7 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
         raise RunError(f"{case} has finished ({previous.get('reason', previous['status'])}, "
                        f"t = {previous.get('sim_time_s', float('nan')):g} s): nothing to resume; "
                        "`hopperfoam analyze` reads it again, `hopperfoam clean` and `run` start over")
-    log = case / series.SOLVER_LOG
+    log = case / SOLVER_LOG
     steps_before = previous.get("time_steps", 0)
     if log.exists():
         if not previous:  # killed with its driver: what the log says it did
@@ -602,8 +603,8 @@ def clean(case: Path) -> None:
         shutil.rmtree(d)
     for name in ("postProcessing", "postProcessing.discarded"):
         shutil.rmtree(case / name, ignore_errors=True)
-    for f in list(case.glob("log.*")) + [case / RUN_JSON, case / "results.json",
-                                          case / "W_t.csv", case / "W_t.png"]:
+    for f in list(case.glob("log.*")) + [case / RUN_JSON, case / RESULTS_JSON,
+                                          case / W_CSV, case / W_PNG]:
         if f.name in ("log.gmshToFoam", "log.checkMesh"):
             continue
         f.unlink(missing_ok=True)

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-SOLVER_LOG = "log.twoPhaseEulerFoam"
+from .layout import ALPHA_RANGE
 
 
 def time_dirs(case: Path) -> list[Path]:
@@ -107,7 +107,7 @@ _MINMAX_ROW = re.compile(
     r"^(\S+)\s+(\S+)\s+(\S+)\s+(\([^)]*\))(?:\s+\d+)?\s+(\S+)\s+(\([^)]*\))")
 
 
-def field_min_max(case: Path, field: str, name: str = "alphaRange") -> MinMax:
+def field_min_max(case: Path, field: str, name: str = ALPHA_RANGE) -> MinMax:
     """Per-step min and max of ``field`` from a fieldMinMax function object."""
     rows = []
     for d in _start_dirs(case, name):

@@ -20,8 +20,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from . import sweep
+from .layout import RESULTS_JSON
 from .monitor import VERDICT_JSON
-from .report import RESULTS_JSON
 
 
 @dataclass(frozen=True)

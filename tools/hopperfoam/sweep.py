@@ -20,8 +20,8 @@ from pathlib import Path
 
 from . import REPO
 from .laws import brown_richards_ratio, jenike_conical_mass_flow_limit_deg
+from .layout import RESULTS_JSON
 from .records import read_json
-from .report import RESULTS_JSON
 from .scene import LEVELS, WALL_FRICTION_BAND_DEG
 
 ANGLES_DEG = (90, 80, 70, 60, 50, 40, 30, 20, 10)
