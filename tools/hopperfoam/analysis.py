@@ -276,3 +276,14 @@ class MassBalance:
 def mass_balance(initial_kg: float, final_kg: float, discharged_kg: float) -> MassBalance:
     err = (final_kg + discharged_kg - initial_kg) / initial_kg
     return MassBalance(initial_kg, final_kg, discharged_kg, err)
+
+
+def solids_balance(t, W, t_top, top_kg_s, inventory_kg):
+    """Balance from the end of the first step (function objects start there):
+    inventory(t1) - inventory(t_end) = solids out through outlet + top after t1.
+    Returns the balance and the discharged mass at each t."""
+    discharged = cumulative(t, W) + np.interp(t, t_top, cumulative(t_top, top_kg_s))
+    n = min(len(inventory_kg), len(discharged))  # a running case: the rows of the same steps
+    balance = mass_balance(float(inventory_kg[0]), float(inventory_kg[n - 1]),
+                           float(discharged[n - 1] - discharged[0]))
+    return balance, discharged

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from . import REPO, outlet, series
-from .analysis import batch_means, cumulative, mass_balance, steady_window
+from .analysis import batch_means, cumulative, solids_balance, steady_window
 from .cap import case_cap_stats
 from .case import read_scene
 from .geometry import fill_volume_m3, mesh_fraction
@@ -58,7 +58,7 @@ def analyze(case: Path) -> dict:
             f"({scene.run.min_window_s} s); raise end_time_s"
         )
 
-    balance, discharged = _balance(t, W, t_top, top_flux * to_full, inv * rho * to_full)
+    balance, discharged = solids_balance(t, W, t_top, top_flux * to_full, inv * rho * to_full)
     fill_analytic_kg = scene.granular.phi_0 * rho * fill_volume_m3(scene.geometry)
     retries = run.get("retries", [])
     inside = [x["crash_s"] for x in retries if x.get("crash_s", -1.0) >= window.t_start_s]
@@ -158,29 +158,6 @@ def _verdict_of(case: Path, window) -> str:
         v["steady_reason"] = window.reason
         path.write_text(json.dumps(v, indent=2) + "\n")
     return v["verdict"]
-
-
-def _balance(t, W, t_top, top_kg_s, inventory_kg):
-    """Balance from the end of the first step (function objects start there):
-    inventory(t1) - inventory(t_end) = solids out through outlet + top after t1.
-    Returns the balance and the discharged mass at each t."""
-    discharged = cumulative(t, W) + np.interp(t, t_top, cumulative(t_top, top_kg_s))
-    n = min(len(inventory_kg), len(discharged))  # a running case: the rows of the same steps
-    balance = mass_balance(float(inventory_kg[0]), float(inventory_kg[n - 1]),
-                           float(discharged[n - 1] - discharged[0]))
-    return balance, discharged
-
-
-def case_mass_balance(case: Path):
-    """The solids mass balance of a case so far (a running one too)."""
-    case = Path(case)
-    scene = read_scene(case)
-    to_full = 1.0 / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
-    rho = scene.material.rho_p_kg_m3
-    t, out_flux = series.patch_flux(case, SOLIDS_OUTLET)
-    t_top, top_flux = series.patch_flux(case, SOLIDS_TOP)
-    _, inv = series.vol_integral(case, SOLIDS_INVENTORY)
-    return _balance(t, out_flux * to_full, t_top, top_flux * to_full, inv * rho * to_full)[0]
 
 
 def _flow_keys(case: Path, scene, window) -> dict:

@@ -424,10 +424,8 @@ def _min_max_tail(case: Path, current):
 
 
 def _mass_drift(case: Path, mon: monitor.Monitor):
-    from .report import case_mass_balance  # report imports this module
-
     try:
-        balance = case_mass_balance(case)
+        balance = series.case_mass_balance(case)
     except (FileNotFoundError, ValueError, IndexError):
         return None
     return mon.mass_drift(balance.error)

@@ -13,7 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .layout import ALPHA_RANGE
+from .analysis import solids_balance
+from .case import read_scene
+from .geometry import mesh_fraction
+from .layout import ALPHA_RANGE, SOLIDS_INVENTORY, SOLIDS_OUTLET, SOLIDS_TOP
 
 
 def time_dirs(case: Path) -> list[Path]:
@@ -156,3 +159,15 @@ def log_summary(text: str) -> LogSummary:
         last_dt_s=float(dts[-1]) if dts else float("nan"),
         clock_time_s=float(clocks[-1]) if (clocks := _CLOCK.findall(text)) else 0.0,
     )
+
+
+def case_mass_balance(case: Path):
+    """The solids mass balance of a case so far (a running one too)."""
+    case = Path(case)
+    scene = read_scene(case)
+    to_full = 1.0 / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
+    rho = scene.material.rho_p_kg_m3
+    t, out_flux = patch_flux(case, SOLIDS_OUTLET)
+    t_top, top_flux = patch_flux(case, SOLIDS_TOP)
+    _, inv = vol_integral(case, SOLIDS_INVENTORY)
+    return solids_balance(t, out_flux * to_full, t_top, top_flux * to_full, inv * rho * to_full)[0]
