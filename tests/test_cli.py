@@ -198,7 +198,7 @@ def test_case_warns_when_the_run_ends_before_the_steady_window(tmp_path, capsys,
     class Rep:
         cells = 1
 
-    monkeypatch.setattr(cli.case_mod, "write", lambda scene, out: Rep())
+    monkeypatch.setattr(cli.case_mod, "write", lambda scene, out: (Path(out).mkdir(), Rep())[1])
     assert main(["case", "--out", str(tmp_path / "c"), "--calibration", "none",
                  "--set", "run.end_time_s=0.5"]) == 0
     assert "shorter than the steady window (1.5 s)" in capsys.readouterr().err
@@ -287,3 +287,38 @@ def test_all_resume_on_a_damaged_scene_json_names_it(tmp_path, capsys):
                  "--out", str(case)]) == 2
     err = _one_line_error(capsys, "scene.json: no geometry")
     assert "another scene" not in err
+
+
+def test_a_case_records_each_fields_value_and_source(tmp_path, capsys, monkeypatch):
+    """scene.compose: defaults, then the parameter set, then the options, then --set;
+    parameters.json names the source of every field, and the case says which layers."""
+    import json
+
+    from hopperfoam import cli
+    from hopperfoam.scene import Scene
+
+    class Rep:
+        cells = 1
+
+    monkeypatch.setattr(cli.case_mod, "write", lambda scene, out: (Path(out).mkdir(), Rep())[1])
+    cal = tmp_path / "cal.toml"
+    cal.write_text("[granular]\nFr0_Pa = 0.2\nphi_min = 0.51\n")
+    out = tmp_path / "c"
+    assert main(["case", "--alpha", "30", "--out", str(out), "--calibration", str(cal),
+                 "--set", "granular.phi_min=0.53"]) == 0
+    table = json.loads((out / "parameters.json").read_text())
+    assert table["granular.Fr0_Pa"] == {"value": 0.2, "source": f"parameter set {cal}"}
+    assert table["granular.phi_min"] == {"value": 0.53, "source": "--set"}  # --set wins
+    assert table["geometry.alpha_deg"]["source"] == "option"
+    assert table["material.e_n"] == {"value": Scene().material.e_n, "source": "default"}
+    assert len(table) == sum(len(vars(getattr(Scene(), g))) for g in
+                             ("geometry", "material", "granular", "numerics", "run"))
+    assert "+ parameter set" in capsys.readouterr().out
+
+
+def test_no_options_run_the_scene_defaults():
+    from hopperfoam.cli import build_parser, scene_from_args
+    from hopperfoam.scene import Scene, compose
+
+    assert scene_from_args(build_parser().parse_args(["case", "--calibration", "none"])) == Scene()
+    assert compose()[0] == Scene()

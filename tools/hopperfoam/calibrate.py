@@ -53,7 +53,7 @@ from . import REPO, sweep
 from .layout import RESULTS_JSON, VERDICT_JSON
 from .records import read_toml
 from .reference import PHI_BULK, PHI_BULK_ERR, W90_ERR_G_S, W90_G_S
-from .scene import Scene, SceneError
+from .scene import Scene, load_parameter_set
 
 DEFAULT_TOML = REPO / "validation" / "calibrated.toml"
 
@@ -719,24 +719,7 @@ def write_markdown(record: dict, path: Path, command: str) -> None:
 
 def load(path: Path | None) -> dict[str, float]:
     """The [granular] overrides of a calibration file ({} for None)."""
-    if path is None:
-        return {}
-    path = Path(path)
-    if not path.exists():
-        raise SceneError(f"--calibration {path}: no such file (run `hopperfoam calibrate`, "
-                         "or pass --calibration none)")
-    data = read_toml(path, "--calibration")
-    granular = data.get("granular", {})
-    if not isinstance(granular, dict):
-        raise SceneError(f"{path}: [granular] must be a table of fields")
-    if not granular and not data.get("calibration") and not data.get("rejected"):
-        raise SceneError(f"{path}: no [granular] table (the calibrated parameters), only "
-                         f"{', '.join(f'[{k}]' for k in data) or 'nothing'}: not a calibration "
-                         "file (make one with `hopperfoam calibrate`, or pass --calibration none)")
-    unknown = sorted(set(granular) - {f.name for f in dataclasses.fields(Scene().granular)})
-    if unknown:
-        raise SceneError(f"{path}: [granular] has unknown fields {', '.join(unknown)}")
-    return dict(granular)
+    return load_parameter_set(path).get("granular", {})
 
 
 def default_path() -> Path | None:

@@ -18,11 +18,12 @@ from . import mesh as mesh_mod
 from . import run as run_mod
 from . import sweep as sweep_mod
 from .foam import FoamError
+from .layout import PARAMETERS_JSON
 from .lock import CaseBusy, owned
-from .records import CorruptRecord, read_json
+from .records import CorruptRecord, read_json, write_json
 from .reference import W90_ERR_G_S, measured_W_g_s
 from .run import RunError
-from .scene import LEVELS, MESHERS, Numerics, Scene, SceneError
+from .scene import LEVELS, MESHERS, Numerics, Scene, SceneError, compose, load_parameter_set
 
 EPILOG = """examples:
   hopperfoam case --alpha 90 --level coarse --out runs/flat
@@ -91,22 +92,25 @@ def _from_fill_arg(p: argparse.ArgumentParser) -> None:
 
 
 def scene_from_args(args: argparse.Namespace) -> Scene:
-    overrides: dict[str, dict] = {"geometry": {"alpha_deg": args.alpha},
-                                  "numerics": {"level": args.level}}
-    if args.R is not None:
-        overrides["geometry"]["R_m"] = args.R
-    if args.mesher is not None:
-        overrides["numerics"]["mesher"] = args.mesher
-    if args.np is not None:
-        overrides["run"] = {"n_procs": args.np}
-    if args.mesh_3d:
-        overrides["numerics"].update(mesh_3d=True, mesher="quads")
-    from . import calibrate
+    return composed_from_args(args)[0]
 
-    granular = calibrate.load(calibration_path(args.calibration))
-    if granular:
-        overrides["granular"] = granular
+
+def composed_from_args(args: argparse.Namespace) -> tuple[Scene, dict[str, dict]]:
+    """The scene of the options, layered by scene.compose: the defaults, the
+    parameter set (--calibration), the options, --set; and each field's source."""
+    options: dict[str, dict] = {"geometry": {"alpha_deg": args.alpha},
+                                "numerics": {"level": args.level}}
+    if args.R is not None:
+        options["geometry"]["R_m"] = args.R
+    if args.mesher is not None:
+        options["numerics"]["mesher"] = args.mesher
+    if args.np is not None:
+        options["run"] = {"n_procs": args.np}
+    if args.mesh_3d:
+        options["numerics"].update(mesh_3d=True, mesher="quads")
+    path = calibration_path(args.calibration)
     base = Scene()
+    sets: dict[str, dict] = {}
     for item in args.set:
         key, sep, value = item.partition("=")
         group, _, name = key.partition(".")
@@ -117,8 +121,18 @@ def scene_from_args(args: argparse.Namespace) -> Scene:
         if name not in fields:
             raise SceneError(f"--set {item!r}: {group} has no field {name!r}; "
                              f"fields: {', '.join(fields)}")
-        overrides.setdefault(group, {})[name] = _parse_value(value)
-    return base.with_overrides(**overrides)
+        sets.setdefault(group, {})[name] = _parse_value(value)
+    return compose(load_parameter_set(path), str(path) if path else "", options, sets)
+
+
+def layers_line(parameters: dict[str, dict]) -> str:
+    """Which layers made the scene: 'defaults + parameter set X + option (2) + --set (1)'."""
+    counts: dict[str, int] = {}
+    for entry in parameters.values():
+        if entry["source"] != "default":
+            counts[entry["source"]] = counts.get(entry["source"], 0) + 1
+    return " + ".join(["defaults (tools/hopperfoam/scene.py)",
+                       *(f"{name} ({n} field{'s' if n > 1 else ''})" for name, n in counts.items())])
 
 
 def _parse_value(text: str):
@@ -293,7 +307,7 @@ def _dispatch(args: argparse.Namespace) -> int:
               f"{rep.max_non_orthogonality_deg:.1f} deg, max skewness {rep.max_skewness:.2f}, "
               f"volume error {100 * rep.volume_error:.3f} %")
     elif args.command in ("case", "all"):
-        scene = scene_from_args(args)
+        scene, parameters = composed_from_args(args)
         if args.out is None:
             args.out = Path("runs") / scene.name
         if args.command == "all" and args.resume and _finished(args.out, scene):
@@ -318,8 +332,10 @@ def _dispatch(args: argparse.Namespace) -> int:
             if args.out.exists():
                 shutil.rmtree(args.out)
         rep = case_mod.write(scene, args.out)
+        write_json(args.out / PARAMETERS_JSON, parameters)
         print(f"case {args.out} ({scene.name}): {rep.cells} cells, "
               f"e_eff = {scene.material.e_eff:.4f}")
+        print(f"case {args.out}: parameters {layers_line(parameters)}")
         if scene.run.stop_when_steady and scene.run.end_time_s < scene.run.min_window_s:
             print(f"case {args.out}: warning: run.end_time_s = {scene.run.end_time_s:g} s is "
                   f"shorter than the steady window ({scene.run.min_window_s:g} s): the run will "

@@ -7,6 +7,8 @@ from __future__ import annotations
 # --- records hopperfoam writes ------------------------------------------------
 SCENE_JSON = "scene.json"
 """The scene the case was made from (hopperfoam case)."""
+PARAMETERS_JSON = "parameters.json"
+"""Every scene field's value and where it came from (scene.compose)."""
 MESH_JSON = "mesh.json"
 """checkMesh's numbers (hopperfoam mesh)."""
 MESH_PNG = "mesh.png"

@@ -20,7 +20,16 @@ from .analysis import batch_means, cumulative, solids_balance, steady_window
 from .cap import case_cap_stats
 from .case import read_scene
 from .geometry import fill_volume_m3, mesh_fraction
-from .layout import MESH_JSON, RESULTS_JSON, SOLIDS_INVENTORY, SOLIDS_OUTLET, SOLIDS_TOP, W_CSV, W_PNG
+from .layout import (
+    MESH_JSON,
+    PARAMETERS_JSON,
+    RESULTS_JSON,
+    SOLIDS_INVENTORY,
+    SOLIDS_OUTLET,
+    SOLIDS_TOP,
+    W_CSV,
+    W_PNG,
+)
 from .monitor import VERDICT_JSON
 from .records import CorruptRecord, read_json
 from .reference import measured_W_g_s
@@ -123,6 +132,8 @@ def analyze(case: Path) -> dict:
         "wall_model_description": WALL_MODELS[scene.granular.wall_model],
         "drag": scene.granular.drag,
         "solver": run["solver"],
+        "parameters": (read_json(case / PARAMETERS_JSON) if (case / PARAMETERS_JSON).exists()
+                       else "not recorded (a case made before parameters.json)"),
         "build": run.get("build", "unknown"),
         "allocator": run.get("allocator", "glibc"),
         "commit": _commit(),

@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 
 
 class SceneError(ValueError):
@@ -672,3 +673,54 @@ def _typed(name: str, annotation: str, value):
         return value  # other declared types check themselves
     raise SceneError(f"{name} = {value!r}: expected {_EXPECTED[base]}"
                      f"{' or null' if optional else ''}")
+
+
+def load_parameter_set(path: Path | str | None) -> dict[str, dict]:
+    """The overrides of a named parameter set, a calibration TOML's [granular]
+    table ({} for None), checked against the scene's fields."""
+    from .records import read_toml
+
+    if path is None:
+        return {}
+    path = Path(path)
+    if not path.exists():
+        raise SceneError(f"--calibration {path}: no such file (run `hopperfoam calibrate`, "
+                         "or pass --calibration none)")
+    data = read_toml(path, "--calibration")
+    granular = data.get("granular", {})
+    if not isinstance(granular, dict):
+        raise SceneError(f"{path}: [granular] must be a table of fields")
+    if not granular and not data.get("calibration") and not data.get("rejected"):
+        raise SceneError(f"{path}: no [granular] table (the calibrated parameters), only "
+                         f"{', '.join(f'[{k}]' for k in data) or 'nothing'}: not a calibration "
+                         "file (make one with `hopperfoam calibrate`, or pass --calibration none)")
+    unknown = sorted(set(granular) - {f.name for f in dataclasses.fields(Granular)})
+    if unknown:
+        raise SceneError(f"{path}: [granular] has unknown fields {', '.join(unknown)}")
+    return {"granular": dict(granular)} if granular else {}
+
+
+def compose(parameter_set: dict[str, dict] | None = None, parameter_set_name: str = "",
+            options: dict[str, dict] | None = None, sets: dict[str, dict] | None = None
+            ) -> tuple[Scene, dict[str, dict]]:
+    """The one layering of a scene, for the Python API and the CLI alike: the
+    defaults of this module, then a named parameter set (a calibration), then
+    the options (the CLI's --alpha, --level, ...), then the --set overrides, a
+    later layer winning.  Returns the scene and, for every field, its value and
+    its source ('default', 'parameter set <name>', 'option' or '--set')."""
+    merged: dict[str, dict] = {}
+    source: dict[str, str] = {}
+    for name, layer in ((f"parameter set {parameter_set_name}", parameter_set),
+                        ("option", options), ("--set", sets)):
+        for group, values in (layer or {}).items():
+            for field_name, value in values.items():
+                merged.setdefault(group, {})[field_name] = value
+                source[f"{group}.{field_name}"] = name
+    scene = Scene().with_overrides(**merged)
+    table = {}
+    for group in dataclasses.fields(scene):
+        part = getattr(scene, group.name)
+        for f in dataclasses.fields(part):
+            key = f"{group.name}.{f.name}"
+            table[key] = {"value": getattr(part, f.name), "source": source.get(key, "default")}
+    return scene, table
