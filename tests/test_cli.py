@@ -67,11 +67,11 @@ def test_all_resumes_only_an_unfinished_run_of_the_same_scene(tmp_path):
     case = tmp_path / "c"
     assert not _resumable(case, scene)  # nothing there
     (case / "0").mkdir(parents=True)
-    (case / "0" / "U.particles").write_text("x")
+    (case / "0" / "U.particles").write_text("x\n// ************************************************************************* //\n")
     (case / SCENE_JSON).write_text(json.dumps(scene.to_dict()))
     assert not _resumable(case, scene)  # no time after 0 yet
     (case / "0.1").mkdir()
-    (case / "0.1" / "U.particles").write_text("x")
+    (case / "0.1" / "U.particles").write_text("x\n// ************************************************************************* //\n")
     assert _resumable(case, scene)
     other = scene.with_overrides(granular={"specularity": 0.2})
     assert not _resumable(case, other)  # another scene: start again
@@ -237,7 +237,7 @@ def test_resume_with_a_corrupt_run_json_is_one_line(tmp_path, capsys):
     case = tmp_path / "c"
     for t in ("0", "0.1"):
         (case / t).mkdir(parents=True)
-        (case / t / "U.particles").write_text("x")
+        (case / t / "U.particles").write_text("x\n// ************************************************************************* //\n")
     (case / "scene.json").write_text(json.dumps(Scene().to_dict()))
     (case / "run.json").write_text('{"status": "fail')
     assert main(["run", str(case), "--resume"]) == 2

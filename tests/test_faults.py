@@ -97,11 +97,13 @@ def test_run_control_edits_seconds_apart_are_all_read_by_the_solver(tmp_path, sm
     assert "Re-reading object turbulenceProperties" not in log.read_text()  # only controlDict
     cos = [float(x) for x in re.findall(r"Courant Number mean: \S+ max: (\S+)",
                                                       log.read_text()[mark:])]
-    assert max(cos[-10:]) > 0.1, "the restored Courant limit was not applied"
+    # above the calm limit of 0.05 again (the flow may still be too slow for 0.3:
+    # maxDeltaT caps the step first)
+    assert max(cos[-10:]) > 0.06, "the restored Courant limit was not applied"
 
 
 @needs_openfoam
-def test_a_truncated_latest_field_is_set_aside_and_the_run_resumes_before_it(tmp_path,
+def test_a_damaged_latest_field_is_set_aside_and_the_run_resumes_before_it(tmp_path,
                                                                            smoke_scene):
     from hopperfoam import case, run
 
@@ -111,8 +113,10 @@ def test_a_truncated_latest_field_is_set_aside_and_the_run_resumes_before_it(tmp
     case.write(scene, path)
     run.run(path)
     (path / "run.json").unlink()  # as if killed at t = 0.2 s, before its record
-    field = path / "0.2" / "alpha.particles"
-    field.write_bytes(field.read_bytes()[: len(field.read_bytes()) // 2])  # cut short
+    field = path / "0.2" / "alpha.particles"  # damaged inside, its closing line intact
+    text = field.read_text()
+    field.write_text(text.replace("internalField   nonuniform List<scalar>",
+                                  "internalField   nonuniform List<scalar> garbage", 1))
     run._edit_entries(path / "constant" / "sceneDict",
                       [("endTime", re.compile(r"^endTime(\s+)[^;]+;", re.M),
                         lambda m: f"endTime{m.group(1)}0.3;")])

@@ -139,12 +139,27 @@ def test_parallel_smoke_run(tmp_path, smoke_scene):
     assert res["alpha_max"] <= res["phi_max"] + 1e-9
 
 
+TRAILER = "\n// ************************************************************************* //\n"
+
+
 def _time_dir(root, name, files):
     d = root / name
     d.mkdir(parents=True)
     for f in files:
-        (d / f).write_text("x")
+        (d / f).write_text("x" + TRAILER)
     return d
+
+
+def test_a_field_cut_short_makes_its_time_incomplete(tmp_path):
+    """All files there, one without OpenFOAM's closing line (killed while writing)."""
+    fields = ["U.particles", "alpha.particles"]
+    _time_dir(tmp_path, "0", fields)
+    _time_dir(tmp_path, "0.1", fields)
+    _time_dir(tmp_path, "0.2", fields)
+    (tmp_path / "0.2" / "U.particles").write_text(
+        "FoamFile { }\ninternalField nonuniform List<vector> 1000\n(\n(0 0")
+    assert run.latest_complete_time(tmp_path).name == "0.1"
+    assert (tmp_path / "corrupt" / "0.2" / "U.particles").exists()  # set aside, not lost
 
 
 def test_latest_complete_time_skips_and_removes_a_cut_short_directory(tmp_path):
@@ -154,7 +169,7 @@ def test_latest_complete_time_skips_and_removes_a_cut_short_directory(tmp_path):
     _time_dir(tmp_path, "0.2", fields)
     _time_dir(tmp_path, "0.3", fields[:1])  # a crash while writing
     assert run.latest_complete_time(tmp_path).name == "0.2"
-    assert not (tmp_path / "0.3").exists()
+    assert not (tmp_path / "0.3").exists() and (tmp_path / "corrupt" / "0.3").is_dir()
     empty = tmp_path / "fresh"
     _time_dir(empty, "0", fields)
     assert run.latest_complete_time(empty) is None

@@ -482,11 +482,31 @@ def _set_aside_time(case: Path, bad_file: Path) -> str:
     return f"{CORRUPT_DIR}/{time_name}"
 
 
+_TRAILER = b"// ****"
+"""OpenFOAM ends every file it writes with a '// ****...**** //' line."""
+
+
+def _written_whole(time_dir: Path) -> bool:
+    """Every field file of ``time_dir`` ends with OpenFOAM's closing line: a file
+    cut short by a kill or a full disk does not (the solver may never read it
+    again, but the profiles do)."""
+    for f in time_dir.iterdir():
+        if not f.is_file():
+            continue
+        with open(f, "rb") as fh:
+            fh.seek(max(0, f.stat().st_size - 200))
+            tail = fh.read().rstrip()
+        if not (tail.splitlines() or [b""])[-1].startswith(_TRAILER):
+            return False
+    return True
+
+
 def latest_complete_time(case: Path, parallel: bool = False) -> Path | None:
-    """The latest time directory > 0 that holds every file the one before it holds
-    (a directory cut short by a crash or a kill is never restarted from; it is
-    removed).  For a decomposed case, processor0's times decide and an incomplete
-    time is removed from every processor."""
+    """The latest time directory > 0 that holds every file the one before it holds,
+    each written whole (a directory cut short by a crash, a kill or a full disk is
+    never restarted from; it is set aside in <case>/corrupt/).  For a decomposed
+    case, processor0's times decide and an incomplete time is set aside from every
+    processor."""
     roots = sorted(Path(case).glob("processor*")) if parallel else [Path(case)]
     times = [d for d in time_dirs(roots[0]) if float(d.name) > 0]
     while times:
@@ -494,10 +514,15 @@ def latest_complete_time(case: Path, parallel: bool = False) -> Path | None:
         ref = times[-2] if len(times) > 1 else None
         need = ({f.name for f in ref.iterdir()} if ref is not None
                 else {f.name for f in (roots[0] / "0").iterdir()})
-        if need <= {f.name for f in last.iterdir()}:
+        if need <= {f.name for f in last.iterdir()} and all(
+                _written_whole(root / last.name) for root in roots):
             return Path(case) / last.name
-        for root in roots:
-            shutil.rmtree(root / last.name, ignore_errors=True)
+        for root in roots:  # set aside, not deleted: the evidence of what happened
+            if (root / last.name).is_dir():
+                target = Path(case) / CORRUPT_DIR / (root.name if parallel else "") / last.name
+                target.parent.mkdir(parents=True, exist_ok=True)
+                shutil.rmtree(target, ignore_errors=True)
+                (root / last.name).replace(target)
         times.pop()
     return None
 
