@@ -30,7 +30,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
-from . import REPO
+from . import REPO, faults
 
 FOAM_ENV = {
     "WM_PROJECT_DIR": "/usr/share/openfoam",
@@ -156,9 +156,9 @@ def run_step(case: Path, args: list[str], name: str | None = None,
         proc = subprocess.run(args, cwd=case, env=env, stdout=fh,
                               stderr=subprocess.STDOUT)
     if proc.returncode != 0:
-        if shutil.disk_usage(case).free < 1 << 20:  # it died writing, often without a word
+        if faults.disk_full(case):  # it died writing, often without a word
             raise FoamError(f"{name} failed (exit {proc.returncode}) in {case}: the disk is full "
-                            "(under 1 MB free): free some space and run it again")
+                            "(too little free space for its next writes): free some and run it again")
         raise FoamError(f"{name} failed (exit {proc.returncode}) in {case}:\n{tail(log)}")
     return log
 

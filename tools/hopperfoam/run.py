@@ -467,19 +467,26 @@ def discard_output_from(case: Path, t_s: float, tag: str) -> None:
 
 
 def _set_aside_time(case: Path, bad_file: Path) -> str:
-    """Move the time directory holding ``bad_file`` (and the same time of every
-    processor directory) to <case>/corrupt/; the moved path, relative to the case."""
+    """Set aside the time directory holding ``bad_file`` (set_aside_time); the
+    moved path, relative to the case."""
     case = Path(case).resolve()
     rel = bad_file.resolve().relative_to(case).parts
     time_name = rel[1] if rel[0].startswith("processor") else rel[0]
-    dest = case / CORRUPT_DIR
+    set_aside_time(case, time_name)
+    return f"{CORRUPT_DIR}/{time_name}"
+
+
+def set_aside_time(case: Path, time_name: str) -> None:
+    """Move the time directory ``time_name`` of the case and of every processor
+    directory to <case>/corrupt/[processorN/]: set aside, not deleted, the
+    evidence of what happened."""
+    case = Path(case)
     for root in [case, *sorted(case.glob("processor*"))]:
         if (root / time_name).is_dir():
-            target = dest / (root.name if root != case else "") / time_name
+            target = case / CORRUPT_DIR / (root.name if root != case else "") / time_name
             target.parent.mkdir(parents=True, exist_ok=True)
             shutil.rmtree(target, ignore_errors=True)
             (root / time_name).replace(target)
-    return f"{CORRUPT_DIR}/{time_name}"
 
 
 _TRAILER = b"// ****"
@@ -517,12 +524,7 @@ def latest_complete_time(case: Path, parallel: bool = False) -> Path | None:
         if need <= {f.name for f in last.iterdir()} and all(
                 _written_whole(root / last.name) for root in roots):
             return Path(case) / last.name
-        for root in roots:  # set aside, not deleted: the evidence of what happened
-            if (root / last.name).is_dir():
-                target = Path(case) / CORRUPT_DIR / (root.name if parallel else "") / last.name
-                target.parent.mkdir(parents=True, exist_ok=True)
-                shutil.rmtree(target, ignore_errors=True)
-                (root / last.name).replace(target)
+        set_aside_time(case, last.name)
         times.pop()
     return None
 
