@@ -33,18 +33,12 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-
-# two-sided 95 % Student-t quantiles by degrees of freedom
-_T95 = {1: 12.71, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365,
-        8: 2.306, 9: 2.262, 10: 2.228, 12: 2.179, 15: 2.131, 20: 2.086, 30: 2.042}
+from scipy import stats
 
 
 def t95(dof: int) -> float:
-    keys = sorted(_T95)
-    for k in keys:
-        if dof <= k:
-            return _T95[k]
-    return 1.96
+    """Two-sided 95 % Student-t quantile for ``dof`` degrees of freedom."""
+    return float(stats.t.ppf(0.975, dof))
 
 
 def cumulative(t: np.ndarray, rate: np.ndarray, t_begin: float = 0.0) -> np.ndarray:

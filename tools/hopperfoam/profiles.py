@@ -20,9 +20,10 @@ from the outlet plane, r from the axis; v_z < 0 is downward; g = 9.81 m/s2.
 8. Mankoc packing fraction at the outlet centre:  phi_c(R) = phi_inf (1 - alpha1 exp(-alpha2 R)),
    R in mm (seed 002: phi_inf 0.561, alpha1 0.578, alpha2 0.358 / mm).
 
-Nonlinear fits share one Levenberg-Marquardt least-squares solver
-(:func:`_levenberg_marquardt`); standard errors come from the covariance
-s^2 (J^T W J)^-1 with the residual variance s^2 over n - p degrees of freedom.
+Nonlinear fits share one least-squares call (:func:`_least_squares`:
+scipy.optimize.least_squares, MINPACK's Levenberg-Marquardt, with the analytic
+Jacobians); standard errors come from the covariance s^2 (J^T W J)^-1 with the
+residual variance s^2 over n - p degrees of freedom.
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
+from scipy import optimize
 
 G = 9.81  # m/s2
 _U_MIN = 1e-9  # points with 1 - (r/R)^2 at or below this are left out of the profile fits
@@ -70,55 +72,39 @@ def _data_sign(y: np.ndarray, name: str) -> float:
 
 
 @dataclass(frozen=True)
-class _LMResult:
+class _LSQResult:
     params: np.ndarray
     cov: np.ndarray  # s^2 (J^T W J)^-1; NaN when there are no degrees of freedom left
     residuals: np.ndarray  # model - data, unweighted
 
 
-def _levenberg_marquardt(model: Callable[[np.ndarray], np.ndarray],
-                         jacobian: Callable[[np.ndarray], np.ndarray],
-                         p0, y: np.ndarray, weights: np.ndarray | None = None,
-                         max_iter: int = 200, xtol: float = 1e-13) -> _LMResult:
-    """Minimise sum w (model(p) - y)^2 from ``p0`` (Marquardt's diagonal damping).
+_TOL = 1e-15  # ftol, xtol and gtol of MINPACK's lmder (> machine epsilon): converged to rounding
 
-    Each step solves the damped problem [sqrt(w) J; sqrt(lam D)] dp = [-sqrt(w) r; 0]
-    by least squares (better conditioned than the normal equations), with D the
-    diagonal of J^T W J, so the damping is invariant to the parameters' scales.
+
+def _least_squares(model: Callable[[np.ndarray], np.ndarray],
+                   jacobian: Callable[[np.ndarray], np.ndarray],
+                   p0, y: np.ndarray, weights: np.ndarray | None = None) -> _LSQResult:
+    """Minimise sum w (model(p) - y)^2 from ``p0`` with the analytic ``jacobian``.
+
+    scipy.optimize.least_squares, method "lm" (MINPACK's Levenberg-Marquardt,
+    unconstrained; the damping scaled by the Jacobian's column norms, so it is
+    invariant to the parameters' scales).
     """
-    p = np.asarray(p0, dtype=float).copy()
     sw = np.ones_like(y) if weights is None else np.sqrt(weights)
-    r = sw * (model(p) - y)
-    cost = float(r @ r)
-    lam = 1e-3
-    floor = 1e-30 * max(float((sw * y) @ (sw * y)), 1e-300)  # "exact" fit
-    for _ in range(max_iter):
-        J = sw[:, None] * jacobian(p)
-        d = np.maximum(np.sum(J * J, axis=0), 1e-300)
-        for _ in range(20):  # raise the damping until the step goes downhill
-            A = np.vstack([J, np.diag(np.sqrt(lam * d))])
-            dp = np.linalg.lstsq(A, np.concatenate([-r, np.zeros(p.size)]), rcond=None)[0]
-            p_new = p + dp
-            r_new = sw * (model(p_new) - y)
-            cost_new = float(r_new @ r_new)
-            if np.isfinite(cost_new) and cost_new < cost:
-                break
-            lam *= 10.0
-        else:
-            break  # no downhill step left: at the minimum to rounding
-        p, r, cost, lam = p_new, r_new, cost_new, max(lam / 10.0, 1e-12)
-        if cost <= floor or np.all(np.abs(dp) <= xtol * (np.abs(p) + xtol)):
-            break
-    else:
-        raise RuntimeError(f"least-squares fit did not converge in {max_iter} iterations")
+    res = optimize.least_squares(lambda p: sw * (model(p) - y), np.asarray(p0, dtype=float),
+                                 jac=lambda p: sw[:, None] * jacobian(p), method="lm",
+                                 x_scale="jac", ftol=_TOL, xtol=_TOL, gtol=_TOL, max_nfev=4000)
+    p = res.x
+    if not (res.success and np.all(np.isfinite(p)) and np.isfinite(res.cost)):
+        raise RuntimeError(f"least-squares fit did not converge: {res.message}")
     n, m = y.size, p.size
     if n > m:  # (J^T W J)^-1 = V S^-2 V^T, J = U S V^T (SVD: no squared condition)
-        _, sv, Vt = np.linalg.svd(sw[:, None] * jacobian(p), full_matrices=False)
+        _, sv, Vt = np.linalg.svd(res.jac, full_matrices=False)
         with np.errstate(divide="ignore"):
-            cov = (Vt.T / sv ** 2) @ Vt * (cost / (n - m))
+            cov = (Vt.T / sv ** 2) @ Vt * (float(res.fun @ res.fun) / (n - m))
     else:
         cov = np.full((m, m), np.nan)
-    return _LMResult(params=p, cov=cov, residuals=model(p) - y)
+    return _LSQResult(params=p, cov=cov, residuals=model(p) - y)
 
 
 def _se(cov: np.ndarray) -> np.ndarray:
@@ -180,7 +166,7 @@ def fit_self_similar(r_m, y, R_m: float, weights=None) -> SelfSimilarFit:
         ue = u ** p[1]
         return np.column_stack([ue, p[0] * ue * lnu])
 
-    fit = _levenberg_marquardt(model, jac, [math.exp(lnc0), e0], ym, w)
+    fit = _least_squares(model, jac, [math.exp(lnc0), e0], ym, w)
     c, e = fit.params
     c_se, e_se = _se(fit.cov)
     rms = float(np.sqrt(np.mean(fit.residuals ** 2)))
@@ -321,7 +307,7 @@ def fit_gaussian_profile(r_m, v_z_m_s, z_m: float) -> NTFit:
         e = np.exp(-r2 / (4.0 * p[1] * z))
         return np.column_stack([e, p[0] * e * r2 / (4.0 * p[1] ** 2 * z)])
 
-    fit = _levenberg_marquardt(model, jac, [math.exp(lnv0), B0], vm)
+    fit = _least_squares(model, jac, [math.exp(lnv0), B0], vm)
     v0, B = (float(x) for x in fit.params)
     v0_se, B_se = (float(x) for x in _se(fit.cov))
     rms = float(np.sqrt(np.mean(fit.residuals ** 2)))
@@ -435,7 +421,7 @@ def fit_beverloo(R_m, W_kg_s, d_p_m: float, rho_B_kg_m3: float, g: float = G) ->
         h = np.maximum(D - p[1] * d, 0.0)
         return np.column_stack([K * h ** 2.5, -2.5 * p[0] * K * d * h ** 1.5])
 
-    fit = _levenberg_marquardt(model, jac, p0, W, weights=W ** -2.0)
+    fit = _least_squares(model, jac, p0, W, weights=W ** -2.0)
     C, k = (float(x) for x in fit.params)
     C_se, k_se = (float(x) for x in _se(fit.cov))
     return BeverlooFit(C=C, k=k, C_se=C_se, k_se=k_se,
@@ -480,7 +466,7 @@ def fit_mankoc(R_mm, phi_c) -> MankocFit:
         e = np.exp(-p[2] * R)
         return np.column_stack([1.0 - p[1] * e, -p[0] * e, p[0] * p[1] * R * e])
 
-    fit = _levenberg_marquardt(model, jac, p0, phi)
+    fit = _least_squares(model, jac, p0, phi)
     p = [float(x) for x in fit.params]
     se = [float(x) for x in _se(fit.cov)]
     return MankocFit(phi_inf=p[0], alpha1=p[1], alpha2_per_mm=p[2],
