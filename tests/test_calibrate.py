@@ -46,16 +46,14 @@ def response(values, level="medium"):
 
 
 def _values(case):
-    values, it = {}, iter(case.extra)
-    for a in it:
-        if a == "--set":
-            k, v = next(it).split("=")
-            values[k.removeprefix("granular.")] = v if k == "granular.drag" else float(v)
-    return values
+    """The granular values a case's scene was given (its options layer)."""
+    return {k.removeprefix("granular."): e["value"] for k, e in case.job.parameters.items()
+            if k.startswith("granular.") and e["source"] == "option"}
 
 
-def fake_runner(cases, level, jobs, out=None, resume=False):
+def fake_runner(cases, jobs, out=None, resume=False):
     for c in cases:
+        level = c.job.scene.numerics.level
         W, phi_b = response(_values(c), level)
         if c.R_m is not None:  # Beverloo with C = 0.6, k = 1.5 d, scaled to W(10 mm)
             bev = lambda R: (2 * R - 1.5e-3) ** 2.5
@@ -186,7 +184,10 @@ def test_the_toml_round_trips_into_a_scene(tmp_path):
 
 
 def test_cli_applies_a_calibration_before_set(tmp_path):
-    from hopperfoam.cli import build_parser, scene_from_args
+    from hopperfoam.cli import build_parser, layers_from_args
+
+    def scene_from_args(args):
+        return layers_from_args(args).compose()[0]
 
     path = tmp_path / "c.toml"
     path.write_text("[granular]\nphi_min = 0.55\nspecularity = 0.2\n")
@@ -194,7 +195,7 @@ def test_cli_applies_a_calibration_before_set(tmp_path):
                                       "--set", "granular.specularity=0.3"])
     g = scene_from_args(args).granular
     assert (g.phi_min, g.specularity) == (0.55, 0.3)
-    g = scene_from_args(build_parser().parse_args(["case", "--calibration", "none"])).granular
+    g = scene_from_args(build_parser().parse_args(["case"])).granular
     assert g.phi_min == Scene().granular.phi_min
     bad = tmp_path / "bad.toml"
     bad.write_text("[granular]\nphi_mn = 0.55\n")
@@ -208,9 +209,10 @@ def test_a_set_that_does_not_run_steps_back_toward_the_centre(monkeypatch, tmp_p
     """phi_min above 0.545 'crashes' at fine (no results, a verdict): the surrogate's
     minimum (phi_min ~0.553 for phi_b 0.62) fails, the set halfway back to the centre
     runs and is the calibrated one; a failed run is not run again."""
-    def runner(cases, level, jobs, out=None, resume=False):  # noqa: E306
+    def runner(cases, jobs, out=None, resume=False):  # noqa: E306
         ok = []
         for c in cases:
+            level = c.job.scene.numerics.level
             if level == "fine" and _values(c).get("phi_min", 0.52) > 0.545:
                 c.path.mkdir(parents=True, exist_ok=True)  # a crashed run: no results
                 (c.path / "verdict.json").write_text(json.dumps(

@@ -43,7 +43,8 @@ def test_run_on_a_non_case_directory_fails_clearly(tmp_path, capsys):
     assert "not a hopperfoam case" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("cmd", ["mesh", "case", "run", "analyze", "clean", "all", "sweep", "vtk", "env"])
+@pytest.mark.parametrize("cmd", ["mesh", "case", "run", "analyze", "clean", "all", "sweep", "vtk",
+                                 "env", "report", "stability", "box", "calibrate"])
 def test_every_option_has_help(cmd):
     import argparse
 
@@ -54,90 +55,6 @@ def test_every_option_has_help(cmd):
     for action in subparsers.choices[cmd]._actions:
         if action.dest != "help":
             assert action.help, f"{cmd} {action.option_strings or action.dest} has no help"
-
-
-def test_all_resumes_only_an_unfinished_run_of_the_same_scene(tmp_path):
-    import json
-
-    from hopperfoam.case import SCENE_JSON
-    from hopperfoam.cli import _resumable
-    from hopperfoam.scene import Scene
-
-    scene = Scene().with_overrides(numerics={"level": "smoke"})
-    case = tmp_path / "c"
-    assert not _resumable(case, scene)  # nothing there
-    (case / "0").mkdir(parents=True)
-    (case / "0" / "U.particles").write_text("x\n// ************************************************************************* //\n")
-    (case / SCENE_JSON).write_text(json.dumps(scene.to_dict()))
-    assert not _resumable(case, scene)  # no time after 0 yet
-    (case / "0.1").mkdir()
-    (case / "0.1" / "U.particles").write_text("x\n// ************************************************************************* //\n")
-    assert _resumable(case, scene)
-    other = scene.with_overrides(granular={"specularity": 0.2})
-    assert not _resumable(case, other)  # another scene: start again
-
-
-def test_all_resume_keeps_a_finished_run_of_the_same_scene_only(tmp_path, capsys):
-    import json
-
-    from hopperfoam.case import SCENE_JSON
-    from hopperfoam.cli import _finished
-    from hopperfoam.report import RESULTS_JSON
-    from hopperfoam.scene import Scene
-
-    scene = Scene().with_overrides(numerics={"level": "smoke"})
-    case = tmp_path / "c"
-    case.mkdir()
-    (case / SCENE_JSON).write_text(json.dumps(scene.to_dict()))
-    assert not _finished(case, scene)  # not analysed yet
-    for damaged in ("{}", '{"W_g_s": 1', "not json"):  # no W, cut short, garbage
-        (case / RESULTS_JSON).write_text(damaged)
-        assert not _finished(case, scene), damaged
-    (case / RESULTS_JSON).write_text('{"W_g_s": 138.6}')
-    assert _finished(case, scene)
-    assert not _finished(case, scene.with_overrides(granular={"specularity": 0.2}))
-    # the sweep's --resume passes through `all --resume`: nothing is run again
-    assert main(["all", "--level", "smoke", "--calibration", "none", "--resume",
-                 "--out", str(case)]) == 0
-    assert "finished run of this scene: kept" in capsys.readouterr().out
-
-
-@pytest.mark.parametrize("from_fill", [False, True])
-def test_all_force_starts_from_the_run_it_replaces_unless_from_fill(tmp_path, monkeypatch,
-                                                                    capsys, from_fill):
-    import json
-
-    from hopperfoam import cli, run
-    from hopperfoam.case import SCENE_JSON
-    from hopperfoam.scene import Scene
-
-    scene = Scene().with_overrides(numerics={"level": "smoke"})
-    case = tmp_path / "sweep" / "c"
-    case.mkdir(parents=True)
-    (case / SCENE_JSON).write_text(json.dumps(scene.to_dict()))
-    (case / "results.json").write_text('{"steady": true}')
-    written = {}
-
-    class Rep:
-        cells = 1
-
-    def fake_write(s, out):
-        written["scene"] = s
-        Path(out).mkdir(parents=True)
-        return Rep()
-
-    monkeypatch.setattr(cli.case_mod, "write", fake_write)
-    monkeypatch.setattr(run, "run", lambda out: None)
-    monkeypatch.setattr(cli, "_analyze", lambda out, wall: None)
-    assert main(["all", "--level", "smoke", "--calibration", "none", "--force",
-                 "--out", str(case), *(["--from-fill"] if from_fill else [])]) == 0
-    kept = tmp_path / "sweep" / "previous" / "c"
-    if from_fill:
-        assert written["scene"].run.start_from == "" and not kept.exists()
-    else:
-        assert written["scene"].run.start_from == str(kept.resolve())
-        assert (kept / "results.json").exists()
-        assert "a developed start" in capsys.readouterr().out
 
 
 def _one_line_error(capsys, *parts):
@@ -182,23 +99,23 @@ def test_a_corrupt_scene_json_is_one_line(tmp_path, capsys):
 def test_a_full_disk_is_one_line(tmp_path, capsys, monkeypatch):
     import errno
 
-    from hopperfoam import cli
+    from hopperfoam import pipeline
 
     def full(scene, out):
         raise OSError(errno.ENOSPC, "No space left on device", str(out))
 
-    monkeypatch.setattr(cli.case_mod, "write", full)
+    monkeypatch.setattr(pipeline.case_mod, "write", full)
     assert main(["case", "--out", str(tmp_path / "c"), "--calibration", "none"]) == 2
     _one_line_error(capsys, "No space left on device", str(tmp_path / "c"), "free space")
 
 
 def test_case_warns_when_the_run_ends_before_the_steady_window(tmp_path, capsys, monkeypatch):
-    from hopperfoam import cli
+    from hopperfoam import pipeline
 
     class Rep:
         cells = 1
 
-    monkeypatch.setattr(cli.case_mod, "write", lambda scene, out: (Path(out).mkdir(), Rep())[1])
+    monkeypatch.setattr(pipeline.case_mod, "write", lambda scene, out: (Path(out).mkdir(), Rep())[1])
     assert main(["case", "--out", str(tmp_path / "c"), "--calibration", "none",
                  "--set", "run.end_time_s=0.5"]) == 0
     assert "shorter than the steady window (1.5 s)" in capsys.readouterr().err
@@ -217,7 +134,7 @@ def test_the_help_examples_parse_into_valid_scenes():
     with a measured W (the old example stopped before the steady window: exit 2)."""
     import shlex
 
-    from hopperfoam.cli import EPILOG, build_parser, scene_from_args
+    from hopperfoam.cli import EPILOG, build_parser, layers_from_args
 
     text = EPILOG.replace("\\\n", " ")
     examples = [ln.split("#")[0].split("&&")[0].strip() for ln in text.splitlines()
@@ -225,7 +142,7 @@ def test_the_help_examples_parse_into_valid_scenes():
     assert examples
     for ex in examples:
         args = build_parser().parse_args(shlex.split(ex)[1:])
-        scene = scene_from_args(args)
+        scene = layers_from_args(args).compose()[0]
         assert not scene.run.stop_when_steady or scene.run.end_time_s >= scene.run.min_window_s, ex
 
 
@@ -294,13 +211,13 @@ def test_a_case_records_each_fields_value_and_source(tmp_path, capsys, monkeypat
     parameters.json names the source of every field, and the case says which layers."""
     import json
 
-    from hopperfoam import cli
+    from hopperfoam import pipeline
     from hopperfoam.scene import Scene
 
     class Rep:
         cells = 1
 
-    monkeypatch.setattr(cli.case_mod, "write", lambda scene, out: (Path(out).mkdir(), Rep())[1])
+    monkeypatch.setattr(pipeline.case_mod, "write", lambda scene, out: (Path(out).mkdir(), Rep())[1])
     cal = tmp_path / "cal.toml"
     cal.write_text("[granular]\nFr0_Pa = 0.2\nphi_min = 0.51\n")
     out = tmp_path / "c"
@@ -316,9 +233,38 @@ def test_a_case_records_each_fields_value_and_source(tmp_path, capsys, monkeypat
     assert "+ parameter set" in capsys.readouterr().out
 
 
-def test_no_options_run_the_scene_defaults():
-    from hopperfoam.cli import build_parser, scene_from_args
+def test_no_options_run_the_scene_defaults(tmp_path, monkeypatch):
+    """Scene() is what `hopperfoam case` runs with no options: no parameter set is
+    layered on unless --calibration names one (validation/calibrated.toml included)."""
+    import json
+
+    from hopperfoam import pipeline
+    from hopperfoam.cli import build_parser, layers_from_args
     from hopperfoam.scene import Scene, compose
 
-    assert scene_from_args(build_parser().parse_args(["case", "--calibration", "none"])) == Scene()
+    class Rep:
+        cells = 1
+
+    assert layers_from_args(build_parser().parse_args(["case"])).compose()[0] == Scene()
     assert compose()[0] == Scene()
+    written = {}
+    monkeypatch.setattr(pipeline.case_mod, "write",
+                        lambda scene, out: (written.update(scene=scene), Path(out).mkdir(), Rep())[2])
+    assert main(["case", "--out", str(tmp_path / "c")]) == 0
+    assert written["scene"] == Scene()
+    table = json.loads((tmp_path / "c" / "parameters.json").read_text())
+    assert {e["source"] for k, e in table.items() if k not in ("geometry.alpha_deg",
+                                                               "numerics.level")} == {"default"}
+
+
+def test_cli_is_parsing_only():
+    """cli.py stays a thin parser (issue 19): under 250 lines, no function over 60."""
+    import ast
+
+    from hopperfoam import cli
+
+    text = Path(cli.__file__).read_text()
+    assert len(text.splitlines()) < 250
+    longest = max((n.end_lineno - n.lineno + 1, n.name) for n in ast.walk(ast.parse(text))
+                  if isinstance(n, ast.FunctionDef))
+    assert longest[0] <= 60, longest

@@ -2,8 +2,7 @@ import math
 
 import pytest
 
-from hopperfoam.geometry import (fill_volume_m3, full_volume_m3, graded_edge, profile,
-                                 wedge_fraction)
+from hopperfoam.geometry import graded_edge, profile
 from hopperfoam.scene import Geometry
 
 
@@ -23,24 +22,6 @@ def test_graded_edge_uniform_when_short():
     g = graded_edge(0.01, 0.0025, 1.1, 0.01)
     assert g.ratio == pytest.approx(1.0)
     assert g.cells == 4
-
-
-def test_volumes_flat_and_cone():
-    flat = Geometry(alpha_deg=90, cylinder_height_m=0.18, fill_head_m=0.15)
-    assert full_volume_m3(flat) == pytest.approx(
-        math.pi * 0.01**2 * 0.02 + math.pi * 0.0865**2 * 0.18)
-    cone = Geometry(alpha_deg=45, cylinder_height_m=0.18, fill_head_m=0.15)
-    Hc = 0.0765
-    frustum = math.pi * Hc * (0.01**2 + 0.01 * 0.0865 + 0.0865**2) / 3
-    assert full_volume_m3(cone) == pytest.approx(math.pi * 0.01**2 * 0.02 + frustum
-                                                 + math.pi * 0.0865**2 * 0.18)
-    assert fill_volume_m3(cone) == pytest.approx(frustum + math.pi * 0.0865**2 * 0.15)
-
-
-def test_wedge_fraction_is_planar_triangle():
-    g = Geometry(wedge_angle_deg=5)
-    assert wedge_fraction(g) == pytest.approx(math.sin(math.radians(5)) / (2 * math.pi))
-    assert wedge_fraction(g) == pytest.approx(5 / 360, rel=2e-3)
 
 
 def test_profile_cell_size_at_orifice_in_units_of_R():

@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from hopperfoam import geometry
 from hopperfoam.outlet import analyze_fields
 from hopperfoam.profiles import G
 from hopperfoam.scene import Scene
+from hopperfoam.shape import ConicalHopper, shape_of
 
 A, B_EXP, GAMMA, PHI_C, S_R = 0.35, 0.10, 1.2, 0.56, -3.0
 
@@ -34,7 +34,7 @@ def flat_silo_centres(scene, h_over_R=1 / 16):
     rc, zc = 0.5 * (re[1:] + re[:-1]), 0.5 * (ze[1:] + ze[:-1])
     rr, zz = np.meshgrid(rc, zc)
     rr, zz = rr.ravel(), zz.ravel()
-    keep = geometry.inside(g, rr, zz)
+    keep = shape_of(g).inside(rr, zz)
     return rr[keep], zz[keep]
 
 
@@ -154,17 +154,70 @@ def test_everything_moving_is_mass_flow(flat):
 def test_bulk_solid_fraction_is_the_volume_mean_over_the_cylinder():
     """phi rising linearly with r: the axisymmetric volume mean weighs r, so it is
     phi(0) + (2/3) (phi(Rs) - phi(0)), not the plain mean of the samples."""
-    from functools import partial
-
     from hopperfoam import outlet, sampling
 
     scene = Scene().with_overrides(geometry={"alpha_deg": 60.0})
     g = scene.geometry
+    shape = shape_of(g)
     r, z = flat_silo_centres(Scene())  # any dense cloud of points covering the silo
-    keep = geometry.inside(g, r, z)
+    keep = shape.inside(r, z)
     r, z = r[keep], z[keep]
     phi = 0.55 + 0.1 * r / g.Rs_m  # (the fill's top edge is the caller's surface_m)
-    plane = sampling.PlaneField(r, z, {"phi": phi}, inside=partial(geometry.inside, g))
-    got = outlet.bulk_solid_fraction(plane, g, g.fill_m)
+    plane = sampling.PlaneField(r, z, {"phi": phi}, inside=shape.inside)
+    got = outlet.bulk_solid_fraction(plane, shape, g.fill_m)
     assert got == pytest.approx(0.55 + 0.1 * 2 / 3, abs=2e-3)
-    assert math.isnan(outlet.bulk_solid_fraction(plane, g, g.hopper_height_m + 0.03))
+    assert math.isnan(outlet.bulk_solid_fraction(plane, shape, g.hopper_height_m + 0.03))
+
+
+class PlaneStandIn(ConicalHopper):
+    """A stand-in plane-wedge (slot) hopper of depth L with the cone's outline, for
+    what the outlet analysis asks: cells in the x-z plane, r = |x|, the volume
+    weight 1 and the orifice integrals over the slot's width (x < 0 mirrored)."""
+
+    depth_m = 0.05
+    name = "plane stand-in"
+
+    def to_plane(self, centres_m, U_m_s):
+        return np.abs(centres_m[:, 0]), centres_m[:, 2], np.sign(centres_m[:, 0]) * U_m_s[:, 0]
+
+    def volume_weight(self, r_m):
+        return np.ones_like(r_m)
+
+    def orifice_flux_kg_s(self, r_m, v_z_m_s, phi, rho_kg_m3):
+        order = np.argsort(r_m)
+        f = (rho_kg_m3 * np.asarray(phi) * np.abs(v_z_m_s) * 2.0 * self.depth_m)[order]
+        return float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(np.asarray(r_m)[order])))
+
+    def self_similar_flux_kg_s(self, rho_kg_m3, phi_c, v_c_m_s, a, b):
+        # 2 L R rho phi_c v_c int_0^1 (1 - u^2)^(a + b) du
+        n = a + b
+        beta = math.gamma(0.5) * math.gamma(n + 1) / (2 * math.gamma(n + 1.5))
+        return 2 * self.depth_m * self.geometry.R_m * rho_kg_m3 * phi_c * v_c_m_s * beta
+
+    def eq7_W_kg_s(self, rho_kg_m3, gamma, phi_c, a, b):
+        v_c = math.sqrt(2 * G * gamma * self.geometry.R_m)
+        return self.self_similar_flux_kg_s(rho_kg_m3, phi_c, v_c, a, b)
+
+
+def test_another_shape_flows_through_the_outlet_analysis(flat):
+    """The analysis asks its shape: a slot hopper's stand-in (the same profile, cells
+    on both sides of the mid-plane) gets its own flux integrals and volume mean
+    without a line of outlet.py changing."""
+    centres, phi, U = wedge_case(flat)
+    shape = PlaneStandIn(flat.geometry)
+    mirrored = np.vstack([centres, centres * [-1, 1, 1]])
+    U2 = np.vstack([U, U * [-1, 1, 1]])
+    phi2 = np.concatenate([phi, phi])
+    W_slot = shape.self_similar_flux_kg_s(flat.material.rho_p_kg_m3, PHI_C,
+                                          math.sqrt(2 * G * flat.geometry.R_m * GAMMA), A, B_EXP)
+    k = analyze_fields(flat, mirrored, phi2, U2, W_slot, shape=shape).keys
+    cone = analyze_fields(flat, centres, phi, U, exact_W(flat)).keys
+    for key in ("a", "b", "phi_c", "v_c_m_s", "v_r_slope_1_s"):  # the same profiles ...
+        assert k[key] == pytest.approx(cone[key], rel=1e-6), key
+    # ... integrated over the slot: the sampled and Eq. 7 fluxes close on the slot's W
+    assert k["W_sampled_over_measured"] == pytest.approx(1.0, abs=0.02)
+    assert k["W_eq7_vc_over_measured"] == pytest.approx(1.0, abs=0.02)
+    assert k["W_eq7_over_measured"] == pytest.approx(1.0, abs=0.03)
+    assert k["W_sampled_kg_s"] != pytest.approx(cone["W_sampled_kg_s"], rel=0.1)
+    # a plane hopper's volume mean weighs every r alike (the cone's weighs r)
+    assert k["phi_bulk"] != cone["phi_bulk"]

@@ -3,16 +3,11 @@
 import pytest
 
 from hopperfoam import stability
-from hopperfoam.cli import build_parser, scene_from_args
 from hopperfoam.scene import Scene
 
 
-def scene_of(case, extra=()):
-    argv = ["all", "--alpha", f"{case.alpha_deg:g}", "--out", "x",
-            *stability.common_options(1.0), *case.options, *extra]
-    if case.R_m is not None:
-        argv += ["--R", f"{case.R_m:g}"]
-    return scene_from_args(build_parser().parse_args(argv))
+def scene_of(case, extra=None):
+    return stability.scene_of(case, "smoke", 1.0, extra or {})[0]
 
 
 @pytest.mark.parametrize("case", stability.CASES, ids=stability.NAMES)
@@ -45,5 +40,5 @@ def test_the_wall_and_dilute_cases_of_issue_16():
     # the small orifice runs on its own, finer level: 2.5 d smoke cells would
     # leave 2 cells across R = 5 mm
     case = next(c for c in stability.CASES if c.name == "R_5d")
-    assert case.level == "fine" and scene_of(case, ["--level", case.level]).h0_m == 1e-3
+    assert case.level == "fine" and scene_of(case).h0_m == 1e-3
     assert "not steady" in stability.STABLE

@@ -6,9 +6,10 @@ import pytest
 
 from conftest import needs_openfoam
 from hopperfoam import sweep
+from hopperfoam.scene import Layers
 
-SHORT = ["--set", "run.end_time_s=0.2", "--set", "run.write_interval_s=0.1",
-         "--set", "run.stop_when_steady=false", "--set", "run.steady_min_window_s=0.1"]
+SHORT = {"run": {"end_time_s": 0.2, "write_interval_s": 0.1, "stop_when_steady": False,
+                 "steady_min_window_s": 0.1}}
 
 
 @needs_openfoam
@@ -16,8 +17,8 @@ SHORT = ["--set", "run.end_time_s=0.2", "--set", "run.write_interval_s=0.1",
 def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
     # the block mesher cannot mesh a 30 deg cone (checkMesh fails): a broken case
     out = io.StringIO()
-    cases = sweep.run([30, 90], "smoke", tmp_path / "work", jobs=2,
-                      extra_args=["--mesher", "blocks", *SHORT], report_s=1e9, out=out)
+    layers = Layers(options={"numerics": {"level": "smoke", "mesher": "blocks"}}, sets=SHORT)
+    cases = sweep.run([30, 90], layers, tmp_path / "work", jobs=2, report_s=1e9, out=out)
     by = {c.alpha_deg: c for c in cases}
     assert by[90].status == "done" and by[90].results["W_kg_s"] > 0
     assert by[30].status == "failed"
@@ -48,12 +49,14 @@ def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
     assert (tmp_path / "W_alpha.png").stat().st_size > 10_000
 
 
-def test_set_args_and_unfinished(tmp_path):
-    from hopperfoam import sweep
-    from hopperfoam.report import RESULTS_JSON
+def test_a_case_of_a_scene_and_unfinished(tmp_path):
+    from hopperfoam.layout import RESULTS_JSON
+    from hopperfoam.scene import compose
 
-    assert sweep.set_args("granular", {"drag": "none", "Fr0_Pa": 0.1234567}) == \
-        ["--set", "granular.drag=none", "--set", "granular.Fr0_Pa=0.123457"]
+    scene, parameters = compose(options={"geometry": {"alpha_deg": 30.0}})
+    c = sweep.case_of(tmp_path / "w", "alpha30_x0.3", scene, parameters, from_fill=True)
+    assert (c.path, c.log) == (tmp_path / "w" / "alpha30_x0.3", tmp_path / "w" / "alpha30_x0.3.log")
+    assert c.job.scene == scene and c.job.from_fill and c.job.force and c.alpha_deg == 30.0
     done, todo = (sweep.Case(90.0, tmp_path / n, tmp_path / f"{n}.log") for n in ("a", "b"))
     done.path.mkdir()
     (done.path / RESULTS_JSON).write_text("{}")

@@ -7,7 +7,6 @@ import math
 import pytest
 
 from hopperfoam import REPO
-from hopperfoam.cli import build_parser, scene_from_args
 from hopperfoam.report import RESULTS_JSON
 
 spec = importlib.util.spec_from_file_location("model_form", REPO / "validation" / "model_form.py")
@@ -18,9 +17,9 @@ spec.loader.exec_module(model_form)
 def test_each_variant_is_a_valid_scene_that_changes_what_it_says(tmp_path):
     scenes = {}
     for v in model_form.VARIANTS:
-        c = model_form.case_of(tmp_path, v, 30.0, "coarse")
-        args = build_parser().parse_args(["all", "--alpha", "30", "--out", "x", *c.extra])
-        scenes[v] = scene_from_args(args).granular
+        scene = model_form.case_of(tmp_path, v, 30.0, "coarse").job.scene
+        assert (scene.geometry.alpha_deg, scene.numerics.level) == (30.0, "coarse")
+        scenes[v] = scene.granular
     before = scenes["before"]
     assert (before.wall_model, before.wall_friction_angle_deg, before.mean_free_path_max_d,
             before.max_nut_m2_s) == ("JohnsonJacksonBalance", 0.0, 0.0, 1.0)

@@ -5,13 +5,13 @@ import importlib.util
 import json
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 
 from hopperfoam import REPO
-from hopperfoam.cli import build_parser, scene_from_args
 from hopperfoam.report import RESULTS_JSON
-from hopperfoam.scene import Scene
+from hopperfoam.scene import Scene, compose
 
 spec = importlib.util.spec_from_file_location("performance", REPO / "validation" / "performance.py")
 performance = importlib.util.module_from_spec(spec)
@@ -19,16 +19,20 @@ sys.modules["performance"] = performance  # its dataclasses look their module up
 spec.loader.exec_module(performance)
 
 
-def test_each_lever_is_a_valid_scene_that_changes_what_it_says():
+def test_each_lever_is_a_valid_scene_that_changes_what_it_says(tmp_path):
     """A lever changes the scene, or else the environment (the allocator)."""
-    base = scene_from_args(build_parser().parse_args(["all", "--alpha", "30", "--out", "x"]))
+    base = performance.case_of(tmp_path, performance.BASELINE, 30.0)
+    assert base.job.scene == compose(options={"geometry": {"alpha_deg": 30.0},
+                                              "numerics": {"level": performance.LEVEL}})[0]
+    assert base.path == performance.case_dir(tmp_path, "baseline", 30.0)
     for lever in performance.LEVERS:
-        extra = [a for s in lever.sets for a in ("--set", s)]
+        c = performance.case_of(tmp_path, lever, 30.0)
+        assert c.path == performance.case_dir(tmp_path, lever.name, 30.0)
+        assert c.env == dict(lever.env)
+        assert (c.job.scene != base.job.scene or lever.env != performance.BASELINE.env), lever.name
         if lever.start_from:
-            extra += ["--set", "run.start_from=" + lever.start_from.format(alpha=30.0, work="w")]
-        args = build_parser().parse_args(["all", "--alpha", "30", "--out", "x", *extra])
-        assert (scene_from_args(args) != base
-                or lever.env != performance.BASELINE.env), lever.name
+            assert c.job.scene.run.start_from == str(
+                Path(lever.start_from.format(alpha=30.0, work=tmp_path)).resolve())
     assert dict(performance.BASELINE.env) == {"HOPPERFOAM_ALLOCATOR": "glibc"}
 
 
@@ -40,8 +44,9 @@ def _fake_case(path, W_of_t, cpu_s=100.0, dt=1e-3, t_end=3.0):
     np.savetxt(path / "W_t.csv", np.c_[t, W, np.cumsum(W) * dt], delimiter=",",
                header="t_s,W_kg_s,discharged_kg", comments="")
     (path / RESULTS_JSON).write_text(json.dumps(
-        {"alpha_deg": 90.0, "R_m": 0.01, "cells": 1000, "time_steps": t.size, "sim_time_s": t_end, "cpu_time_s": cpu_s,
-         "wall_time_s": cpu_s, "W_g_s": 1e3 * float(W[t > 1.2].mean()), "W_err_g_s": 0.1}))
+        {"alpha_deg": 90.0, "R_m": 0.01, "cells": 1000, "time_steps": t.size, "sim_time_s": t_end,
+         "cpu_time_s": cpu_s, "wall_time_s": cpu_s, "W_g_s": 1e3 * float(W[t > 1.2].mean()),
+         "W_err_g_s": 0.1}))
 
 
 def test_the_replayed_stop_rule_stops_earlier_on_a_steady_rate_and_costs_less(tmp_path):

@@ -27,24 +27,26 @@ import numpy as np
 
 from hopperfoam import stability, sweep
 from hopperfoam.layout import RESULTS_JSON
+from hopperfoam.scene import compose
 
 HERE = Path(__file__).resolve().parent
 TARGET_US = 8.0
 """The issue's bar for the cost of a cell-step."""
-MESHES = {
-    "smoke": ["--level", "smoke"],
-    "coarse": ["--level", "coarse"],
-    "medium": ["--level", "medium"],
-    "fine": ["--level", "fine"],
-    "subgrain07": ["--level", "subgrain07", "--set", "numerics.allow_subgrain_cells=true"],
-    "subgrain": ["--level", "subgrain", "--set", "numerics.allow_subgrain_cells=true"],
-    "subgrain_Rs16": ["--level", "subgrain", "--set", "numerics.allow_subgrain_cells=true",
-                      "--set", "numerics.max_cell_over_Rs=0.0625"],
-    "subgrain_Rs32": ["--level", "subgrain", "--set", "numerics.allow_subgrain_cells=true",
-                      "--set", "numerics.max_cell_over_Rs=0.03125"],
+SUBGRAIN = {"allow_subgrain_cells": True}
+MESHES: dict[str, dict] = {
+    "smoke": {"level": "smoke"},
+    "coarse": {"level": "coarse"},
+    "medium": {"level": "medium"},
+    "fine": {"level": "fine"},
+    "subgrain07": {"level": "subgrain07", **SUBGRAIN},
+    "subgrain": {"level": "subgrain", **SUBGRAIN},
+    "subgrain_Rs16": {"level": "subgrain", **SUBGRAIN, "max_cell_over_Rs": 0.0625},
+    "subgrain_Rs32": {"level": "subgrain", **SUBGRAIN, "max_cell_over_Rs": 0.03125},
 }
-"""Mesh name -> `hopperfoam all` options.  The last two keep the 0.5 d orifice cells
-(so the same time step) and shrink the largest cell from Rs/8 to Rs/16 and Rs/32."""
+"""Mesh name -> its numerics fields (the level an option, the rest --set overrides, as
+`hopperfoam all --level L --set numerics.F=V` gave them).  The last two keep the 0.5 d
+orifice cells (so the same time step) and shrink the largest cell from Rs/8 to Rs/16 and
+Rs/32."""
 FIELDS = ["mesh", "cells", "time_steps", "sim_time_s", "cpu_time_s", "ms_per_step",
           "us_per_cell_step", "fit_us_per_cell_step", "allocator"]
 
@@ -53,13 +55,22 @@ def case_dir(work: Path, name: str) -> Path:
     return work / f"alpha90_{name}"
 
 
+def case_of(work: Path, name: str, end_time_s: float) -> sweep.Case:
+    """The flat silo from the fill on mesh ``name``: a short run, no steady stop
+    (stability.common_sets), the literature defaults."""
+    numerics = dict(MESHES[name])
+    level = numerics.pop("level")
+    sets = stability.common_sets(end_time_s)
+    if numerics:
+        sets["numerics"] = numerics
+    scene, parameters = compose(options={"geometry": {"alpha_deg": 90.0},
+                                         "numerics": {"level": level}}, sets=sets)
+    return sweep.case_of(work, case_dir(work, name).name, scene, parameters, from_fill=True)
+
+
 def run(work: Path, end_time_s: float, jobs: int) -> None:
-    cases = [sweep.Case(90.0, case_dir(work, n), case_dir(work, n).with_suffix(".log"),
-                        extra=["--calibration", "none", *opts])
-             for n, opts in MESHES.items()]
-    # the level each Case passes is overridden by its own --level (later wins)
-    sweep.run_cases(sweep.unfinished(cases), "smoke", jobs,
-                    stability.common_options(end_time_s), resume=True)
+    cases = [case_of(work, n, end_time_s) for n in MESHES]
+    sweep.run_cases(sweep.unfinished(cases), jobs, resume=True)
 
 
 def rows_of(work: Path) -> list[dict]:

@@ -25,6 +25,7 @@ from pathlib import Path
 
 from hopperfoam import sweep
 from hopperfoam.layout import RESULTS_JSON
+from hopperfoam.scene import compose, parse_sets, six_digits
 
 HERE = Path(__file__).resolve().parent
 LADDER = [("coarse", 0.3), ("medium", 0.3), ("fine", 0.3), ("medium", 0.15)]
@@ -39,29 +40,35 @@ SUBGRAIN = [("subgrain07", 0.3), ("subgrain", 0.3)]
 (--subgrain), never the reference."""
 FIELDS = ["alpha_deg", "level", "max_co", "status", "cells", "time_steps", "t_steady_start_s",
           "t_steady_end_s", "sim_time_s", "wall_time_s", "cpu_time_s", "cost_us_per_cell_step",
-          "W_g_s", "W_err_g_s", "W_ref_g_s", "rel_error", "reference", "observed_order", "gamma_integral", "a", "b",
-          "commit"]
+          "W_g_s", "W_err_g_s", "W_ref_g_s", "rel_error", "reference", "observed_order",
+          "gamma_integral", "a", "b", "commit"]
 
 
 def name(alpha: float, level: str, co: float) -> str:
     return f"alpha{alpha:g}_{level}_co{co:g}"
 
 
+def case_of(work: Path, alpha: float, level: str, co: float,
+            sets: dict[str, dict] | None = None) -> sweep.Case:
+    """The rung (level, maxCo) at ``alpha``; ``sets``: overrides of every rung, over
+    the rung's own."""
+    num: dict = {"max_co": co, "max_alpha_co": co}
+    if (level, co) in SUBGRAIN:
+        num["allow_subgrain_cells"] = True
+    layer: dict[str, dict] = {"numerics": six_digits(num)}
+    for group, values in (sets or {}).items():
+        layer.setdefault(group, {}).update(values)
+    scene, parameters = compose(options={"geometry": {"alpha_deg": alpha},
+                                         "numerics": {"level": level}}, sets=layer)
+    return sweep.case_of(work, name(alpha, level, co), scene, parameters)
+
+
 def run(alphas, work: Path, jobs: int, subgrain: bool = False,
-        extra: list[str] = (), skip_dt: bool = False) -> list[sweep.Case]:
-    cases = []
+        sets: dict[str, dict] | None = None, skip_dt: bool = False) -> list[sweep.Case]:
     rungs = [r for r in LADDER if not (skip_dt and r == DT_RUNG)] + (SUBGRAIN if subgrain else [])
-    for a in alphas:
-        for level, co in rungs:
-            num = {"max_co": co, "max_alpha_co": co}
-            if (level, co) in SUBGRAIN:
-                num["allow_subgrain_cells"] = "true"
-            cases.append(sweep.Case(a, work / name(a, level, co), work / f"{name(a, level, co)}.log",
-                                    extra=["--level", level, *sweep.set_args("numerics", num),
-                                           *extra]))
-    # resumable: finished rungs are kept; the level given to run_cases is overridden
-    # per case by its own --level
-    sweep.run_cases(sweep.unfinished(cases), "coarse", jobs, resume=True)
+    cases = [case_of(work, a, level, co, sets) for a in alphas for level, co in rungs]
+    # resumable: finished rungs are kept
+    sweep.run_cases(sweep.unfinished(cases), jobs, resume=True)
     return cases
 
 
@@ -69,7 +76,7 @@ def rows_of(alphas, work: Path) -> list[dict]:
     rows = []
     for a in alphas:
         by = {}
-        ran = lambda rung: (work / name(a, *rung) / RESULTS_JSON).exists()  # noqa: E731
+        ran = lambda rung, a=a: (work / name(a, *rung) / RESULTS_JSON).exists()  # noqa: E731
         rungs = [r for r in LADDER if r != DT_RUNG or ran(r)] + [r for r in SUBGRAIN if ran(r)]
         for level, co in rungs:
             p = work / name(a, level, co) / RESULTS_JSON
@@ -131,8 +138,8 @@ def write(rows: list[dict], out: Path, command: str) -> None:
              f"Made by `{command}`.  Cost = the solver's CPU time (OpenFOAM's "
              "ExecutionTime, one core per run; other jobs on the machine do not inflate it); "
              "wall time as it was.  Error = |W - W_ref| / W_ref.", "",
-             "| alpha | level | maxCo | cells | steps | window (s) | CPU (s) | wall (s) | us/cell-step | "
-             "W (g/s) | error | reference | gamma | a | b |",
+             "| alpha | level | maxCo | cells | steps | window (s) | CPU (s) | wall (s) | "
+             "us/cell-step | W (g/s) | error | reference | gamma | a | b |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(
@@ -223,7 +230,8 @@ def main() -> int:
     ap.add_argument("--work", type=Path, default=Path("runs/error_vs_runtime"))
     ap.add_argument("--out", type=Path, default=HERE / "error_vs_runtime.csv")
     ap.add_argument("--subgrain", action="store_true",
-                    help="also the 0.7 and 0.5 d rungs (beyond the model's validity; never the reference)")
+                    help="also the 0.7 and 0.5 d rungs (beyond the model's validity; never the "
+                         "reference)")
     ap.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                     help="scene override of every rung (e.g. a model variant)")
     ap.add_argument("--skip-dt", action="store_true",
@@ -232,8 +240,8 @@ def main() -> int:
                     help="tabulate the finished rungs, run nothing (a failed rung stays failed)")
     args = ap.parse_args()
     if not args.report_only:
-        run(args.alphas, args.work, args.jobs, args.subgrain,
-            [a for s in args.set for a in ("--set", s)], args.skip_dt)
+        run(args.alphas, args.work, args.jobs, args.subgrain, parse_sets(args.set),
+            args.skip_dt)
     rows = rows_of(args.alphas, args.work)
     write(rows, args.out, ".venv/bin/python validation/error_vs_runtime.py " + " ".join(sys.argv[1:]))
     print(args.out.with_suffix(".md").read_text())

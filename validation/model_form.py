@@ -22,6 +22,7 @@ from pathlib import Path
 
 from hopperfoam import laws, sweep
 from hopperfoam.layout import RESULTS_JSON
+from hopperfoam.scene import compose, six_digits
 
 HERE = Path(__file__).resolve().parent
 ANGLES = (90.0, 60.0, 30.0, 10.0)
@@ -67,16 +68,14 @@ def values_of(variant: str) -> dict:
     return {**BEFORE, **VARIANTS[variant][1]}
 
 
-def _arg(v) -> str | float:
-    return ("true" if v else "false") if isinstance(v, bool) else v
-
-
 def case_of(work: Path, variant: str, alpha: float, level: str) -> sweep.Case:
-    values = {k: _arg(v) for k, v in values_of(variant).items()}
-    extra = ["--calibration", "none", *sweep.set_args("granular", values)]
+    """The variant at ``alpha``: the literature defaults (no parameter set), the
+    variant's granular fields over them."""
+    scene, parameters = compose(options={"geometry": {"alpha_deg": alpha},
+                                         "numerics": {"level": level}},
+                                sets={"granular": six_digits(values_of(variant))})
     folder = "".join(ch if ch.isalnum() else "_" for ch in variant).strip("_")
-    name = f"{folder}/alpha{alpha:g}_{level}"
-    return sweep.Case(alpha, work / name, work / f"{name}.log", extra=extra)
+    return sweep.case_of(work / folder, f"alpha{alpha:g}_{level}", scene, parameters)
 
 
 def rows_of(work: Path, level: str, variants) -> list[dict]:
@@ -188,7 +187,7 @@ def main() -> int:
     args = ap.parse_args()
     if not args.report_only:
         cases = [case_of(args.work, v, a, args.level) for v in args.variants for a in ANGLES]
-        sweep.run_cases(sweep.unfinished(cases), args.level, args.jobs, resume=True)
+        sweep.run_cases(sweep.unfinished(cases), args.jobs, resume=True)
     rows = rows_of(args.work, args.level, args.variants)
     write(rows, args.out, ".venv/bin/python validation/model_form.py " + shlex.join(sys.argv[1:]),
           args.level, args.work)

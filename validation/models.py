@@ -24,6 +24,7 @@ from pathlib import Path
 
 from hopperfoam import box, sweep
 from hopperfoam.layout import RESULTS_JSON, VERDICT_JSON
+from hopperfoam.scene import compose, six_digits
 
 HERE = Path(__file__).resolve().parent
 SETS = {
@@ -40,14 +41,17 @@ def name(alpha: float, models: str, level: str) -> str:
     return f"alpha{alpha:g}_{models}_{level}"
 
 
+def case_of(work: Path, alpha: float, models: str, level: str) -> sweep.Case:
+    """The model set ``models`` (its granular fields over the defaults) at ``alpha``."""
+    scene, parameters = compose(options={"geometry": {"alpha_deg": alpha},
+                                         "numerics": {"level": level}},
+                                sets={"granular": six_digits(SETS[models])})
+    return sweep.case_of(work, name(alpha, models, level), scene, parameters)
+
+
 def run(alphas, level: str, work: Path, jobs: int) -> None:
-    cases = []
-    for a in alphas:
-        for models, overrides in SETS.items():
-            cases.append(sweep.Case(a, work / name(a, models, level),
-                                    work / f"{name(a, models, level)}.log",
-                                    extra=["--level", level, *sweep.set_args("granular", overrides)]))
-    sweep.run_cases(sweep.unfinished(cases), level, jobs, resume=True)
+    cases = [case_of(work, a, models, level) for a in alphas for models in SETS]
+    sweep.run_cases(sweep.unfinished(cases), jobs, resume=True)
 
 
 def rows_of(alphas, level: str, work: Path) -> list[dict]:
@@ -97,7 +101,8 @@ def write(rows: list[dict], out: Path, command: str) -> None:
         lines.append(
             f"| {r['alpha_deg']:g} | {r['models']} | {r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | "
             f"{ratio:.3f} | {r['gamma_integral']:.3f} | {r['a']:.3f} | {r['b']:.3f} | "
-            f"{r['phi_c']:.3f} | {r['phi_bulk']:.3f} | {r['cells']} | {r['time_steps']} | {r['cpu_time_s']:.0f} | "
+            f"{r['phi_c']:.3f} | {r['phi_bulk']:.3f} | {r['cells']} | {r['time_steps']} | "
+            f"{r['cpu_time_s']:.0f} | "
             f"{r['cost_us_per_cell_step']:.1f} |")
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
 

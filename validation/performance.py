@@ -31,6 +31,7 @@ from hopperfoam import sweep
 from hopperfoam.analysis import steady_window
 from hopperfoam.case import read_scene
 from hopperfoam.layout import RESULTS_JSON, W_CSV
+from hopperfoam.scene import compose, parse_sets
 
 HERE = Path(__file__).resolve().parent
 ALPHAS = (10.0, 30.0, 60.0, 90.0)
@@ -121,19 +122,22 @@ def case_dir(work: Path, lever: str, alpha: float) -> Path:
     return work / lever / f"alpha{alpha:g}_{LEVEL}"
 
 
+def case_of(work: Path, lever: Lever, alpha: float) -> sweep.Case:
+    """The lever's scene at ``alpha`` (the defaults, its overrides, its developed
+    start) in its folder, with its environment."""
+    sets = parse_sets(list(lever.sets))
+    if lever.start_from:
+        sets.setdefault("run", {})["start_from"] = \
+            str(Path(lever.start_from.format(alpha=alpha, work=work)).resolve())
+    scene, parameters = compose(options={"geometry": {"alpha_deg": alpha},
+                                         "numerics": {"level": LEVEL}}, sets=sets)
+    d = case_dir(work, lever.name, alpha)
+    return sweep.case_of(d.parent, d.name, scene, parameters, env=dict(lever.env))
+
+
 def run(work: Path, levers: list[Lever], jobs: int) -> None:
-    cases = []
-    for lever in levers:
-        extra = [a for s in lever.sets for a in ("--set", s)]
-        for a in lever.alphas:
-            d = case_dir(work, lever.name, a)
-            start = ([] if not lever.start_from else
-                     ["--set", "run.start_from="
-                      f"{Path(lever.start_from.format(alpha=a, work=work)).resolve()}"])
-            cases.append(sweep.Case(a, d, d.with_suffix(".log"),
-                                    extra=["--level", LEVEL, "--calibration", "none", *extra,
-                                           *start], env=dict(lever.env)))
-    sweep.run_cases(sweep.unfinished(cases), LEVEL, jobs, resume=True)
+    cases = [case_of(work, lever, a) for lever in levers for a in lever.alphas]
+    sweep.run_cases(sweep.unfinished(cases), jobs, resume=True)
 
 
 def _source_cpu(case: Path | None) -> float:
@@ -210,8 +214,9 @@ def write(rows: list[dict], levers: list[Lever], out: Path, command: str) -> Non
     lines = ["# What a case costs (issue 17)", "",
              f"Made by `{command}`.  Level {LEVEL} (1 d cells at the orifice), literature "
              "parameters; CPU = the solver's ExecutionTime (one core per run); dW = W minus the "
-             "baseline's W in combined errors; CPU ratio = baseline CPU / lever CPU (the run alone; a developed "
-             "start's source run is the '+ source' column, paid once per angle and level).", "",
+             "baseline's W in combined errors; CPU ratio = baseline CPU / lever CPU (the run "
+             "alone; a developed start's source run is the '+ source' column, paid once per "
+             "angle and level).", "",
              "| lever | what |", "|---|---|",
              *(f"| {n} | {w} |" for n, w in what.items()), "",
              "| lever | alpha | cells | steps | sim (s) | CPU (s) | + source CPU (s) | us/cell-step | "
@@ -222,7 +227,8 @@ def write(rows: list[dict], levers: list[Lever], out: Path, command: str) -> Non
             continue
         lines.append(f"| {r['lever']} | {r['alpha_deg']:g} | {r['cells']} | {r['time_steps']} | "
                      f"{r['sim_time_s']:.2f} | {r['cpu_time_s']:.0f} | "
-                     f"{r['source_cpu_s']:.0f} | {r['us_per_cell_step']:.1f} | {r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | "
+                     f"{r['source_cpu_s']:.0f} | {r['us_per_cell_step']:.1f} | "
+                     f"{r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | "
                      f"{r['dW_sigma']:+.1f} | {r['cpu_ratio']:.2f} |")
     for name in [BASELINE.name, *(lv.name for lv in levers), *STOP_RULES]:
         mine = [r for r in rows if r["lever"] == name and r["status"] == "done"]
@@ -248,9 +254,10 @@ def compare_sweeps(base: Path, new: Path, out: Path, command: str) -> list[dict]
             row["base_W_g_s"], row["base_cpu_s"] = b["W_g_s"], b["cpu_time_s"]
         rows.append(row)
     sweep.write_csv(rows, out, [*FIELDS, "base_W_g_s", "base_cpu_s"])
-    lines = [f"# A sweep against the baseline sweep", "", f"Made by `{command}`: {new} against "
+    lines = ["# A sweep against the baseline sweep", "", f"Made by `{command}`: {new} against "
              f"{base}, level {LEVEL}; dW in combined errors.", "",
-             "| alpha | steps | sim (s) | CPU (s) | baseline CPU (s) | W (g/s) | baseline W | dW (errors) | CPU ratio |",
+             "| alpha | steps | sim (s) | CPU (s) | baseline CPU (s) | W (g/s) | baseline W | "
+             "dW (errors) | CPU ratio |",
              "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if "base_W_g_s" not in r:

@@ -22,7 +22,7 @@ from pathlib import Path
 
 from hopperfoam import calibrate, sweep
 from hopperfoam.layout import RESULTS_JSON
-from hopperfoam.scene import Numerics
+from hopperfoam.scene import Numerics, compose, six_digits
 
 HERE = Path(__file__).resolve().parent
 ANGLES = (90.0, 60.0, 30.0)
@@ -46,15 +46,18 @@ def sets_of(chosen: dict) -> dict[str, dict]:
 
 def case_of(work: Path, label: str, values: dict, alpha: float, level: str,
             sweep_work: Path) -> sweep.Case:
-    """The case of a set at an angle; the calibrated set's are the sweep's own
-    (`hopperfoam sweep --resume` runs them once for both)."""
-    extra = ["--calibration", "none", *sweep.set_args("granular", values)]
+    """The case of a set at an angle: the defaults with ``values`` over them (no
+    parameter set: the set's values are the case's own); the calibrated set's are
+    the sweep's own (`hopperfoam sweep --resume` runs them once for both)."""
     if label == "calibrated":
         name, work = sweep.case_name(alpha, level), sweep_work
     else:
         # the level in the name: a run at another level is another case
         name = f"alpha{alpha:g}_{level}_" + calibrate.run_name(values).removeprefix("flat_")
-    return sweep.Case(alpha, work / name, work / f"{name}.log", extra=extra)
+    scene, parameters = compose(options={"geometry": {"alpha_deg": alpha},
+                                         "numerics": {"level": level}},
+                                sets={"granular": six_digits(values)})
+    return sweep.case_of(work, name, scene, parameters)
 
 
 def rows_of(sets: dict[str, dict], work: Path, level: str, sweep_work: Path) -> list[dict]:
@@ -143,7 +146,7 @@ def main() -> int:
     if not args.report_only:
         cases = [case_of(args.work, label, values, a, args.level, args.sweep_work)
                  for label, values in sets.items() for a in ANGLES]
-        sweep.run_cases(sweep.unfinished(cases), args.level, args.jobs, resume=True)
+        sweep.run_cases(sweep.unfinished(cases), args.jobs, resume=True)
     rows = rows_of(sets, args.work, args.level, args.sweep_work)
     write(rows, args.out, ".venv/bin/python validation/sensitivity.py " + " ".join(sys.argv[1:]),
           args.level)

@@ -26,6 +26,7 @@ import numpy as np
 
 from . import CASE_TEMPLATE, REPO, closures, foam
 from .case import SCENE_JSON, scene_dict_text
+from .layout import ALPHA_FIELD, CONSTANT_DIR, ORIG_DIR, SCENE_DICT, SYSTEM_DIR, U_FIELD
 from .scene import Scene
 from .series import read_field, time_dirs
 
@@ -95,28 +96,28 @@ def write(scene: Scene, out: Path, phis: np.ndarray | None = None,
     values, centre = cell_values(phis)
     n = len(values)
     try:
-        shutil.copytree(CASE_TEMPLATE / "constant", out / "constant")
-        (out / "system").mkdir()
+        shutil.copytree(CASE_TEMPLATE / CONSTANT_DIR, out / CONSTANT_DIR)
+        (out / SYSTEM_DIR).mkdir()
         for name in ("fvSchemes", "fvSolution"):
-            shutil.copy(CASE_TEMPLATE / "system" / name, out / "system" / name)
+            shutil.copy(CASE_TEMPLATE / SYSTEM_DIR / name, out / SYSTEM_DIR / name)
         shutil.copytree(BOX_TEMPLATE, out, dirs_exist_ok=True)
-        (out / "constant" / "sceneDict").write_text(scene_dict_text(scene))
-        (out / "constant" / "boxDict").write_text(
+        (out / CONSTANT_DIR / SCENE_DICT).write_text(scene_dict_text(scene))
+        (out / CONSTANT_DIR / "boxDict").write_text(
             f"nCells {n};\nh {CELL_M:g};\nlength {n * CELL_M:.12g};\ndeltaT {DT_S:g};\n")
         (out / SCENE_JSON).write_text(json.dumps(scene.to_dict(), indent=2) + "\n")
         # closed periodic box: the pressure needs a reference
         env = foam.foam_env(out)
         for key, value in (("pRefCell", "0"), ("pRefValue", f"{scene.material.p_Pa:g}")):
             subprocess.run(["foamDictionary", "-case", str(out), "-entry", f"PIMPLE.{key}",
-                            "-add", value, str(out / "system" / "fvSolution")],
+                            "-add", value, str(out / SYSTEM_DIR / "fvSolution")],
                            env=env, check=True, capture_output=True)
         foam.run_step(out, ["blockMesh"])
-        shutil.copytree(out / "0.orig", out / "0")
+        shutil.copytree(out / ORIG_DIR, out / "0")
         y = (np.arange(n) + 0.5) * CELL_M
         U = np.column_stack([gamma_dot_1_s * y, np.zeros(n), np.zeros(n)])
-        _set_internal(out / "0" / "alpha.particles", values)
+        _set_internal(out / "0" / ALPHA_FIELD, values)
         _set_internal(out / "0" / "alpha.air", 1.0 - values)
-        _set_internal(out / "0" / "U.particles", U)
+        _set_internal(out / "0" / U_FIELD, U)
         _set_internal(out / "0" / "U.air", U)
     except BaseException:
         shutil.rmtree(out, ignore_errors=True)
@@ -293,3 +294,11 @@ def suite(work: Path, md: Path | None, gamma_dot_1_s: float = 10.0) -> bool:
     if md is not None:
         Path(md).write_text("\n".join(lines))
     return all_ok
+
+
+def command(work: Path, md: Path, gamma_dot_1_s: float) -> int:
+    """``hopperfoam box``: the suite, its report printed; exit code 1 if a check failed."""
+    ok = suite(work, md, gamma_dot_1_s)
+    print(md.read_text())
+    print(f"wrote {md}" + ("" if ok else ": SOME CHECKS FAILED"))
+    return 0 if ok else 1

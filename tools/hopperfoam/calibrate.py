@@ -28,8 +28,9 @@ and deliberate, not a grid:
 4. a check, not a fit: the chosen set at R = 6, 8, 12 and 15 mm, against
    Beverloo (k of order 1-2 d) and gamma(R) (seed 002: ~1.2);
 5. the chosen set, the objective and every run behind them go to
-   ``validation/calibrated.toml``; ``hopperfoam sweep`` (and case/run/all)
-   apply it by default (``--calibration none`` for the literature defaults).
+   ``validation/calibrated.toml``, a named parameter set: ``hopperfoam sweep``
+   (and case/all) apply it when given ``--calibration validation/calibrated.toml``;
+   without it they run the defaults of scene.py (scene.compose: one layering).
 
 Each run is a flat-silo
 case under ``work`` named after its parameter values: a second call reuses the
@@ -45,15 +46,17 @@ import math
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
+from typing import Any, Callable, TextIO, TypeVar
 
 import numpy as np
 
 from . import REPO, sweep
-from .layout import RESULTS_JSON, VERDICT_JSON
-from .records import read_toml
+from .layout import LOG_SUFFIX, RESULTS_JSON, VERDICT_JSON
 from .reference import PHI_BULK, PHI_BULK_ERR, W90_ERR_G_S, W90_G_S
-from .scene import Scene, load_parameter_set
+from .scene import Scene, SceneError, compose, load_parameter_set, six_digits
+
+Numbers = TypeVar("Numbers", float, np.ndarray)
+"""A number, or an array of them (the surrogate's grid)."""
 
 DEFAULT_TOML = REPO / "validation" / "calibrated.toml"
 
@@ -199,7 +202,7 @@ class Evaluator:
     jobs: int = 1
     runner: Callable = sweep.run_cases
     """runs a list of sweep.Case (tests pass a stand-in)."""
-    out: object = sys.stdout
+    out: TextIO = sys.stdout
     log: list[dict] = dataclasses.field(default_factory=list)
 
     def __call__(self, sets: list[dict[str, float]], stage: str) -> list[dict]:
@@ -230,16 +233,25 @@ class Evaluator:
         """Run the cases not yet finished; one that failed for a physical reason
         (the monitor's verdict) is not run again, one cut short (a session's end,
         a kill) goes on from its last complete time."""
-        todo = [c for c in sweep.unfinished(cases) if not _failed(c.path)]
+        todo = [c for c in sweep.unfinished(cases) if not _failed(c.path) and c.job]
         if todo:
             print(f"[calibrate] {stage}: {len(todo)} run(s) at {self.level}: "
                   + ", ".join(c.path.name for c in todo), file=self.out, flush=True)
-            self.runner(todo, self.level, self.jobs, out=self.out, resume=True)
+            self.runner(todo, self.jobs, out=self.out, resume=True)
 
     def _case(self, values: dict[str, float], R_m: float | None = None) -> sweep.Case:
+        """The flat silo with the literature defaults and ``values`` (6 significant
+        digits: a run's name holds them, and a rerun must find its scene again)."""
         name = run_name(values) if R_m is None else f"R{R_m * 1e3:g}mm_{run_name(values)}"
-        extra = ["--calibration", "none", "--from-fill", *sweep.set_args("granular", values)]
-        return sweep.Case(90.0, self.work / name, self.work / f"{name}.log", R_m=R_m, extra=extra)
+        geometry = {"alpha_deg": 90.0} if R_m is None else {"alpha_deg": 90.0, "R_m": R_m}
+        try:
+            scene, parameters = compose(options={
+                "geometry": geometry, "numerics": {"level": self.level},
+                "granular": six_digits(values)})
+        except SceneError as err:  # e.g. a small orifice at a coarse level: no case
+            return sweep.Case(90.0, self.work / name, self.work / f"{name}{LOG_SUFFIX}", R_m=R_m,
+                              status="failed", reason=str(err))
+        return sweep.case_of(self.work, name, scene, parameters, from_fill=True)
 
 
 def _read(case: Path) -> dict:
@@ -318,11 +330,11 @@ def minimise(sur: Surrogate, offset: dict[str, float] | None = None,
     own = {o: [np.array([sur({**sur.centre, n: x})[o] - base[o] for x in ax]).reshape(
                    [-1 if j == i else 1 for j in range(len(names))])
                for i, (n, ax) in enumerate(zip(names, axes))] for o in offset}
-    best = (dict(sur.centre), (), math.inf)
+    best: tuple[dict[str, float], tuple[str, ...], float] = (dict(sur.centre), (), math.inf)
     for k in range(len(sur.shifts) + 1):
         for switched in itertools.combinations(sur.shifts, k):
             at_centre = sur(dict(sur.centre), switched)
-            total = {o: at_centre[o] + offset[o] + sum(own[o]) for o in offset}
+            total = {o: np.asarray(at_centre[o] + offset[o] + sum(own[o])) for o in offset}
             J = objective(total["W_g_s"], total["phi_bulk"])
             k_min = np.unravel_index(np.argmin(J), J.shape)
             # parsimony: a switch away from the default has to earn its place
@@ -348,6 +360,7 @@ def sensitivities(screen: list[dict], centre: dict[str, float]) -> dict[str, dic
             out[name] = {obs: hi[obs] - lo[obs] for obs in ("phi_bulk", "W_g_s")}
         elif c and (lo or hi) and (uc > 0 if lo else uc < 1):
             end, du = (lo, -uc) if lo else (hi, 1 - uc)
+            assert end is not None
             out[name] = {obs: (end[obs] - c[obs]) / du for obs in ("phi_bulk", "W_g_s")}
     return out
 
@@ -361,7 +374,9 @@ phi_b tops out near 0.60 (coarse, Fr0 0.005) against the measured 0.62 +- 0.02,
 so that term asks the model for what it cannot give."""
 
 
-def objective(W_g_s: float, phi_bulk: float) -> float:
+def objective(W_g_s: Numbers, phi_bulk: Numbers) -> Numbers:
+    """J: the misfit of W90 (and phi_b, weighted) in squared standard errors, of
+    numbers or of arrays (the surrogate's grid)."""
     return (((W_g_s - W90_G_S) / W90_ERR_G_S) ** 2
             + PHI_BULK_WEIGHT * ((phi_bulk - PHI_BULK) / PHI_BULK_ERR) ** 2)
 
@@ -466,7 +481,7 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
     centre_rows = [(dict(centre), rows[0])] if ev is screen_ev and rows[0]["status"] == "done" else []
     in_effect, in_effect_run = ((chosen, final) if not at_bound
                                 else _centre_run(level_runs + centre_rows, centre))
-    record = {"level": level, "screen_level": screen_level, "parameters": names,
+    record: dict[str, Any] = {"level": level, "screen_level": screen_level, "parameters": names,
               "chosen": chosen, "final": final, "sensitivities": sens,
               "calibrated": not at_bound, "at_bound": at_bound, "in_effect": in_effect,
               "in_effect_run": in_effect_run,
@@ -480,7 +495,7 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
         print(f"[calibrate] {p['note']}", file=out, flush=True)
     if radii_m and in_effect_run is None:
         notes.append(f"check over R: not run (the literature centre did not run at {level})")
-    elif radii_m:
+    elif radii_m and in_effect_run is not None:
         record["check"] = check_radii(ev, in_effect, in_effect_run, radii_m)
         notes.append(check_verdict(record["check"]))
         print(f"[calibrate] {notes[-1]}", file=out, flush=True)
@@ -545,7 +560,7 @@ def check_radii(ev: Evaluator, chosen: dict, final: dict, radii_m: tuple[float, 
     from .scene import Material
 
     cases = ev.radii(chosen, radii_m)
-    at_10mm = sweep.Case(90.0, ev.work / final["name"], ev.work / f"{final['name']}.log",
+    at_10mm = sweep.Case(90.0, ev.work / final["name"], ev.work / f"{final['name']}{LOG_SUFFIX}",
                          R_m=Scene().geometry.R_m, status="done",
                          results=_read(ev.work / final["name"]))
     rows = orifice.table([*cases, at_10mm])
@@ -598,8 +613,8 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
         "# The calibrated parameter set, written by `hopperfoam calibrate`:",
         "# fixed on the flat silo (alpha 90 deg, R 10 mm) against seed 002's W90 (the bulk",
         "# solid fraction as weighted in J), then used unchanged at every angle "
-        "(`hopperfoam sweep` applies",
-        "# [granular] by default; `--calibration none` for the literature defaults).",
+        "(`hopperfoam sweep",
+        "# --calibration validation/calibrated.toml` applies [granular]; without it, the defaults).",
         "",
         "[calibration]",
         f"calibrated = {_toml_value(record.get('calibrated', True))}",
@@ -722,18 +737,32 @@ def load(path: Path | None) -> dict[str, float]:
     return load_parameter_set(path).get("granular", {})
 
 
-def default_path() -> Path | None:
-    """validation/calibrated.toml when it exists and holds a calibrated set, else None
-    (literature defaults)."""
-    if not DEFAULT_TOML.exists():
-        return None
-    calibrated = read_toml(DEFAULT_TOML, "calibration").get("calibration", {}).get("calibrated", True)
-    return DEFAULT_TOML if calibrated else None
+def command(work: Path, level: str, names: list[str], jobs: int, screen_level: str,
+            switches: tuple[str, ...], radii_m: tuple[float, ...], out_toml: Path,
+            command_line: str, out=sys.stdout) -> int:
+    """``hopperfoam calibrate``: the calibration, its TOML and markdown written as
+    soon as a set is chosen and again at the end; exit code 1 if it failed."""
+    from .report import _commit
 
+    def write(record: dict) -> None:
+        write_toml(record, out_toml, command_line, _commit())
+        write_markdown(record, out_toml.with_suffix(".md"), command_line)
+        print(f"[calibrate] wrote {out_toml}, {out_toml.with_suffix('.md')}"
+              + ("" if record["check"] else " (the check over R still to come)"),
+              file=out, flush=True)
 
-def none_reason() -> str:
-    """Why no calibration applies by default, for the status line."""
-    if DEFAULT_TOML.exists() and default_path() is None:
-        return (f"none (literature defaults: {DEFAULT_TOML.relative_to(DEFAULT_TOML.parents[1])} "
-                "records that the fit went to a bound, see calibrated.md)")
-    return "none (literature defaults)"
+    try:
+        record = calibrate(work, level, names, jobs, out=out, screen_level=screen_level,
+                           switches=switches, on_chosen=write, radii_m=radii_m)
+    except CalibrationError as err:
+        print(f"hopperfoam calibrate: error: {err}", file=sys.stderr)
+        return 1
+    write(record)  # again: with the probe and the check over R
+    if record.get("calibrated", True):
+        print(f"[calibrate] chosen: {record['chosen']}; W90 = {record['final']['W_g_s']:.2f} g/s, "
+              f"phi_b = {record['final']['phi_bulk']:.3f}, J = {record['J']:.2f}", file=out)
+    else:
+        print(f"[calibrate] NOT calibrated: {', '.join(record['at_bound'])} at a bound of its "
+              f"range (objective's minimum {record['chosen']}, rejected); the literature "
+              f"defaults {record['in_effect']} stay in effect", file=out)
+    return 0

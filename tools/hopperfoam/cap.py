@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .layout import ALPHA_FIELD, U_FIELD
 from .series import read_field, time_dirs
 
 BED_PHI = 0.3
@@ -53,7 +54,7 @@ def case_cap_stats(case: Path, max_nut_m2_s: float, time: str | None = None) -> 
             raise FileNotFoundError(f"no written nut.particles after t = 0 in {case}")
         time = times[-1]
     out = cap_stats(read_field(case, time, "nut.particles"),
-                    read_field(case, time, "alpha.particles"),
-                    read_field(case, time, "U.particles"), max_nut_m2_s)
+                    read_field(case, time, ALPHA_FIELD),
+                    read_field(case, time, U_FIELD), max_nut_m2_s)
     out["time_s"] = float(time)
     return out

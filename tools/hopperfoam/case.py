@@ -14,7 +14,8 @@ import shutil
 from pathlib import Path
 
 from . import CASE_TEMPLATE, mesh
-from .layout import SCENE_JSON
+from .foam import run_step
+from .layout import CONSTANT_DIR, ORIG_DIR, SCENE_DICT, SCENE_JSON, SYSTEM_DIR
 from .records import CorruptRecord, read_json
 from .scene import CONVECTION_SCHEMES, Scene
 
@@ -126,10 +127,10 @@ def write(scene: Scene, out: Path) -> mesh.MeshReport:
                               "--force to replace it")
     out.mkdir(parents=True, exist_ok=True)
     try:
-        for part in ("0.orig", "constant", "system"):
+        for part in (ORIG_DIR, CONSTANT_DIR, SYSTEM_DIR):
             shutil.copytree(CASE_TEMPLATE / part, out / part)
         shutil.copy(CASE_TEMPLATE / "Allrun", out / "Allrun")
-        (out / "constant" / "sceneDict").write_text(scene_dict_text(scene))
+        (out / CONSTANT_DIR / SCENE_DICT).write_text(scene_dict_text(scene))
         (out / SCENE_JSON).write_text(json.dumps(scene.to_dict(), indent=2) + "\n")
         (out / f"{out.name}.foam").touch()  # ParaView opens the case through this file
         return mesh.build(scene, out)
@@ -151,3 +152,10 @@ def read_scene(case: Path) -> Scene:
                             "the case again (`hopperfoam case --force`)")
     return Scene.from_dict(data)
 
+
+
+def vtk(case: Path) -> None:
+    """VTK of the latest time of a case (foamToVTK), for a quick look in ParaView."""
+    read_scene(case)  # a hopperfoam case
+    log = run_step(case, ["foamToVTK", "-latestTime"], overwrite=True)
+    print(f"wrote {Path(case) / 'VTK'} (log: {log})")

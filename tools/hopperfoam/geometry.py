@@ -1,7 +1,10 @@
 """The silo profile in the (r, z) half-plane: corner points, blocks, grading.
 
 Plain functions over a :class:`~hopperfoam.scene.Geometry`; no gmsh here, so
-the numbers can be tested on their own.  z = 0 is the orifice plane.
+the numbers can be tested on their own.  z = 0 is the orifice plane.  The
+outline is the hopper shape's (:mod:`hopperfoam.shape`: ``shape.profile``),
+which also says what becomes of it -- revolved, for the conical hopper -- and
+holds the volumes, the wall radius r(z) and the mesh's share of the hopper.
 
 Block layout (all four-sided, so every block is a transfinite quad patch)::
 
@@ -25,8 +28,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-
-import numpy as np
 
 from .scene import Geometry
 
@@ -107,55 +108,3 @@ def profile(geo: Geometry, h0_m: float, growth: float, h_max_m: float) -> Profil
         vertical=graded_edge(Ht, h0_m, growth, h_max_m),
         tube=Grading(max(2, math.ceil(Lt / h0_m - 1e-9)), 1.0),
     )
-
-
-def full_volume_m3(geo: Geometry) -> float:
-    """Volume of the full (360 deg) domain: tube + hopper frustum + cylinder."""
-    R, Rs, Hc = geo.R_m, geo.Rs_m, geo.hopper_height_m
-    tube = math.pi * R**2 * geo.tube_length_m
-    frustum = math.pi * Hc * (R**2 + R * Rs + Rs**2) / 3.0
-    cylinder = math.pi * Rs**2 * geo.cylinder_height_m
-    return tube + frustum + cylinder
-
-
-def wedge_fraction(geo: Geometry) -> float:
-    """Fraction of the full circle that a planar-faced wedge mesh covers.
-
-    The revolved one-cell wedge has flat faces: its cross-section at any height
-    is a triangle of area r^2 sin(theta)/2, against pi r^2 for the circle.
-    Volumes and patch fluxes of the wedge are this fraction of the full silo's.
-    """
-    return math.sin(math.radians(geo.wedge_angle_deg)) / (2.0 * math.pi)
-
-
-def mesh_fraction(geo: Geometry, full_3d: bool) -> float:
-    """Fraction of the full silo a mesh covers: 1 in 3D, wedge_fraction for the wedge.
-    Patch fluxes and volumes of the mesh divided by it are those of the full silo."""
-    return 1.0 if full_3d else wedge_fraction(geo)
-
-
-def fill_volume_m3(geo: Geometry) -> float:
-    """Full-circle volume of the initial fill (orifice plane up to fill height)."""
-    R, Rs, Hc, zf = geo.R_m, geo.Rs_m, geo.hopper_height_m, geo.fill_m
-    frustum = math.pi * Hc * (R**2 + R * Rs + Rs**2) / 3.0
-    return frustum + math.pi * Rs**2 * (zf - Hc)
-
-
-def wall_radius_m(geo: Geometry, z_m) -> np.ndarray:
-    """Radius of the wall at height z (arrays welcome): R in the free-fall tube
-    (z < 0), the cone R + z tan(alpha) in the hopper, Rs in the cylinder."""
-    z = np.asarray(z_m, float)
-    if geo.alpha_deg >= 90.0:
-        above = np.full_like(z, geo.Rs_m)
-    else:
-        above = np.minimum(geo.R_m + np.maximum(z, 0.0) * math.tan(math.radians(geo.alpha_deg)),
-                           geo.Rs_m)
-    return np.where(z < 0.0, geo.R_m, above)
-
-
-def inside(geo: Geometry, r_m, z_m) -> np.ndarray:
-    """True where (r, z) lies in the fluid region of the profile (boundary included)."""
-    r, z = np.asarray(r_m, float), np.asarray(z_m, float)
-    eps = 1e-9
-    in_z = (z >= -geo.tube_length_m - eps) & (z <= geo.top_height_m + eps)
-    return in_z & (np.abs(r) <= wall_radius_m(geo, z) + eps)

@@ -23,13 +23,39 @@ W_CSV, W_PNG = "W_t.csv", "W_t.png"
 """W(t) and the discharged mass."""
 OUTLET_CSV, CENTRELINE_CSV, BED_CSV = "outlet_profile.csv", "centreline.csv", "bed_profiles.csv"
 """The steady-window profiles at the outlet, on the axis and across the bed."""
+OUTLET_PNG, CENTRELINE_PNG, BED_PNG = "outlet_profiles.png", "centreline.png", "bed_profiles.png"
+"""... and their figures."""
+FLOW_MAP_PNG = "flow_map.png"
+"""The steady-window speed over the (r, z) plane, stagnant cells marked."""
+
+# --- OpenFOAM's case structure, as the template (cases/silo) has it ---------------
+ORIG_DIR = "0.orig"
+"""The initial fields, restored to 0/ before each run."""
+SYSTEM_DIR, CONSTANT_DIR = "system", "constant"
+SCENE_DICT = "sceneDict"
+"""constant/sceneDict: the scene's values, included by every dictionary of the case."""
+MESH_MSH = "silo.msh"
+"""The gmsh mesh file gmshToFoam reads."""
+ALPHA_FIELD, U_FIELD = "alpha.particles", "U.particles"
+"""The solid fraction and the particle velocity."""
+ALPHA_MEAN, U_MEAN = "alpha.particlesMean", "U.particlesMean"
+"""Their means over each write interval (the intervalMeans function object)."""
 
 # --- OpenFOAM's output ----------------------------------------------------------
 SOLVER_LOG = "log.twoPhaseEulerFoam"
+POST_PROCESSING_DIR = "postProcessing"
+"""postProcessing/<function object>/<start time>/: the function objects' series."""
+FIELD_MIN_MAX_DAT = "fieldMinMax.dat"
+"""The alphaRange function object's file."""
 
 # --- folders beside or inside a case -------------------------------------------
 PREVIOUS_DIR = "previous"
 """<parent>/previous/<case>: the finished run `hopperfoam all --force` replaced."""
+JOB_SUFFIX = ".job.json"
+"""<parent>/<case>.job.json: the job (scene, parameters, restart choices) a driver
+hands the case's own process (hopperfoam.pipeline)."""
+LOG_SUFFIX = ".log"
+"""<parent>/<case>.log: that process's output."""
 CORRUPT_DIR = "corrupt"
 """<case>/corrupt/<time>: a time directory with an unreadable field, set aside."""
 

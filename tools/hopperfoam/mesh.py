@@ -1,12 +1,15 @@
-"""Axisymmetric wedge mesh of the silo with the gmsh Python API.
+"""The mesh of the silo with the gmsh Python API, made from the hopper shape's
+profile the way the shape says (:attr:`hopperfoam.shape.HopperShape.mesh_recipe`).
 
-Recipe: recombined quad surfaces of the profile in the x-z plane (three
+Recipe "wedge": recombined quad surfaces of the profile in the x-z plane (three
 transfinite blocks, or one unstructured quad-dominant surface for any angle),
-rotated by -theta/2 about z and revolved by theta with one layer; physical
-groups name every boundary and the volume; MSH 2.2 ASCII (the only format
-v1912's gmshToFoam reads); ``gmshToFoam``; patch types set in
-constant/polyMesh/boundary; ``checkMesh``. Cells touching the axis come out as
-prisms (collapsed hexes), as in blockMesh wedges: no axis patch."""
+rotated by -theta/2 about z and revolved by theta with one layer.  Recipe
+"revolution": the quad profile revolved through the full circle around an
+O-grid core.  Then physical groups name every boundary and the volume; MSH 2.2
+ASCII (the only format v1912's gmshToFoam reads); ``gmshToFoam``; patch types
+set in constant/polyMesh/boundary; ``checkMesh``. Cells of the wedge touching
+the axis come out as prisms (collapsed hexes), as in blockMesh wedges: no axis
+patch."""
 
 from __future__ import annotations
 
@@ -18,19 +21,31 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from . import MESH_SKELETON, foam
-from .geometry import Grading, full_volume_m3, graded_edge, mesh_fraction, profile
-from .layout import MESH_JSON, MESH_PNG
+from .geometry import Grading, graded_edge
+from .layout import CONSTANT_DIR, MESH_JSON, MESH_MSH, MESH_PNG, SYSTEM_DIR
 from .scene import Scene
+from .shape import HopperShape, shape_of
 
-PATCH_TYPES = {
+PROFILE_PATCH_TYPES = {
     "outlet": "patch",
     "top": "patch",
     "tubeWall": "wall",
     "hopperWall": "wall",
     "siloWall": "wall",
-    "front": "wedge",
-    "back": "wedge",
 }
+"""The patches of the profile's boundary curves, in every mesh."""
+RECIPE_PATCH_TYPES = {
+    "wedge": {"front": "wedge", "back": "wedge"},
+    "revolution": {},
+}
+"""The patches each recipe adds (the wedge's two planes)."""
+PATCH_TYPES = {**PROFILE_PATCH_TYPES, **RECIPE_PATCH_TYPES["wedge"]}
+"""The patches of a wedge mesh."""
+
+
+def patch_types(shape: HopperShape) -> dict[str, str]:
+    """The patches of the mesh of ``shape`` and their OpenFOAM types."""
+    return {**PROFILE_PATCH_TYPES, **RECIPE_PATCH_TYPES[shape.mesh_recipe.kind]}
 
 
 @dataclass
@@ -53,22 +68,26 @@ class MeshReport:
 
 
 def write_msh(scene: Scene, path: Path) -> None:
-    """Build the wedge with gmsh and write MSH 2.2 ASCII to ``path``."""
+    """Build the mesh of the scene's hopper shape with gmsh and write MSH 2.2 ASCII to ``path``."""
     import gmsh
 
+    shape = shape_of(scene.geometry, scene.numerics.mesh_3d)
+    recipe = shape.mesh_recipe
     gmsh.initialize(["-noenv"], readConfigFiles=False)
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.model.add("silo")
-        if scene.numerics.mesh_3d:
-            _full_3d(gmsh, scene)
+        if recipe.kind == "revolution":
+            _full_3d(gmsh, scene, shape)
             gmsh.model.mesh.generate(3)
             gmsh.model.mesh.removeDuplicateNodes()  # the 360 deg seam and the core interface
-        else:
+        elif recipe.kind == "wedge":
             profile_mesher = {"blocks": _block_profile, "quads": _quad_profile}[scene.numerics.mesher]
-            surfaces, patch_curves = profile_mesher(gmsh, scene)
-            _revolve(gmsh, surfaces, patch_curves, scene.geometry.wedge_angle_deg)
+            surfaces, patch_curves = profile_mesher(gmsh, scene, shape)
+            _revolve(gmsh, surfaces, patch_curves, recipe.angle_deg)
             gmsh.model.mesh.generate(3)
+        else:
+            raise ValueError(f"no gmsh recipe {recipe.kind!r} (the {shape.name} hopper's mesh)")
         gmsh.option.setNumber("Mesh.MshFileVersion", 2.2)
         gmsh.option.setNumber("Mesh.Binary", 0)
         gmsh.option.setNumber("Mesh.SaveAll", 0)
@@ -77,11 +96,12 @@ def write_msh(scene: Scene, path: Path) -> None:
         gmsh.finalize()
 
 
-def _block_profile(gmsh, scene: Scene) -> tuple[list[int], dict[str, list[int]]]:
+def _block_profile(gmsh, scene: Scene, shape: HopperShape
+                   ) -> tuple[list[int], dict[str, list[int]]]:
     """Three transfinite quad blocks (tube, core r < R, outer r > R), graded
     from the orifice edge; orthogonal at 90 deg (see geometry.py)."""
     geo, num = scene.geometry, scene.numerics
-    prof = profile(geo, scene.h0_m, num.growth, num.max_cell_over_Rs * geo.Rs_m)
+    prof = shape.profile(scene.h0_m, num.growth, num.max_cell_over_Rs * geo.Rs_m)
     g = gmsh.model.geo
     p = {k: g.addPoint(r, 0.0, z) for k, (r, z) in prof.points.items()}
 
@@ -119,7 +139,7 @@ def _block_profile(gmsh, scene: Scene) -> tuple[list[int], dict[str, list[int]]]
     return surfaces, patches
 
 
-def _quad_profile(gmsh, scene: Scene, core_r_m: float = 0.0
+def _quad_profile(gmsh, scene: Scene, shape: HopperShape, core_r_m: float = 0.0
                   ) -> tuple[list[int], dict[str, list[int]]]:
     """One unstructured, recombined (quad-dominant) surface for any angle.
 
@@ -136,7 +156,7 @@ def _quad_profile(gmsh, scene: Scene, core_r_m: float = 0.0
     geo, num = scene.geometry, scene.numerics
     h0 = scene.h0_m
     h_max = num.max_cell_over_Rs * geo.Rs_m
-    prof = profile(geo, h0, num.growth, h_max)
+    prof = shape.profile(h0, num.growth, h_max)
     g = gmsh.model.geo
     pts = dict(prof.points)
     if core_r_m > 0:
@@ -195,7 +215,7 @@ def core_layers(scene: Scene) -> tuple[tuple[float, int], Grading]:
     return (z_mid, lower), upper
 
 
-def _full_3d(gmsh, scene: Scene) -> None:
+def _full_3d(gmsh, scene: Scene, shape: HopperShape) -> None:
     """The full silo: the quad profile for r > R/2 revolved in four quarters,
     around an O-grid core r < R/2 (a square with corners on the axes and four
     ring blocks, all transfinite) extruded along z with the profile's core
@@ -206,7 +226,7 @@ def _full_3d(gmsh, scene: Scene) -> None:
     r_core = 0.5 * geo.R_m
     n_phi = max(8, math.ceil(0.5 * math.pi * geo.R_m / h0))  # cells per quarter
     g = gmsh.model.geo
-    [profile_surface], patch_curves = _quad_profile(gmsh, scene, core_r_m=r_core)
+    [profile_surface], patch_curves = _quad_profile(gmsh, scene, shape, core_r_m=r_core)
 
     lateral: dict[str, list[int]] = {name: [] for name in patch_curves}
     volumes: list[int] = []
@@ -289,21 +309,19 @@ def _revolve(gmsh, surfaces: list[int], patch_curves: dict[str, list[int]],
 def build(scene: Scene, case: Path) -> MeshReport:
     """Write constant/polyMesh of ``case`` for ``scene`` and check it."""
     case = Path(case)
-    (case / "system").mkdir(parents=True, exist_ok=True)
+    (case / SYSTEM_DIR).mkdir(parents=True, exist_ok=True)
     for skeleton in MESH_SKELETON.iterdir():
-        if not (case / "system" / skeleton.name).exists():
-            shutil.copy(skeleton, case / "system" / skeleton.name)
-    msh = case / "silo.msh"
+        if not (case / SYSTEM_DIR / skeleton.name).exists():
+            shutil.copy(skeleton, case / SYSTEM_DIR / skeleton.name)
+    shape = shape_of(scene.geometry, scene.numerics.mesh_3d)
+    msh = case / MESH_MSH
     write_msh(scene, msh)
     foam.run_step(case, ["gmshToFoam", msh.name], overwrite=True)
-    set_patch_types(case, full_3d=scene.numerics.mesh_3d)
+    set_patch_types(case, patch_types(shape))
     log = foam.run_step(case, ["checkMesh", "-constant"], overwrite=True)
     geo = scene.geometry
-    report = parse_check_mesh(
-        log.read_text(),
-        analytic_volume_m3=full_volume_m3(geo) * mesh_fraction(geo, scene.numerics.mesh_3d),
-        h0_m=scene.h0_m,
-    )
+    report = parse_check_mesh(log.read_text(), analytic_volume_m3=shape.mesh_volume_m3,
+                              h0_m=scene.h0_m)
     report.write(case / MESH_JSON)
     plot_profile(msh, case / MESH_PNG, scene.name)
     if not report.mesh_ok:
@@ -359,12 +377,12 @@ def plot_profile(msh: Path, png: Path, title: str) -> int:
     return cells
 
 
-def set_patch_types(case: Path, full_3d: bool = False) -> None:
-    """Give gmshToFoam's patches their types; drop empty leftovers (defaultFaces)."""
-    expected = {k: v for k, v in PATCH_TYPES.items() if not (full_3d and v == "wedge")}
+def set_patch_types(case: Path, expected: dict[str, str] = PATCH_TYPES) -> None:
+    """Give gmshToFoam's patches their ``expected`` types (patch name -> type); drop
+    empty leftovers (defaultFaces)."""
     from PyFoam.RunDictionary.ParsedParameterFile import ParsedBoundaryDict
 
-    boundary = ParsedBoundaryDict(str(Path(case) / "constant" / "polyMesh" / "boundary"))
+    boundary = ParsedBoundaryDict(str(Path(case) / CONSTANT_DIR / "polyMesh" / "boundary"))
     for name in list(boundary.content):
         patch = boundary[name]
         if int(patch["nFaces"]) == 0:

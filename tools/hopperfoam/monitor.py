@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .layout import VERDICT_JSON
+from .layout import ALPHA_FIELD, VERDICT_JSON
 from .records import write_json
 
 
@@ -121,7 +121,7 @@ class Monitor:
             t, name = float(m.group(1)), m.group(2)
             lo, hi, where_hi, where_lo = float(m.group(3)), float(m.group(5)), m.group(6), m.group(4)
             self.time_s = max(self.time_s, t)
-            if name == "alpha.particles":
+            if name == ALPHA_FIELD:
                 v = self._alpha_check(lo, hi, where_lo if lo < -lim.alpha_tol else where_hi)
             elif name == "mag(U.particles)":
                 v = self._max_check(name, hi, lim.U_max_m_s, "m/s", where_hi)
@@ -136,19 +136,19 @@ class Monitor:
     def mass_drift(self, error: float) -> Verdict | None:
         if abs(error) > self.limits.mass_tol:
             return self._diverge(f"solids mass balance off by {error:.2e} "
-                                 f"(limit {self.limits.mass_tol:g})", "alpha.particles")
+                                 f"(limit {self.limits.mass_tol:g})", ALPHA_FIELD)
         return None
 
     # -- rules ---------------------------------------------------------------
     def _alpha_check(self, lo: float, hi: float, where: str) -> Verdict | None:
         lim = self.limits
         if not (math.isfinite(lo) and math.isfinite(hi)):
-            return self._diverge("alpha.particles is NaN/Inf", "alpha.particles", where)
+            return self._diverge("alpha.particles is NaN/Inf", ALPHA_FIELD, where)
         if lo < -lim.alpha_tol or hi > lim.phi_max + lim.alpha_tol:
             return self._diverge(
                 f"alpha.particles left [{-lim.alpha_tol:g}, phi_max + {lim.alpha_tol:g} = "
                 f"{lim.phi_max + lim.alpha_tol:g}]: min {lo:.4g}, max {hi:.4g}",
-                "alpha.particles", where)
+                ALPHA_FIELD, where)
         return None
 
     def _max_check(self, name: str, value: float, limit: float, unit: str,

@@ -13,8 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import profiles
+from . import profiles, records
 from .reference import PHI_BULK, W90_G_S, W90_R_M  # PHI_BULK: Beverloo's rho_B = rho_p phi_B
+from .scene import Material
 
 SEED_BEVERLOO = (0.58, 1.5)
 SEED_MANKOC = (0.561, 0.578, 0.358)
@@ -159,3 +160,17 @@ def plot(rows: list[dict], fit: dict, path: Path, d_p_m: float, rho_p_kg_m3: flo
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def write_report(cases, csv_path: Path, png: Path, title: str, command: str) -> bool:
+    """The flat silo over the orifice radius: table (CSV + markdown with the command
+    and the Beverloo / Mankoc fits) and figure; True if every case finished."""
+    mat = Material()
+    rows = table(cases)
+    fit = fits(rows, mat.d_p_m, mat.rho_p_kg_m3)
+    csv_path.parent.mkdir(parents=True, exist_ok=True)
+    records.write_csv(rows, csv_path, FIELDS)
+    write_markdown(rows, fit, csv_path.with_suffix(".md"), command)
+    plot(rows, fit, png, mat.d_p_m, mat.rho_p_kg_m3, title)
+    print(csv_path.with_suffix(".md").read_text())
+    return all(r["status"] == "done" for r in rows)

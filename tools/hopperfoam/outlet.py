@@ -8,6 +8,8 @@ From the steady-window means of phi and U (:mod:`hopperfoam.sampling`):
   convective acceleration a_z = v_z dv_z/dz and gamma both ways (the
   integral of a_z/g dz/R, and v_c^2/(2 g R));
 - the flow-rate law (Eq. 7) from the fits against the W measured at the outlet;
+  the orifice integrals are the hopper shape's (:mod:`hopperfoam.shape`), as are
+  the wall r(z), the reduction of the cells to the (r, z) plane and the volume weight;
 - Nedderman-Tuzun Gaussian fits of v_z(r) at z = 2, 3, 5 and 10 R (B(z));
 - the stagnant zone: cells slower than STAGNANT_FRACTION of the centreline
   speed at their height, touching the wall -> funnel flow, else mass flow.
@@ -22,14 +24,24 @@ import csv
 import math
 import sys
 from dataclasses import dataclass, field
-from functools import partial
 from pathlib import Path
 
 import numpy as np
 
-from . import geometry, profiles, sampling
-from .layout import BED_CSV, CENTRELINE_CSV, OUTLET_CSV
+from . import profiles, sampling
+from .layout import (
+    ALPHA_MEAN,
+    BED_CSV,
+    BED_PNG,
+    CENTRELINE_CSV,
+    CENTRELINE_PNG,
+    FLOW_MAP_PNG,
+    OUTLET_CSV,
+    OUTLET_PNG,
+    U_MEAN,
+)
 from .scene import Scene
+from .shape import HopperShape, shape_of
 
 N_OUTLET = 40
 """Outlet samples, r/R = 0, 1/40, ..., 39/40 (the rim itself is the wall)."""
@@ -56,10 +68,14 @@ class FlowAnalysis:
 
 
 def analyze_fields(scene: Scene, centres_m: np.ndarray, alpha: np.ndarray, U_m_s: np.ndarray,
-                   W_measured_kg_s: float) -> FlowAnalysis:
+                   W_measured_kg_s: float, shape: HopperShape | None = None) -> FlowAnalysis:
+    """The analysis of cell values (``centres_m`` as the mesh holds them); ``shape``
+    defaults to the scene's (:func:`hopperfoam.shape.shape_of`)."""
     geo = scene.geometry
+    shape = shape_of(geo, scene.numerics.mesh_3d) if shape is None else shape
     R, rho = geo.R_m, scene.material.rho_p_kg_m3
-    plane = sampling.plane_field(centres_m, alpha, U_m_s, inside=partial(geometry.inside, geo))
+    plane = sampling.plane_field(centres_m, alpha, U_m_s, inside=shape.inside,
+                                 to_plane=shape.to_plane)
 
     # -- outlet plane, interpolated from the points over the orifice and in the
     # tube only (r <= R), as OpenFOAM interpolates the orifice faces from the
@@ -96,11 +112,12 @@ def analyze_fields(scene: Scene, centres_m: np.ndarray, alpha: np.ndarray, U_m_s
 
     # -- the flow-rate law against the measurement
     try:
-        W7 = profiles.eq7_W_kg_s(rho, gam.gamma_integral, fp.c, fv.exponent, fp.exponent, R)
+        W7 = shape.eq7_W_kg_s(rho, gam.gamma_integral, fp.c, fv.exponent, fp.exponent)
     except ValueError:  # gamma < 0: the centreline decelerates towards the orifice
         W7 = math.nan
-    W7_vc = math.pi * R**2 * rho * fp.c * abs(fv.c) / (1.0 + fv.exponent + fp.exponent)
-    W_sampled = _disc_flux_kg_s(r[ok], outlet["phi"][ok], outlet["v_z_m_s"][ok], rho, R, fv, fp)
+    W7_vc = shape.self_similar_flux_kg_s(rho, fp.c, abs(fv.c), fv.exponent, fp.exponent)
+    W_sampled = _orifice_flux_kg_s(shape, r[ok], outlet["phi"][ok], outlet["v_z_m_s"][ok], rho,
+                                   R, fv, fp)
 
     # -- Nedderman-Tuzun in the bed
     bed = []
@@ -108,7 +125,7 @@ def analyze_fields(scene: Scene, centres_m: np.ndarray, alpha: np.ndarray, U_m_s
         zz = zr * R
         if zz > 0.9 * surface:
             continue
-        rw = float(geometry.wall_radius_m(geo, zz))
+        rw = float(shape.wall_radius_m(zz))
         rr = rw * np.arange(41) / 41
         vz = plane("v_z", rr, zz)
         good = np.isfinite(vz)
@@ -130,7 +147,7 @@ def analyze_fields(scene: Scene, centres_m: np.ndarray, alpha: np.ndarray, U_m_s
         return np.abs(plane("speed", 0.0, np.asarray(zq, float)))
 
     flow = profiles.classify_flow(plane.r_m[in_bed], plane.z_m[in_bed], speed[in_bed],
-                                  partial(geometry.wall_radius_m, geo), centre_speed,
+                                  shape.wall_radius_m, centre_speed,
                                   fraction=STAGNANT_FRACTION)
     stagnant = np.zeros(plane.r_m.size, bool)
     stagnant[in_bed] = profiles.stagnant_mask(speed[in_bed], centre_speed(plane.z_m[in_bed]),
@@ -146,7 +163,7 @@ def analyze_fields(scene: Scene, centres_m: np.ndarray, alpha: np.ndarray, U_m_s
         "gamma_integral": gam.gamma_integral, "gamma_vc": gam.gamma_vc,
         "gamma_rel_diff": gam.rel_diff, "v_c_axis_m_s": gam.v_c_m_s,
         "bed_surface_m": surface,
-        "phi_bulk": bulk_solid_fraction(plane, geo, surface),
+        "phi_bulk": bulk_solid_fraction(plane, shape, surface),
         "W_eq7_kg_s": W7, "W_eq7_over_measured": W7 / W_measured_kg_s,
         "W_eq7_vc_kg_s": W7_vc, "W_eq7_vc_over_measured": W7_vc / W_measured_kg_s,
         "W_sampled_kg_s": W_sampled, "W_sampled_over_measured": W_sampled / W_measured_kg_s,
@@ -164,10 +181,12 @@ BULK_MARGIN_M = 0.02
 """The bulk solid fraction is taken this far clear of the hopper top and the bed surface."""
 
 
-def bulk_solid_fraction(plane: sampling.PlaneField, geo, surface_m: float) -> float:
-    """Volume mean of the time-averaged phi in the silo's cylinder, BULK_MARGIN_M
-    clear of the hopper top and of the bed surface (what seed 002's phi_b =
-    0.62 +- 0.02 describes); NaN where the bed is too shallow for that."""
+def bulk_solid_fraction(plane: sampling.PlaneField, shape: HopperShape, surface_m: float) -> float:
+    """Volume mean (the shape's volume weight) of the time-averaged phi in the
+    silo's cylinder, BULK_MARGIN_M clear of the hopper top and of the bed surface
+    (what seed 002's phi_b = 0.62 +- 0.02 describes); NaN where the bed is too
+    shallow for that."""
+    geo = shape.geometry
     z0, z1 = geo.hopper_height_m + BULK_MARGIN_M, surface_m - BULK_MARGIN_M
     if z1 <= z0:
         return math.nan
@@ -183,16 +202,17 @@ def bulk_solid_fraction(plane: sampling.PlaneField, geo, surface_m: float) -> fl
     ok = np.isfinite(phi)
     if not ok.any():
         return math.nan
-    return float(np.sum(phi[ok] * r[ok]) / np.sum(r[ok]))  # axisymmetric volume weight r
+    w = shape.volume_weight(r)
+    return float(np.sum(phi[ok] * w[ok]) / np.sum(w[ok]))
 
 
-def _disc_flux_kg_s(r, phi, v_z, rho, R, fv, fp) -> float:
-    """Integral of rho phi |v_z| 2 pi r dr of the samples, the last bit to the
-    rim from the fitted profiles (which vanish there)."""
-    inner = profiles.W_from_profiles_kg_s(r, v_z, phi, rho)
+def _orifice_flux_kg_s(shape: HopperShape, r, phi, v_z, rho, R, fv, fp) -> float:
+    """The shape's orifice flux of the samples, the last bit to the rim from the
+    fitted profiles (which vanish there)."""
+    inner = shape.orifice_flux_kg_s(r, v_z, phi, rho)
     rt = np.linspace(r[-1], R * (1 - 1e-9), 50)  # the rim itself (u = 0) is left out
     u = np.clip(1.0 - (rt / R) ** 2, 0.0, None)
-    tail = profiles.W_from_profiles_kg_s(rt, fv.c * u**fv.exponent, fp.c * u**fp.exponent, rho)
+    tail = shape.orifice_flux_kg_s(rt, fv.c * u**fv.exponent, fp.c * u**fp.exponent, rho)
     return inner + tail
 
 
@@ -202,8 +222,8 @@ def analyze(case: Path, scene: Scene, window_s: tuple[float, float],
     case = Path(case)
     means, n_intervals, gap_s = sampling.window_mean(
         case, *window_s, interval_s=scene.run.write_interval_s)
-    flow = analyze_fields(scene, sampling.cell_centres(case), means["alpha.particlesMean"],
-                          means["U.particlesMean"], W_measured_kg_s)
+    flow = analyze_fields(scene, sampling.cell_centres(case), means[ALPHA_MEAN],
+                          means[U_MEAN], W_measured_kg_s)
     flow.keys["profile_intervals"] = n_intervals
     flow.keys["profile_uncovered_s"] = gap_s
     if gap_s > 0:
@@ -227,10 +247,6 @@ def _write_table(path: Path, cols: dict[str, np.ndarray]) -> None:
             w.writerow([f"{v:.8g}" for v in row])
 
 
-OUTLET_PNG = "outlet_profiles.png"
-CENTRELINE_PNG = "centreline.png"
-BED_PNG = "bed_profiles.png"
-FLOW_MAP_PNG = "flow_map.png"
 
 
 def plot(flow: FlowAnalysis, case: Path, title: str) -> list[Path]:
@@ -301,7 +317,7 @@ def plot(flow: FlowAnalysis, case: Path, title: str) -> list[Path]:
         fig.tight_layout()
         written.append(_save(fig, case / BED_PNG))
 
-    if flow.plane is not None:
+    if flow.plane is not None and flow.stagnant is not None:
         p = flow.plane
         dense = p.values["phi"] > 0.05  # the solids, not the air above the bed
         fig, ax = plt.subplots(figsize=(4.5, 7))

@@ -43,7 +43,7 @@ _U_MIN = 1e-9  # points with 1 - (r/R)^2 at or below this are left out of the pr
 
 def _arrays(min_points: int, **named) -> list[np.ndarray]:
     """Each keyword as a finite 1-D float array; all of one length >= ``min_points``."""
-    out = []
+    out: list[np.ndarray] = []
     for name, x in named.items():
         a = np.asarray(x, dtype=float).ravel()
         if a.size < min_points:

@@ -63,3 +63,15 @@ def write_json(path: Path, data: dict) -> None:
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps(strict(data), indent=2, allow_nan=False) + "\n")
     tmp.replace(path)
+
+
+def write_csv(rows: list[dict], path: Path, fields: list[str]) -> None:
+    """Rows as CSV with the columns ``fields`` (other keys left out), floats with 6
+    significant digits."""
+    import csv
+
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})

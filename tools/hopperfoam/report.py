@@ -2,7 +2,9 @@
 
 Reads the case's time series (:mod:`hopperfoam.series`), applies the rules of
 :mod:`hopperfoam.analysis`, and writes what a user reads.  Fluxes and volumes
-of the mesh (wedge or 3D) are scaled to the full silo by 1 / mesh_fraction.
+of the mesh are scaled to the whole hopper by its shape (``shape.to_full``,
+:mod:`hopperfoam.shape`), which also gives the fill volume; results.json names
+the shape (``hopper_shape``).
 """
 
 from __future__ import annotations
@@ -19,8 +21,8 @@ from . import REPO, outlet, series
 from .analysis import batch_means, cumulative, solids_balance, steady_window
 from .cap import case_cap_stats
 from .case import read_scene
-from .geometry import fill_volume_m3, mesh_fraction
 from .layout import (
+    ALPHA_FIELD,
     MESH_JSON,
     PARAMETERS_JSON,
     RESULTS_JSON,
@@ -35,6 +37,7 @@ from .records import CorruptRecord, read_json
 from .reference import measured_W_g_s
 from .run import RUN_JSON, RUN_KEYS, RunError
 from .scene import WALL_MODELS
+from .shape import shape_of
 
 
 def analyze(case: Path) -> dict:
@@ -51,7 +54,8 @@ def analyze(case: Path) -> dict:
     if run["status"] == "failed":
         raise RunError(f"the run in {case} failed ({run['reason']}): no result to analyze")
 
-    to_full = 1.0 / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
+    shape = shape_of(scene.geometry, scene.numerics.mesh_3d)
+    to_full = shape.to_full
     rho = scene.material.rho_p_kg_m3
     t, out_flux = series.patch_flux(case, SOLIDS_OUTLET)
     t_top, top_flux = series.patch_flux(case, SOLIDS_TOP)
@@ -68,14 +72,14 @@ def analyze(case: Path) -> dict:
         )
 
     balance, discharged = solids_balance(t, W, t_top, top_flux * to_full, inv * rho * to_full)
-    fill_analytic_kg = scene.granular.phi_0 * rho * fill_volume_m3(scene.geometry)
+    fill_analytic_kg = scene.granular.phi_0 * rho * shape.fill_volume_m3()
     retries = run.get("retries", [])
     inside = [x["crash_s"] for x in retries if x.get("crash_s", -1.0) >= window.t_start_s]
     if inside:
         window.steady = False
         window.reason = (f"crash restart(s) at t = {', '.join(f'{s:.3g}' for s in inside)} s "
                          "inside the window" + (f"; {window.reason}" if window.reason else ""))
-    alpha = series.field_min_max(case, "alpha.particles")
+    alpha = series.field_min_max(case, ALPHA_FIELD)
     speed = series.field_min_max(case, "mag(U.particles)")
     mesh_report = json.loads((case / MESH_JSON).read_text())
 
@@ -87,6 +91,7 @@ def analyze(case: Path) -> dict:
         "level": scene.numerics.level,
         "mesher": scene.numerics.mesher,
         "mesh_3d": scene.numerics.mesh_3d,
+        "hopper_shape": shape.name,
         "W_kg_s": window.W_kg_s,
         "W_err_kg_s": window.W_err_kg_s,
         "W_g_s": 1e3 * window.W_kg_s,

@@ -24,21 +24,25 @@ from pathlib import Path
 from . import faults, foam, monitor, series
 from .analysis import steady_window
 from .case import read_scene
-from .geometry import mesh_fraction
 from .layout import (
     ALPHA_RANGE,
     CORRUPT_DIR,
+    FIELD_MIN_MAX_DAT,
+    ORIG_DIR,
+    POST_PROCESSING_DIR,
     PREVIOUS_DIR,
     RESULTS_JSON,
     RUN_JSON,
     SOLIDS_OUTLET,
     SOLVER_LOG,
+    SYSTEM_DIR,
     W_CSV,
     W_PNG,
 )
-from .mesh import PATCH_TYPES
+from .mesh import PROFILE_PATCH_TYPES
 from .records import CorruptRecord, read_json, write_json
 from .series import time_dirs
+from .shape import shape_of
 
 RUN_KEYS = ("status", "reason", "solver", "wall_time_s", "sim_time_s", "time_steps")
 """What a run.json must hold to be one."""
@@ -83,7 +87,7 @@ def set_stop_at(case: Path, value: str) -> None:
     expand the #include of sceneDict into the file.  Written to a temporary
     file and renamed, so the solver never reads half a file.
     """
-    _edit_entries(Path(case) / "system" / "controlDict",
+    _edit_entries(Path(case) / SYSTEM_DIR / "controlDict",
                   [("stopAt", _STOP_AT, f"stopAt          {value};")])
 
 
@@ -111,15 +115,15 @@ def prepare(case: Path) -> None:
             "run `hopperfoam clean DIR` first, or create a new case"
         )
     shutil.rmtree(case / "0", ignore_errors=True)
-    shutil.copytree(case / "0.orig", case / "0")
+    shutil.copytree(case / ORIG_DIR, case / "0")
     foam.run_step(case, ["setFields"], overwrite=True)
     if scene.run.start_from:
         source, t_source = developed_source(scene)
         # same domain, same patch names, but gmsh may order the patches differently
         # from mesh to mesh, which -consistent refuses: map them by name (the wedge
         # planes are constraints, mapped with the cells)
-        names = [n for n, kind in PATCH_TYPES.items() if kind != "wedge"]
-        (case / "system" / "mapFieldsDict").write_text(
+        names = list(PROFILE_PATCH_TYPES)
+        (case / SYSTEM_DIR / "mapFieldsDict").write_text(
             "FoamFile { version 2.0; format ascii; class dictionary; object mapFieldsDict; }\n"
             "// written by hopperfoam run.prepare (run.start_from): patches mapped by name\n"
             f"patchMap ( {' '.join(f'{n} {n}' for n in names)} );\ncuttingPatches ( );\n")
@@ -219,7 +223,7 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
         command = [foam.require("mpirun", env), "-np", str(rc.n_procs), exe, "-parallel"]
         env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     log = case / SOLVER_LOG
-    to_full = 1.0 / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
+    to_full = shape_of(scene.geometry, scene.numerics.mesh_3d).to_full
     co = (scene.numerics.max_co, scene.numerics.max_alpha_co)
 
     t_wall0 = time.monotonic()
@@ -242,7 +246,7 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
             break
         if len(retries) >= rc.crash_retries:
             break
-        if fault.kind == "corrupt":
+        if fault.kind == "corrupt" and fault.file is not None:
             set_aside = _set_aside_time(case, fault.file)
             restart = latest_complete_time(case, parallel=rc.n_procs > 1) or case / "0"
             discard_output_from(case, float(restart.name), f"attempt{len(retries) + 1}")
@@ -413,11 +417,11 @@ def _verdict(case: Path, status: str, reason: str, mon: monitor.Monitor, retries
 
 def _min_max_tail(case: Path, current):
     """A Tail on the newest fieldMinMax.dat (a restart opens a new start-time folder)."""
-    root = case / "postProcessing" / ALPHA_RANGE
+    root = case / POST_PROCESSING_DIR / ALPHA_RANGE
     if not root.is_dir():
         return current
     starts = sorted((d for d in root.iterdir() if d.is_dir()), key=lambda d: float(d.name))
-    path = starts[-1] / "fieldMinMax.dat" if starts else None
+    path = starts[-1] / FIELD_MIN_MAX_DAT if starts else None
     if path is None or (current is not None and current.path == path):
         return current
     return monitor.Tail(path)
@@ -440,7 +444,7 @@ def set_courant(case: Path, max_co: float, max_alpha_co: float) -> None:
     re-reads (runTimeModifiable).  Not in constant/sceneDict: every dictionary
     includes that file, and an edit of it made the solver re-read
     turbulenceProperties at every later step.  sceneDict keeps the scene's values."""
-    _edit_entries(Path(case) / "system" / "controlDict",
+    _edit_entries(Path(case) / SYSTEM_DIR / "controlDict",
                   [(name, _COURANT[name], lambda m, v=value, k=name: f"{k}{m.group(1)}{v:g};")
                    for name, value in (("maxCo", max_co), ("maxAlphaCo", max_alpha_co))])
 
@@ -449,7 +453,7 @@ def discard_output_from(case: Path, t_s: float, tag: str) -> None:
     """Move the function-object output that starts at or after ``t_s`` aside
     (postProcessing.discarded/<tag>/...): a restart from ``t_s`` writes its own,
     and OpenFOAM would otherwise open a second file beside the old one."""
-    root = Path(case) / "postProcessing"
+    root = Path(case) / POST_PROCESSING_DIR
     if not root.is_dir():
         return
     for fo in root.iterdir():
@@ -626,7 +630,7 @@ def clean(case: Path) -> None:
     read_scene(case)  # refuse to clean a directory that is not a hopperfoam case
     for d in time_dirs(case) + list(case.glob("processor*")):
         shutil.rmtree(d)
-    for name in ("postProcessing", "postProcessing.discarded"):
+    for name in (POST_PROCESSING_DIR, "postProcessing.discarded"):
         shutil.rmtree(case / name, ignore_errors=True)
     for f in list(case.glob("log.*")) + [case / RUN_JSON, case / RESULTS_JSON,
                                           case / W_CSV, case / W_PNG]:

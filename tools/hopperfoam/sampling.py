@@ -10,13 +10,14 @@ Fields are read with PyFoam at the cell centres OpenFOAM writes
 (``writeCellCentres``), together with their face values on the walls (so the
 interpolation reaches the walls: without them the half cell next to the slip
 wall of the free-fall tube, 12 % of its area at the coarse level, is lost).
-Every case is reduced to the (r, z) half-plane: a wedge already is one; the
-cells of a 3D case that share an (r, z) position (the azimuthal copies of the
-revolved profile) are averaged, which is the azimuthal average. The points are
-mirrored about the axis (an axisymmetric field is even in r, its radial velocity
-odd), so the axis lies inside the data, and interpolated linearly on their
-Delaunay triangulation (matplotlib.tri); triangles whose centroid lies outside
-the silo are masked, so no value is made up across a wall."""
+Every case is reduced to the (r, z) half-plane by its hopper shape
+(``shape.to_plane``; for the axisymmetric hopper a wedge already is the plane,
+the cells of a 3D case that share an (r, z) position -- the azimuthal copies of
+the revolved profile -- are averaged, which is the azimuthal average). The
+points are mirrored about the axis (a symmetric field is even in r, its radial
+velocity odd), so the axis lies inside the data, and interpolated linearly on
+their Delaunay triangulation (matplotlib.tri); triangles whose centroid lies
+outside the silo are masked, so no value is made up across a wall."""
 
 from __future__ import annotations
 
@@ -28,9 +29,11 @@ from typing import Callable
 import numpy as np
 
 from . import foam
+from .layout import ALPHA_MEAN, U_MEAN
 from .series import read_field, time_dirs
+from .shape import axisymmetric_plane
 
-MEAN_FIELDS = ("alpha.particlesMean", "U.particlesMean")
+MEAN_FIELDS = (ALPHA_MEAN, U_MEAN)
 """Written by the intervalMeans function object at every write time."""
 WALLS = ("tubeWall", "hopperWall", "siloWall")
 """Patches whose face values join the cell values (the mesh's walls)."""
@@ -87,12 +90,15 @@ def window_mean(case: Path, t_start_s: float, t_end_s: float,
            if math.isfinite(interval_s) else 0.0)
     out: dict[str, np.ndarray] = {}
     for name in names:
-        acc = None
+        acc: np.ndarray | None = None
         for (_, d), wk in zip(dirs, w):
             if wk == 0:
                 continue
             v = wk * read_field(case, d, name, WALLS)
             acc = v if acc is None else acc + v
+        if acc is None:
+            raise ValueError(f"{case}: no written time of {name} falls in the window "
+                             f"{t_start_s:g}-{t_end_s:g} s")
         out[name] = acc
     return out, int(np.count_nonzero(w)), gap
 
@@ -146,16 +152,16 @@ class PlaneField:
 
 
 def plane_field(centres_m: np.ndarray, alpha: np.ndarray, U: np.ndarray,
-                inside: Callable | None = None, decimals: int = 6) -> PlaneField:
-    """phi, v_z, v_r and |v| on the (r, z) plane from cell values of a wedge or a 3D case.
+                inside: Callable | None = None, decimals: int = 6,
+                to_plane: Callable = axisymmetric_plane) -> PlaneField:
+    """phi, v_z, v_r and |v| on the (r, z) plane from cell values of a mesh.
 
-    Cells at the same (r, z) (rounded to ``decimals`` digits in metres, 1 um:
-    the azimuthal copies of a revolved mesh) are averaged: the azimuthal mean.
+    ``to_plane(centres, U) -> (r, z, v_r)`` is the hopper shape's reduction
+    (``shape.to_plane``; axisymmetric by default).  Cells at the same (r, z)
+    (rounded to ``decimals`` digits in metres, 1 um: the azimuthal copies of a
+    revolved mesh) are averaged: the azimuthal mean.
     """
-    x, y, z = centres_m[:, 0], centres_m[:, 1], centres_m[:, 2]
-    r = np.hypot(x, y)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        v_r = np.where(r > 0, (x * U[:, 0] + y * U[:, 1]) / r, 0.0)
+    r, z, v_r = to_plane(centres_m, U)
     cols = {"phi": alpha, "v_z": U[:, 2], "v_r": v_r, "speed": np.linalg.norm(U, axis=1)}
     key = np.round(np.column_stack([r, z]), decimals)
     uniq, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)

@@ -29,7 +29,7 @@ class Geometry:
     """Cylindrical silo on a conical hopper, axisymmetric about z.
 
     z is measured up from the orifice plane.  Below the orifice a short
-    free-fall tube of radius R ends in the ``outlet`` patch (see README).
+    free-fall tube of radius R ends in the ``outlet`` patch (see validation/README.md).
     """
 
     alpha_deg: float = 90.0
@@ -115,7 +115,7 @@ class Material:
 
     d_p_m: float = 1.0e-3
     rho_p_kg_m3: float = 2500.0
-    """Soda-lime glass; seed 002 gives no density (an assumption, see README)."""
+    """Soda-lime glass; seed 002 gives no density (an assumption, see validation/README.md)."""
     e_n: float = 0.97
     """Normal coefficient of restitution of particle collisions."""
     friction_angle_deg: float = 30.0
@@ -558,6 +558,11 @@ class RunControl:
         return self.steady_min_window_developed_s if self.start_from else self.steady_min_window_s
 
 
+GROUPS: dict[str, type] = {"geometry": Geometry, "material": Material, "granular": Granular,
+                           "numerics": Numerics, "run": RunControl}
+"""The scene's groups (its fields) and their dataclasses."""
+
+
 @dataclass(frozen=True)
 class Scene:
     geometry: Geometry = field(default_factory=Geometry)
@@ -612,8 +617,7 @@ class Scene:
     def from_dict(cls, data: dict) -> "Scene":
         parts = {}
         for f in dataclasses.fields(cls):
-            sub_cls = {"geometry": Geometry, "material": Material, "granular": Granular,
-                       "numerics": Numerics, "run": RunControl}[f.name]
+            sub_cls = GROUPS[f.name]
             parts[f.name] = sub_cls(**typed_values(f.name, sub_cls, data.get(f.name, {})))
         return cls(**parts)
 
@@ -685,7 +689,7 @@ def load_parameter_set(path: Path | str | None) -> dict[str, dict]:
     path = Path(path)
     if not path.exists():
         raise SceneError(f"--calibration {path}: no such file (run `hopperfoam calibrate`, "
-                         "or pass --calibration none)")
+                         "or leave --calibration out for the defaults)")
     data = read_toml(path, "--calibration")
     granular = data.get("granular", {})
     if not isinstance(granular, dict):
@@ -693,7 +697,7 @@ def load_parameter_set(path: Path | str | None) -> dict[str, dict]:
     if not granular and not data.get("calibration") and not data.get("rejected"):
         raise SceneError(f"{path}: no [granular] table (the calibrated parameters), only "
                          f"{', '.join(f'[{k}]' for k in data) or 'nothing'}: not a calibration "
-                         "file (make one with `hopperfoam calibrate`, or pass --calibration none)")
+                         "file (make one with `hopperfoam calibrate`, or leave --calibration out)")
     unknown = sorted(set(granular) - {f.name for f in dataclasses.fields(Granular)})
     if unknown:
         raise SceneError(f"{path}: [granular] has unknown fields {', '.join(unknown)}")
@@ -718,9 +722,71 @@ def compose(parameter_set: dict[str, dict] | None = None, parameter_set_name: st
                 source[f"{group}.{field_name}"] = name
     scene = Scene().with_overrides(**merged)
     table = {}
-    for group in dataclasses.fields(scene):
-        part = getattr(scene, group.name)
+    for part_field in dataclasses.fields(scene):
+        part = getattr(scene, part_field.name)
         for f in dataclasses.fields(part):
-            key = f"{group.name}.{f.name}"
+            key = f"{part_field.name}.{f.name}"
             table[key] = {"value": getattr(part, f.name), "source": source.get(key, "default")}
     return scene, table
+
+
+@dataclass(frozen=True)
+class Layers:
+    """What goes over the defaults, in :func:`compose`'s order: a named parameter
+    set, the options, the --set overrides.  A sweep holds one and composes each
+    case's scene from it with that case's own options (angle, orifice radius)."""
+
+    parameter_set: dict[str, dict] = field(default_factory=dict)
+    parameter_set_name: str = ""
+    options: dict[str, dict] = field(default_factory=dict)
+    sets: dict[str, dict] = field(default_factory=dict)
+
+    def compose(self, **options: dict) -> tuple[Scene, dict[str, dict]]:
+        """The scene of these layers with ``options`` (GROUP={FIELD: VALUE}) added
+        to the options layer, and each field's value and source."""
+        merged = {group: dict(values) for group, values in self.options.items()}
+        for group, values in options.items():
+            merged.setdefault(group, {}).update(values)
+        return compose(self.parameter_set, self.parameter_set_name, merged, self.sets)
+
+
+def parse_sets(items: list[str]) -> dict[str, dict]:
+    """``GROUP.FIELD=VALUE`` texts (the CLI's --set) as {GROUP: {FIELD: VALUE}},
+    each VALUE read as JSON where it is (0.1, true, null), else as text."""
+    import json
+
+    groups = {name: [f.name for f in dataclasses.fields(cls)] for name, cls in GROUPS.items()}
+    sets: dict[str, dict] = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        group, _, name = key.partition(".")
+        if not sep or not name or group not in groups:
+            raise SceneError(f"--set {item!r}: expected GROUP.FIELD=VALUE, GROUP one of "
+                             f"{', '.join(groups)}")
+        if name not in groups[group]:
+            raise SceneError(f"--set {item!r}: {group} has no field {name!r}; "
+                             f"fields: {', '.join(groups[group])}")
+        try:
+            value = json.loads(text)
+        except json.JSONDecodeError:
+            value = text
+        sets.setdefault(group, {})[name] = value
+    return sets
+
+
+def layers_line(parameters: dict[str, dict]) -> str:
+    """Which layers made a scene, from compose's table: 'defaults (...) + parameter
+    set X (1 field) + option (2 fields) + --set (1 field)'."""
+    counts: dict[str, int] = {}
+    for entry in parameters.values():
+        if entry["source"] != "default":
+            counts[entry["source"]] = counts.get(entry["source"], 0) + 1
+    return " + ".join(["defaults (tools/hopperfoam/scene.py)",
+                       *(f"{name} ({n} field{'s' if n > 1 else ''})" for name, n in counts.items())])
+
+
+def six_digits(values: dict) -> dict:
+    """Numbers to 6 significant digits, the way a run's name and the drivers' former
+    --set texts held them: a finished run is reused only where its scene is the same
+    to the last digit, so a driver that names runs by their values rounds them so."""
+    return {k: float(format(v, ".6g")) if isinstance(v, float) else v for k, v in values.items()}

@@ -15,8 +15,15 @@ import numpy as np
 
 from .analysis import solids_balance
 from .case import read_scene
-from .geometry import mesh_fraction
-from .layout import ALPHA_RANGE, SOLIDS_INVENTORY, SOLIDS_OUTLET, SOLIDS_TOP
+from .layout import (
+    ALPHA_RANGE,
+    FIELD_MIN_MAX_DAT,
+    POST_PROCESSING_DIR,
+    SOLIDS_INVENTORY,
+    SOLIDS_OUTLET,
+    SOLIDS_TOP,
+)
+from .shape import shape_of
 
 
 def time_dirs(case: Path) -> list[Path]:
@@ -58,7 +65,7 @@ def read_field(case: Path, time: str, name: str, patches: tuple[str, ...] = ()) 
 
 
 def _start_dirs(case: Path, name: str) -> list[Path]:
-    root = Path(case) / "postProcessing" / name
+    root = Path(case) / POST_PROCESSING_DIR / name
     if not root.is_dir():
         return []
     return sorted((d for d in root.iterdir() if d.is_dir()), key=lambda d: float(d.name))
@@ -80,13 +87,14 @@ def read_dat(case: Path, name: str, filename: str) -> np.ndarray:
         blocks.append(data)
     if not blocks:
         raise FileNotFoundError(
-            f"no data in {Path(case) / 'postProcessing' / name}: has the solver run?"
+            f"no data in {Path(case) / POST_PROCESSING_DIR / name}: has the solver run?"
         )
     return np.concatenate(blocks)
 
 
 def patch_flux(case: Path, name: str) -> tuple[np.ndarray, np.ndarray]:
-    """(t, flux) of a surfaceFieldValue sum, in the case's own (wedge) units."""
+    """(t, flux) of a surfaceFieldValue sum over the mesh's patch (the share
+    ``shape.mesh_fraction`` of the whole hopper's: ``shape.to_full`` scales it)."""
     data = read_dat(case, name, "surfaceFieldValue.dat")
     return data[:, 0], data[:, 1]
 
@@ -114,7 +122,7 @@ def field_min_max(case: Path, field: str, name: str = ALPHA_RANGE) -> MinMax:
     """Per-step min and max of ``field`` from a fieldMinMax function object."""
     rows = []
     for d in _start_dirs(case, name):
-        f = d / "fieldMinMax.dat"
+        f = d / FIELD_MIN_MAX_DAT
         if not f.exists():
             continue
         for line in f.read_text().splitlines():
@@ -165,7 +173,7 @@ def case_mass_balance(case: Path):
     """The solids mass balance of a case so far (a running one too)."""
     case = Path(case)
     scene = read_scene(case)
-    to_full = 1.0 / mesh_fraction(scene.geometry, scene.numerics.mesh_3d)
+    to_full = shape_of(scene.geometry, scene.numerics.mesh_3d).to_full
     rho = scene.material.rho_p_kg_m3
     t, out_flux = patch_flux(case, SOLIDS_OUTLET)
     t_top, top_flux = patch_flux(case, SOLIDS_TOP)

@@ -16,12 +16,13 @@ from __future__ import annotations
 import json
 import math
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import sweep
+from . import records, sweep
 from .layout import RESULTS_JSON
 from .monitor import VERDICT_JSON
+from .scene import compose
 
 
 @dataclass(frozen=True)
@@ -29,7 +30,8 @@ class StiffCase:
     name: str
     description: str
     alpha_deg: float
-    options: tuple[str, ...] = ()
+    sets: dict = field(default_factory=dict)
+    """Its scene's changes from the defaults, {GROUP: {FIELD: VALUE}}."""
     R_m: float | None = None
     level: str | None = None
     """Its own mesh level (None: the suite's), e.g. where the suite's cells would
@@ -41,8 +43,22 @@ STABLE = ("stable", "not steady")
 ran through, but its W window is not steady: a statement about W, not stability)."""
 
 
-def _set(**fields) -> tuple[str, ...]:
-    return tuple(a for k, v in fields.items() for a in ("--set", f"{k.replace('__', '.')}={v}"))
+def _set(**fields) -> dict[str, dict]:
+    """GROUP__FIELD=VALUE keywords as {GROUP: {FIELD: VALUE}}."""
+    out: dict[str, dict] = {}
+    for key, value in fields.items():
+        group, _, name = key.partition("__")
+        out.setdefault(group, {})[name] = value
+    return out
+
+
+def _merged(*layers: dict[str, dict]) -> dict[str, dict]:
+    """The layers' fields, a later layer winning."""
+    out: dict[str, dict] = {}
+    for layer in layers:
+        for group, values in layer.items():
+            out.setdefault(group, {}).update(values)
+    return out
 
 
 CASES = (
@@ -80,18 +96,18 @@ RECOMMENDED_TEXT = ("Courant limits halved (maxCo = maxAlphaCo = 0.15) and the c
                     "restarts on (run.crash_retries = 2)")
 
 
-def common_options(end_time_s: float) -> list[str]:
-    """A short run, no steady stop, analysed over its last third."""
-    return [*_set(run__end_time_s=end_time_s, run__stop_when_steady="false",
-                  run__steady_min_window_s=end_time_s / 3, run__crash_retries=0),
-            "--from-fill"]  # a rerun tests the start-up from rest again
+def common_sets(end_time_s: float) -> dict[str, dict]:
+    """A short run, no steady stop, analysed over its last third (and always from
+    the fill: a rerun tests the start-up from rest again)."""
+    return _set(run__end_time_s=end_time_s, run__stop_when_steady=False,
+                run__steady_min_window_s=end_time_s / 3, run__crash_retries=0)
 
 
 def run(level: str, end_time_s: float, work: Path, jobs: int, names=NAMES,
         out=sys.stdout) -> list[dict]:
     """Both passes of the chosen cases; one row per case."""
     chosen = [c for c in CASES if c.name in names]
-    first = _pass(chosen, level, end_time_s, Path(work) / "defaults", jobs, (), out)
+    first = _pass(chosen, level, end_time_s, Path(work) / "defaults", jobs, {}, out)
     again = [c for c in chosen if first[c.name]["verdict"] not in STABLE]
     second = _pass(again, level, end_time_s, Path(work) / "recommended", jobs, RECOMMENDED,
                    out) if again else {}
@@ -113,11 +129,20 @@ def run(level: str, end_time_s: float, work: Path, jobs: int, names=NAMES,
     return rows
 
 
+def scene_of(c: StiffCase, level: str, end_time_s: float, extra: dict[str, dict]):
+    """The scene of case ``c`` in a pass (``extra``: the recommendation or nothing)
+    and each field's source."""
+    geometry = {"alpha_deg": c.alpha_deg, **({"R_m": c.R_m} if c.R_m is not None else {})}
+    return compose(options={"geometry": geometry, "numerics": {"level": c.level or level}},
+                   sets=_merged(common_sets(end_time_s), c.sets, extra))
+
+
 def _pass(cases, level, end_time_s, work, jobs, extra, out) -> dict[str, dict]:
-    runs = [sweep.Case(c.alpha_deg, work / c.name, work / f"{c.name}.log", R_m=c.R_m,
-                       extra=[*c.options, *extra, *(["--level", c.level] if c.level else [])])
-            for c in cases]
-    sweep.run_cases(runs, level, jobs, common_options(end_time_s), out=out)
+    runs = []
+    for c in cases:
+        scene, parameters = scene_of(c, level, end_time_s, extra)
+        runs.append(sweep.case_of(work, c.name, scene, parameters, from_fill=True))
+    sweep.run_cases(runs, jobs, out=out)
     return {c.name: _outcome(r) for c, r in zip(cases, runs)}
 
 
@@ -159,3 +184,17 @@ def write_markdown(rows: list[dict], path: Path, command: str) -> None:
         lines.append(f"| {r['case']} | {r['description']} | {d} | {w:.1f} | "
                      f"{r['default_wall_time_s']:.0f} | {rec} | {r['outcome']} |")
     path.write_text("\n".join(lines) + "\n")
+
+
+def suite(level: str, end_time_s: float, work: Path, jobs: int, names, csv_path: Path,
+          command: str, out=sys.stdout) -> list[dict]:
+    """``hopperfoam stability``: both passes, the table as CSV and markdown."""
+
+    rows = run(level, end_time_s, work, jobs, names, out=out)
+    csv_path.parent.mkdir(parents=True, exist_ok=True)
+    records.write_csv(rows, csv_path, FIELDS)
+    write_markdown(rows, csv_path.with_suffix(".md"), command)
+    for r in rows:
+        print(f"  {r['case']:14s} {r['outcome']}", file=out)
+    print(f"wrote {csv_path}, {csv_path.with_suffix('.md')}", file=out)
+    return rows

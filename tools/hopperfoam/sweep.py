@@ -1,28 +1,31 @@
-"""A sweep over hopper angles: one `hopperfoam all` per angle, concurrently,
-with a status line per case, past failures; then W(alpha)/W90 against
+"""A sweep over hopper angles: one case per angle, each in its own process
+(pipeline.start: a crash of one angle cannot take the others down), at most
+``jobs`` at once, with a status line per case; then W(alpha)/W90 against
 Brown-Richards as CSV and PNG.
 
-Each case runs in its own process (its output in <work>/<case>.log) so a
-crash of one angle cannot take the others down; the driver reads each case's
-results.json when it is done.
+The driver composes each case's Scene from the sweep's layers (scene.Layers)
+and its angle, hands it over as a job (pipeline.Job, serialised once) and reads
+the case's results.json when it is done.  calibrate, stability and the
+validation scripts run their cases through :func:`run_cases` too.
 """
 
 from __future__ import annotations
 
-import csv
+import dataclasses
 import math
-import os
 import subprocess
 import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import REPO
-from .laws import brown_richards_ratio, jenike_conical_mass_flow_limit_deg
-from .layout import RESULTS_JSON
+from . import orifice, records
+from .laws import jenike_conical_mass_flow_limit_deg
+from .layout import LOG_SUFFIX, RESULTS_JSON
+from .pipeline import Job, start
 from .records import read_json
-from .scene import LEVELS, WALL_FRICTION_BAND_DEG
+from .scene import LEVELS, WALL_FRICTION_BAND_DEG, Layers, Scene
+from .shape import shape_class
 
 ANGLES_DEG = (90, 80, 70, 60, 50, 40, 30, 20, 10)
 
@@ -32,6 +35,8 @@ class Case:
     alpha_deg: float
     path: Path
     log: Path
+    job: Job | None = None
+    """What to run (None: a finished case read back by :func:`collect`)."""
     proc: subprocess.Popen | None = None
     status: str = "queued"  # queued, running, done, failed
     reason: str = ""
@@ -40,18 +45,18 @@ class Case:
     results: dict = field(default_factory=dict)
     R_m: float | None = None
     """Orifice radius of this case (None: the scene's default)."""
-    extra: list[str] = field(default_factory=list)
-    """`hopperfoam all` options of this case alone (after the sweep's common ones)."""
     env: dict[str, str] = field(default_factory=dict)
     """Environment variables of this case's process (on top of the driver's)."""
 
 
-def set_args(group: str, values: dict) -> list[str]:
-    """`--set GROUP.FIELD=VALUE` options for a case's ``extra`` (floats to 6 digits)."""
-    out = []
-    for k, v in values.items():
-        out += ["--set", f"{group}.{k}={v if isinstance(v, str) else format(v, '.6g')}"]
-    return out
+def case_of(work: Path, name: str, scene: Scene, parameters: dict | None = None,
+            from_fill: bool = False, env: dict[str, str] | None = None) -> Case:
+    """The case ``<work>/<name>`` of ``scene`` (its log ``<work>/<name>.log``), ready
+    for :func:`run_cases`; ``parameters``: each field's source (scene.compose)."""
+    path = Path(work) / name
+    job = Job(scene, path, parameters or {}, force=True, from_fill=from_fill)
+    return Case(scene.geometry.alpha_deg, path, path.with_name(name + LOG_SUFFIX), job,
+                R_m=scene.geometry.R_m, env=dict(env or {}))
 
 
 def unfinished(cases: list[Case]) -> list[Case]:
@@ -66,7 +71,7 @@ def case_name(alpha_deg: float, level: str, R_m: float | None = None) -> str:
 
 
 def start_case(start: Path, alpha_deg: float, level: str,
-                     R_m: float | None = None) -> Path | None:
+               R_m: float | None = None) -> Path | None:
     """The finished case of ``alpha_deg`` (and ``R_m``) in the sweep folder ``start``
     a developed start maps from: the same level's if it finished, else any level's
     (the finest first); None if there is none."""
@@ -80,35 +85,41 @@ def start_case(start: Path, alpha_deg: float, level: str,
                                      LEVELS[d.name[len(prefix):]]))
 
 
-def run(alphas: list[float], level: str, work: Path, jobs: int = 1, extra_args: list[str] = (),
+def run(alphas: list[float], layers: Layers, work: Path, jobs: int = 1,
         report_s: float = 30.0, out=sys.stdout, radii_m: list[float] | None = None,
-        resume: bool = False, start_from: Path | None = None) -> list[Case]:
+        resume: bool = False, start_from: Path | None = None,
+        from_fill: bool = False) -> list[Case]:
     """Run one case per angle (and orifice radius, if ``radii_m`` is given; at
-    most ``jobs`` at once); never raises for a failed case.  ``resume``: keep the
+    most ``jobs`` at once), each scene composed from ``layers`` with its angle
+    (and radius); never raises for a failed case.  ``resume``: keep the
     finished runs of the same scene, continue the ones cut short.  ``start_from``:
     a sweep folder whose finished case of each angle starts that angle's run
     (run.start_from; an angle without one starts from the fill)."""
-    work = Path(work)
-    cases = [Case(a, work / case_name(a, level, R), work / f"{case_name(a, level, R)}.log", R_m=R)
-             for a in alphas for R in (radii_m or [None])]
-    for c in cases if start_from is not None else ():
-        source = start_case(start_from, c.alpha_deg, level, c.R_m)
-        if source is None:
-            print(f"[sweep] {c.path.name}: no finished case in {start_from}: starts from "
-                  "the fill", file=out, flush=True)
-        else:
-            c.extra += ["--set", f"run.start_from={source.resolve()}"]
-    return run_cases(cases, level, jobs, extra_args, report_s, out, resume=resume)
+    cases = []
+    radii: list[float | None] = list(radii_m) if radii_m else [None]
+    for a in alphas:
+        for R in radii:
+            options: dict[str, dict] = {"geometry": {"alpha_deg": a}}
+            if R is not None:
+                options["geometry"]["R_m"] = R
+            level = layers.compose(**options)[0].numerics.level
+            source = start_case(start_from, a, level, R) if start_from is not None else None
+            if start_from is not None and source is None:
+                print(f"[sweep] {case_name(a, level, R)}: no finished case in {start_from}: "
+                      "starts from the fill", file=out, flush=True)
+            if source is not None:
+                options["run"] = {"start_from": str(source.resolve())}
+            scene, parameters = layers.compose(**options)
+            cases.append(case_of(work, case_name(a, level, R), scene, parameters, from_fill))
+    return run_cases(cases, jobs, report_s, out, resume=resume)
 
 
-def run_cases(cases: list[Case], level: str, jobs: int = 1, extra_args: list[str] = (),
-              report_s: float = 30.0, out=sys.stdout, resume: bool = False) -> list[Case]:
-    """Run prepared cases (at most ``jobs`` at once), a status line per case;
-    never raises for a failed case.  ``resume``: a case whose folder holds an
-    unfinished run of the same scene continues it (`hopperfoam all --resume`)."""
-    exe = str(Path(sys.executable).with_name("hopperfoam"))
-    for c in cases:
-        c.path.parent.mkdir(parents=True, exist_ok=True)
+def run_cases(cases: list[Case], jobs: int = 1, report_s: float = 30.0, out=sys.stdout,
+              resume: bool = False) -> list[Case]:
+    """Run prepared cases (their jobs, pipeline.run_case each in its own process; at
+    most ``jobs`` at once), a status line per case; never raises for a failed
+    case.  ``resume``: a case whose folder holds a finished run of the same scene
+    keeps it, one cut short continues."""
     queue = list(cases)
     running: list[Case] = []
     t0 = time.monotonic()
@@ -116,20 +127,14 @@ def run_cases(cases: list[Case], level: str, jobs: int = 1, extra_args: list[str
     while queue or running:
         while queue and len(running) < jobs:
             c = queue.pop(0)
-            cmd = [exe, "all", "--alpha", f"{c.alpha_deg:g}", "--level", level,
-                   "--out", str(c.path), "--force", *(["--resume"] if resume else []),
-                   *extra_args, *c.extra]
-            if c.R_m is not None:
-                cmd += ["--R", f"{c.R_m:g}"]
-            c.log.write_text(" ".join(cmd) + "\n")
-            with open(c.log, "a") as log:  # the child keeps its own descriptor
-                c.proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=REPO,
-                                          env={**os.environ, **c.env} if c.env else None)
+            if c.job is None:
+                raise ValueError(f"{c.path}: a case read back from its folder has no job to run")
+            c.proc = start(dataclasses.replace(c.job, resume=resume), c.log, c.env)
             c.status, c.t_start = "running", time.monotonic()
             running.append(c)
         time.sleep(1.0)
         for c in list(running):
-            if c.proc.poll() is None:
+            if c.proc is None or c.proc.poll() is None:
                 continue
             running.remove(c)
             c.wall_s = time.monotonic() - c.t_start
@@ -146,9 +151,76 @@ def run_cases(cases: list[Case], level: str, jobs: int = 1, extra_args: list[str
     return cases
 
 
+def command(alphas: list[float], layers: Layers, work: Path, jobs: int,
+            radii_m: list[float] | None, resume: bool, start_from: Path | None,
+            from_fill: bool, csv_path: Path | None, png: Path | None, command_line: str,
+            out=sys.stdout) -> int:
+    """``hopperfoam sweep``: the cases, then the W(alpha) report (or the flat silo's
+    over R, with several radii); exit code 1 if a case failed."""
+    by_size = radii_m is not None and len(radii_m) > 1
+    csv_path = csv_path or default_table(by_size)
+    png = png or csv_path.with_suffix(".png")
+    print(f"[sweep] parameter set: {layers.parameter_set_name or 'none (the defaults)'}",
+          file=out, flush=True)
+    t0 = time.monotonic()
+    cases = run(alphas, layers, work, jobs, out=out, radii_m=radii_m, resume=resume,
+                start_from=start_from, from_fill=from_fill)
+    scene = layers.compose()[0]
+    title = f"{scene.numerics.level}, {scene.numerics.mesher}"
+    if by_size:
+        return 0 if orifice.write_report(cases, csv_path, png, f"flat silo, {title}",
+                                         command_line) else 1
+    rows = table(cases)
+    write_angle_report(rows, csv_path, png, title, command_line, time.monotonic() - t0, out)
+    print_rows(rows, out)
+    return 0 if all(r["status"] == "done" for r in rows) else 1
+
+
+def report_command(work: Path, by: str, csv_path: Path | None, command_line: str,
+                   out=sys.stdout) -> int:
+    """``hopperfoam report``: the tables and figures of a sweep folder's finished cases."""
+    cases = collect(work)
+    csv_path = csv_path or Path(work) / ("flat_R.csv" if by == "R" else "W_alpha.csv")
+    if by == "R":
+        return 0 if orifice.write_report(cases, csv_path, csv_path.with_suffix(".png"),
+                                         f"flat silo, {work}", command_line) else 1
+    rows = table(cases)
+    print_rows(rows, out)
+    write_angle_report(rows, csv_path, csv_path.with_suffix(".png"), str(work), command_line,
+                       sum(r["case_wall_time_s"] for r in rows), out)
+    return 0
+
+
+def default_table(by_size: bool) -> Path:
+    """Where a sweep's table goes unless told: W(alpha), or the flat silo over R."""
+    return Path("validation/flat_R.csv" if by_size else "validation/W_alpha.csv")
+
+
+def write_angle_report(rows: list[dict], csv_path: Path, png: Path, title: str, command: str,
+                       total_wall_s: float, out=sys.stdout) -> None:
+    """W(alpha) table (CSV + markdown with the command) and the two figures."""
+    csv_path.parent.mkdir(parents=True, exist_ok=True)
+    write_csv(rows, csv_path)
+    write_markdown(rows, csv_path.with_suffix(".md"), command, total_wall_s)
+    profiles_png = png.with_name(png.stem + "_profiles.png")
+    plot(rows, png, f"W(alpha)/W90, {title}")
+    plot_profiles(rows, profiles_png, f"outlet analysis, {title}")
+    print(f"wrote {csv_path}, {csv_path.with_suffix('.md')}, {png}, {profiles_png}", file=out)
+
+
+def print_rows(rows: list[dict], out=sys.stdout) -> None:
+    """One line per angle: W, W/W90 against Brown-Richards, the outlet analysis, the cost."""
+    for r in rows:
+        print(f"  alpha {r['alpha_deg']:4g}: {r['status']:6s} W = {r['W_g_s']:7.1f} +- "
+              f"{r['W_err_g_s']:4.1f} g/s  W/W90 = {r['W_over_W90']:.3f} (Brown-Richards "
+              f"{r['brown_richards_ratio']:.3f})  a = {r['a']:.3f}  b = {r['b']:.3f}  "
+              f"gamma = {r['gamma_integral']:.3f}  {r['flow_regime']}  CPU "
+              f"{r['cpu_time_s']:.0f} s", file=out)
+
+
 def _finish(c: Case) -> None:
     res = c.path / RESULTS_JSON
-    if c.proc.returncode == 0 and res.exists():
+    if c.proc is not None and c.proc.returncode == 0 and res.exists():
         c.status, c.results = "done", read_json(res, "analyse the case again (`hopperfoam analyze`)")
         return
     c.status = "failed"
@@ -197,7 +269,7 @@ def collect(work: Path) -> list[Case]:
     cases = []
     for res in sorted(Path(work).glob(f"*/{RESULTS_JSON}")):
         r = read_json(res, "analyse the case again (`hopperfoam analyze`)")
-        c = Case(float(r["alpha_deg"]), res.parent, res.parent.with_suffix(".log"),
+        c = Case(float(r["alpha_deg"]), res.parent, res.parent.with_name(res.parent.name + LOG_SUFFIX),
                  status="done", results=r, wall_s=float(r.get("wall_time_s", math.nan)),
                  R_m=float(r["R_m"]))
         cases.append(c)
@@ -207,7 +279,10 @@ def collect(work: Path) -> list[Case]:
 
 
 def table(cases: list[Case]) -> list[dict]:
-    """Rows of W(alpha) with W/W90 (W90 from the same sweep) and Brown-Richards."""
+    """Rows of W(alpha) with W/W90 (W90 from the same sweep) and the classical
+    W(alpha)/W90 of the sweep's hopper shape (column brown_richards_ratio:
+    Brown-Richards for the cone; shape.shape_class)."""
+    law = shape_class(c.results for c in cases)
     flat = next((c for c in cases if c.alpha_deg == 90 and c.status == "done"), None)
     W90 = flat.results["W_g_s"] if flat else math.nan
     W90_err = flat.results["W_err_g_s"] if flat else math.nan
@@ -229,7 +304,8 @@ def table(cases: list[Case]) -> list[dict]:
             "W_over_W90": ratio,
             "W_over_W90_err": (abs(ratio) * math.hypot(W_err / W, W90_err / W90)
                                if c is not flat else 0.0),
-            "brown_richards_ratio": float(brown_richards_ratio(c.alpha_deg)),
+            "brown_richards_ratio": float(law.discharge_ratio(c.alpha_deg)),
+            "hopper_shape": law.name,
             **{k: r.get(k, math.nan if k != "flow_regime" else "") for k in PROFILE_FIELDS},
             "level": r.get("level", ""), "mesher": r.get("mesher", ""), "cells": r.get("cells", ""),
             "time_steps": r.get("time_steps", ""), "wall_time_s": r.get("wall_time_s", math.nan),
@@ -263,12 +339,8 @@ def jenike_expectation(alpha_deg: float) -> str:
 
 
 def write_csv(rows: list[dict], path: Path, fields: list[str] = FIELDS) -> None:
-    """Rows as CSV, floats with 6 significant digits."""
-    with open(path, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+    """The sweep's rows as CSV (records.write_csv), the sweep's columns by default."""
+    records.write_csv(rows, path, fields)
 
 
 def plot(rows: list[dict], path: Path, title: str) -> None:
@@ -278,9 +350,10 @@ def plot(rows: list[dict], path: Path, title: str) -> None:
     import matplotlib.pyplot as plt
     import numpy as np
 
+    law = shape_class(rows)
     fig, ax = plt.subplots(figsize=(7, 4.5))
     a = np.linspace(10, 90, 161)
-    ax.plot(a, brown_richards_ratio(a), "k-", lw=1.2, label="Brown-Richards")
+    ax.plot(a, law.discharge_ratio(a), "k-", lw=1.2, label=law.discharge_law)
     ok = [r for r in rows if r["status"] == "done" and math.isfinite(r["W_over_W90"])]
     if ok:
         ax.errorbar([r["alpha_deg"] for r in ok], [r["W_over_W90"] for r in ok],
@@ -302,16 +375,17 @@ def plot(rows: list[dict], path: Path, title: str) -> None:
 
 def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: float) -> None:
     """The sweep's table with the command that made it."""
+    law_name = shape_class(rows).discharge_law
     commit = ", ".join(sorted({r["commit"] for r in rows if r["commit"]})) or "unknown"
     lines = [
-        "# W(alpha) against Brown-Richards",
+        f"# W(alpha) against {law_name}",
         "",
         f"Made by `{command}` (cases run at commit {commit}); wall time of this "
         f"invocation {total_wall_s:.0f} s (a resumed sweep keeps its finished cases; each "
         "case's own solver wall and CPU time, summed over its restarts, are in the table). "
         "W90 from the same sweep; errors are the batch-means standard errors (statistical only).",
         "",
-        "| alpha (deg) | status | W (g/s) | W/W90 | Brown-Richards | phi_b | level | cells | steps "
+        f"| alpha (deg) | status | W (g/s) | W/W90 | {law_name} | phi_b | level | cells | steps "
         "| wall time (s) | CPU (s) |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
@@ -357,7 +431,7 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
         "and the profile shape (`eq7_*` in the CSV; their product is the Eq. 7 (v_c fit) ratio):",
         "",
         "| alpha (deg) | v_c/v_c90 | phi_c/phi_c90 | (1+a90+b90)/(1+a+b) | product | W/W90 "
-        "| Brown-Richards |",
+        f"| {law_name} |",
         "|---|---|---|---|---|---|---|",
     ]
     for r in rows:
@@ -424,8 +498,9 @@ def plot_profiles(rows: list[dict], path: Path, title: str) -> None:
     ax.set_ylabel("W from Eq. 7 [g/s]")
     ax.legend(fontsize=7)
     ax = axes[1, 2]
+    law = shape_class(rows)
     a_br = np.linspace(10, 90, 161)
-    ax.plot(a_br, brown_richards_ratio(a_br), "k-", lw=1, label="Brown-Richards")
+    ax.plot(a_br, law.discharge_ratio(a_br), "k-", lw=1, label=law.discharge_law)
     ax.plot(al, [r["W_over_W90"] for r in ok], "o", color="C3", label="model")
     ax.set_xlabel("hopper half-angle alpha [deg]")
     ax.set_ylabel("W / W90")

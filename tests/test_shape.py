@@ -1,0 +1,124 @@
+"""The hopper shape (issue 19): the conical hopper's profile, volumes, mesh, orifice
+integrals and laws, and how records name their shape."""
+
+import math
+
+import numpy as np
+import pytest
+
+from hopperfoam import laws, profiles, shape
+from hopperfoam.scene import Geometry
+from hopperfoam.shape import ConicalHopper, MeshRecipe, shape_class, shape_of
+
+
+def test_the_cone_answers_everything_the_protocol_asks():
+    cone = shape_of(Geometry())
+    assert isinstance(cone, ConicalHopper) and cone.name == "conical"
+    members = [m for m in vars(shape.HopperShape) if not m.startswith("_")]
+    members += list(shape.HopperShape.__annotations__)
+    missing = [m for m in members if not hasattr(cone, m)]
+    assert not missing
+
+
+def test_volumes_flat_and_cone():
+    flat = shape_of(Geometry(alpha_deg=90, cylinder_height_m=0.18, fill_head_m=0.15))
+    assert flat.full_volume_m3() == pytest.approx(
+        math.pi * 0.01**2 * 0.02 + math.pi * 0.0865**2 * 0.18)
+    cone = shape_of(Geometry(alpha_deg=45, cylinder_height_m=0.18, fill_head_m=0.15))
+    Hc = 0.0765
+    frustum = math.pi * Hc * (0.01**2 + 0.01 * 0.0865 + 0.0865**2) / 3
+    assert cone.full_volume_m3() == pytest.approx(math.pi * 0.01**2 * 0.02 + frustum
+                                                  + math.pi * 0.0865**2 * 0.18)
+    assert cone.fill_volume_m3() == pytest.approx(frustum + math.pi * 0.0865**2 * 0.15)
+
+
+def test_the_wedge_mesh_is_a_planar_triangle_of_the_circle():
+    g = Geometry(wedge_angle_deg=5)
+    wedge, full = shape_of(g), shape_of(g, full_3d=True)
+    assert wedge.mesh_fraction == pytest.approx(math.sin(math.radians(5)) / (2 * math.pi))
+    assert wedge.mesh_fraction == pytest.approx(5 / 360, rel=2e-3)
+    assert wedge.to_full == 1.0 / wedge.mesh_fraction
+    assert wedge.mesh_volume_m3 == wedge.full_volume_m3() * wedge.mesh_fraction
+    assert wedge.mesh_recipe == MeshRecipe("wedge", 5.0)
+    assert (full.mesh_fraction, full.to_full) == (1.0, 1.0)
+    assert full.mesh_recipe.kind == "revolution"
+
+
+def test_wall_radius_and_inside():
+    g = Geometry(alpha_deg=45)
+    cone = shape_of(g)
+    z = np.array([-0.01, 0.0, 0.02, g.hopper_height_m, g.hopper_height_m + 0.1])
+    assert cone.wall_radius_m(z) == pytest.approx([g.R_m, g.R_m, g.R_m + 0.02, g.Rs_m, g.Rs_m])
+    flat = shape_of(Geometry(alpha_deg=90))
+    assert flat.wall_radius_m([-0.01, 0.0, 0.1]) == pytest.approx([0.01, 0.0865, 0.0865])
+    assert cone.inside([0.0, 0.011, 0.03], [0.0, -0.01, 0.02]).tolist() == [True, False, True]
+    assert not cone.inside(0.0, g.top_height_m + 0.01)
+
+
+def test_the_outline_is_the_geometry_profile():
+    g = Geometry(alpha_deg=60)
+    p = shape_of(g).profile(g.R_m / 8, 1.08, g.Rs_m / 8)
+    assert p.points["hopper_top"] == (g.Rs_m, g.hopper_height_m)
+    assert p.radial_core.cells == 8
+
+
+def test_orifice_integrals_of_the_disc():
+    g = Geometry()
+    cone = shape_of(g)
+    R, rho, phi_c, v_c, a, b = g.R_m, 2500.0, 0.56, 0.7, 0.35, 0.1
+    r = np.linspace(0.0, R, 4001)
+    u = 1.0 - (r / R) ** 2
+    sampled = cone.orifice_flux_kg_s(r, -v_c * u**a, phi_c * u**b, rho)
+    exact = cone.self_similar_flux_kg_s(rho, phi_c, v_c, a, b)
+    assert exact == pytest.approx(math.pi * R**2 * rho * phi_c * v_c / (1 + a + b))
+    assert sampled == pytest.approx(exact, rel=1e-3)
+    gamma = v_c**2 / (2 * profiles.G * R)
+    assert cone.eq7_W_kg_s(rho, gamma, phi_c, a, b) == pytest.approx(exact, rel=1e-12)
+    assert cone.volume_weight(r) is r
+
+
+def test_axisymmetric_plane_of_azimuthal_copies():
+    t = np.radians([0.0, 37.0, 200.0])
+    centres = np.column_stack([0.02 * np.cos(t), 0.02 * np.sin(t), [0.1] * 3])
+    U = np.column_stack([-0.3 * np.cos(t), -0.3 * np.sin(t), [-1.0] * 3])
+    r, z, v_r = shape_of(Geometry()).to_plane(centres, U)
+    assert r == pytest.approx([0.02] * 3) and z.tolist() == [0.1] * 3
+    assert v_r == pytest.approx([-0.3] * 3)
+    r0, _, v0 = shape.axisymmetric_plane(np.zeros((1, 3)), np.ones((1, 3)))
+    assert (r0[0], v0[0]) == (0.0, 0.0)
+
+
+def test_the_cone_s_classical_laws():
+    g = Geometry(R_m=0.012)
+    cone = shape_of(g)
+    a = np.array([10.0, 30.0, 61.4, 90.0])
+    assert np.array_equal(cone.discharge_ratio(a), laws.brown_richards_ratio(a))
+    assert ConicalHopper.discharge_ratio(30.0) == laws.brown_richards_ratio(30.0)
+    assert cone.discharge_law == "Brown-Richards"
+    assert cone.beverloo_kg_s(1e-3, 1550.0) == laws.beverloo_kg_s(0.024, 1e-3, 1550.0)
+    assert cone.mass_flow_limit_deg(15.3, 30.0) == pytest.approx(44.7)
+
+
+def test_records_name_their_shape():
+    assert shape_class([{}, {"alpha_deg": 30.0}]) is ConicalHopper  # records before issue 19
+    assert shape_class([{}, {"hopper_shape": "conical"}]) is ConicalHopper
+    with pytest.raises(ValueError, match="unknown"):
+        shape_class([{"hopper_shape": "pyramid"}])
+
+
+def test_a_sweep_table_asks_the_shape_of_its_records(tmp_path):
+    from hopperfoam import sweep
+
+    def case(alpha, W, **extra):
+        results = {"alpha_deg": alpha, "W_g_s": W, "W_err_g_s": 1.0, "steady": True,
+                   "commit": "x", **extra}
+        return sweep.Case(alpha, tmp_path / f"a{alpha:g}", tmp_path / f"a{alpha:g}.log",
+                          status="done", results=results)
+
+    old = sweep.table([case(90.0, 150.0), case(30.0, 160.0)])  # records before issue 19
+    new = sweep.table([case(90.0, 150.0, hopper_shape="conical"), case(30.0, 160.0)])
+    for rows in (old, new):
+        assert [r["hopper_shape"] for r in rows] == ["conical", "conical"]
+        assert rows[0]["brown_richards_ratio"] == float(laws.brown_richards_ratio(30.0))
+    sweep.write_markdown(new, tmp_path / "W.md", "test", 1.0)
+    assert (tmp_path / "W.md").read_text().startswith("# W(alpha) against Brown-Richards\n")

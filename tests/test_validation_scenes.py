@@ -1,0 +1,65 @@
+"""The validation scripts' cases: the scene each builds through scene.compose
+(issue 19: no CLI strings), with the 6 significant digits their scenes always had."""
+
+import importlib.util
+import sys
+
+from hopperfoam import REPO, stability
+
+
+def _load(name):
+    spec = importlib.util.spec_from_file_location(name, REPO / "validation" / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod  # dataclasses look their module up
+    spec.loader.exec_module(mod)
+    return mod
+
+
+cell_step_cost = _load("cell_step_cost")
+error_vs_runtime = _load("error_vs_runtime")
+models = _load("models")
+sensitivity = _load("sensitivity")
+
+
+def test_cell_step_cost_meshes_are_short_runs_from_the_fill(tmp_path):
+    sets = stability.common_sets(0.15)
+    for name in cell_step_cost.MESHES:
+        c = cell_step_cost.case_of(tmp_path, name, 0.15)
+        assert c.path == cell_step_cost.case_dir(tmp_path, name)
+        assert c.log == c.path.with_name(c.path.name + ".log")
+        assert c.job.from_fill
+        s = c.job.scene
+        assert s.geometry.alpha_deg == 90.0
+        assert {k: getattr(s.run, k) for k in sets["run"]} == sets["run"]
+    s = cell_step_cost.case_of(tmp_path, "subgrain_Rs16", 0.15).job.scene
+    assert (s.numerics.level, s.numerics.allow_subgrain_cells, s.numerics.max_cell_over_Rs) \
+        == ("subgrain", True, 0.0625)
+    assert cell_step_cost.case_of(tmp_path, "coarse", 0.15).job.scene.numerics.level == "coarse"
+
+
+def test_error_vs_runtime_rungs_and_an_override_of_every_rung(tmp_path):
+    c = error_vs_runtime.case_of(tmp_path, 30.0, "subgrain07", 0.3,
+                                 {"numerics": {"max_co": 0.2}, "granular": {"drag": "none"}})
+    assert c.path == tmp_path / "alpha30_subgrain07_co0.3"
+    n = c.job.scene.numerics
+    assert (n.level, n.max_co, n.max_alpha_co, n.allow_subgrain_cells) == \
+        ("subgrain07", 0.2, 0.3, True)  # the override wins over the rung's own
+    assert c.job.scene.granular.drag == "none"
+    assert not error_vs_runtime.case_of(tmp_path, 30.0, "medium", 0.15).job.scene \
+        .numerics.allow_subgrain_cells
+
+
+def test_models_sets_are_their_granular_fields(tmp_path):
+    s = models.case_of(tmp_path, 30.0, "v1912", "coarse").job.scene
+    assert s.granular.kinetic_theory == "kineticTheory" and s.granular.theta_conduction is False
+    assert s.numerics.level == "coarse"
+    assert models.case_of(tmp_path, 90.0, "project", "coarse").path \
+        == tmp_path / "alpha90_project_coarse"
+
+
+def test_sensitivity_values_keep_six_significant_digits(tmp_path):
+    values = {"Fr0_Pa": 0.0062951234567, "phi_min": 0.5}
+    c = sensitivity.case_of(tmp_path, "Fr0_Pa lo", values, 60.0, "fine", tmp_path / "sweep")
+    g = c.job.scene.granular
+    assert (g.Fr0_Pa, g.phi_min) == (0.00629512, 0.5)
+    assert c.job.parameters["granular.Fr0_Pa"]["source"] == "--set"
