@@ -40,6 +40,7 @@ finished ones (resumable), and the progress goes to stdout.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import itertools
 import json
 import math
@@ -54,6 +55,7 @@ from . import REPO, sweep
 from .layout import LOG_SUFFIX, RESULTS_JSON, VERDICT_JSON
 from .reference import PHI_BULK, PHI_BULK_ERR, W90_ERR_G_S, W90_G_S
 from .scene import Scene, SceneError, compose, load_parameter_set, six_digits
+from .slurm import Slurm
 
 Numbers = TypeVar("Numbers", float, np.ndarray)
 """A number, or an array of them (the surrogate's grid)."""
@@ -388,7 +390,7 @@ def _values(params: list[Parameter], u: dict[str, float], switched: tuple[str, .
 
 
 def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
-              out=sys.stdout, runner: Callable = sweep.run_cases,
+              out=None, runner: Callable = sweep.run_cases,
               switches: tuple[str, ...] = (),
               radii_m: tuple[float, ...] = CHECK_RADII_M,
               screen_level: str | None = None,
@@ -396,6 +398,7 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
               on_chosen: Callable[[dict], None] | None = None) -> dict:
     """The whole design; returns the record written to the TOML file.  ``on_chosen``
     gets the record once the set is chosen, before the check over R."""
+    out = out or sys.stdout
     params = [PARAMETERS[n] for n in names]
     base = Scene().granular
     centre = {p.name: getattr(base, p.name) for p in params}
@@ -739,9 +742,12 @@ def load(path: Path | None) -> dict[str, float]:
 
 def command(work: Path, level: str, names: list[str], jobs: int, screen_level: str,
             switches: tuple[str, ...], radii_m: tuple[float, ...], out_toml: Path,
-            command_line: str, out=sys.stdout) -> int:
+            command_line: str, out=None, slurm: Slurm | None = None) -> int:
     """``hopperfoam calibrate``: the calibration, its TOML and markdown written as
-    soon as a set is chosen and again at the end; exit code 1 if it failed."""
+    soon as a set is chosen and again at the end; exit code 1 if it failed.  Each
+    stage's runs go to this machine, or with ``slurm`` as one job array a stage
+    (waited for: a stage needs the one before)."""
+    out = out or sys.stdout
     from .report import _commit
 
     def write(record: dict) -> None:
@@ -752,8 +758,11 @@ def command(work: Path, level: str, names: list[str], jobs: int, screen_level: s
               file=out, flush=True)
 
     try:
-        record = calibrate(work, level, names, jobs, out=out, screen_level=screen_level,
-                           switches=switches, on_chosen=write, radii_m=radii_m)
+        runner = sweep.run_cases if slurm is None else functools.partial(
+            sweep.run_cases, slurm=dataclasses.replace(slurm, wait=True))
+        record = calibrate(work, level, names, jobs, out=out, runner=runner,
+                           screen_level=screen_level, switches=switches, on_chosen=write,
+                           radii_m=radii_m)
     except CalibrationError as err:
         print(f"hopperfoam calibrate: error: {err}", file=sys.stderr)
         return 1

@@ -13,7 +13,8 @@ from . import box, calibrate, foam, pipeline, stability, sweep
 from . import case as case_mod
 from . import run as run_mod
 from .lock import owned
-from .scene import LEVELS, MESHERS, Layers, Numerics, SceneError, load_parameter_set, parse_sets
+from .scene import LEVELS, MESHERS, Layers, Numerics, load_parameter_set, parse_sets
+from .slurm import Slurm
 
 EPILOG = """examples:
   hopperfoam case --alpha 90 --level coarse --out runs/flat
@@ -26,6 +27,7 @@ LEVEL_HELP = ("mesh resolution: cell size at the orifice in particle diameters d
               + ", ".join(f"{k} {v:g} d" for k, v in LEVELS.items())
               + f" (default {Numerics().level}; cells below 1 d are outside the continuum "
               "model: subgrain needs --set numerics.allow_subgrain_cells=true)")
+CORES = os.cpu_count() or 1
 MESHER_HELP = ("profile mesh: quads (quad-dominant, any angle 10..90; the default) or blocks "
                "(transfinite, orthogonal at 90 deg, fails checkMesh on steep cones)")
 
@@ -156,39 +158,28 @@ def _add_sweep(sub) -> None:
     p.add_argument("--np", type=int, default=1, help="cores per case (jobs x np cores in all)")
     p.add_argument("--work", type=Path, default=Path("runs/sweep"), help="where the cases go")
     _layer_args(p)
-    p.add_argument("--resume", action="store_true", help="keep each finished run of the same "
-                   "scene, continue one cut short")
+    p.add_argument("--resume", action="store_true", help="keep finished runs, continue cut ones")
     _from_fill_arg(p)
     p.add_argument("--start-from", type=Path, default=None, metavar="DIR",
-                   help="a sweep folder of finished cases (any level): each angle starts from "
-                        "its case there (a developed start); one without starts from the fill")
+                   help="a sweep folder of finished cases (any level) each angle starts from")
     p.add_argument("--csv", type=Path, default=None, help="table (default validation/W_alpha.csv, "
                    "validation/flat_R.csv with several --R; a .md with the command beside it)")
     p.add_argument("--png", type=Path, default=None, help="plot (default: the table's, .png)")
-    p.set_defaults(func=_sweep)
-
-
-def _sweep(args) -> int:
-    if args.start_from is not None and not args.start_from.is_dir():
-        raise SceneError(f"--start-from {args.start_from}: no such folder (give a sweep "
-                         "folder of finished cases, e.g. runs/sweep)")
-    return sweep.command(args.alpha, layers_from_args(args), args.work,
-                         args.jobs or max(1, _cores() // args.np), args.R, args.resume,
-                         args.start_from, args.from_fill, args.csv, args.png, _command())
+    _scheduler_args(p, can_return=True)
+    p.set_defaults(func=lambda a: sweep.command(
+        a.alpha, layers_from_args(a), a.work, a.jobs or max(1, CORES // a.np), a.R, a.resume,
+        a.start_from, a.from_fill, a.csv, a.png, _command(), slurm=_slurm(a)))
 
 
 def _add_suites(sub) -> None:
-    p = sub.add_parser("report", help="across-angle tables and figures of a sweep folder: "
-                       "W(alpha)/W90, gamma, a, b, phi_c, Eq. 7 closure -> CSV + PNG")
+    p = sub.add_parser("report", help="a sweep folder's W(alpha)/W90, gamma, a, b, Eq. 7 -> CSV + PNG")
     p.add_argument("work", type=Path, help="a sweep folder (cases with results.json)")
     p.add_argument("--by", choices=["alpha", "R"], default="alpha",
                    help="alpha: W(alpha) against Brown-Richards (default); R: the flat silo "
                         "against the orifice radius (Beverloo, Mankoc, gamma(R))")
-    p.add_argument("--csv", type=Path, default=None, help="table (default WORK/W_alpha.csv or "
-                   "WORK/flat_R.csv; a .md with the command beside it)")
+    p.add_argument("--csv", type=Path, default=None, help="table (WORK/W_alpha.csv, WORK/flat_R.csv)")
     p.set_defaults(func=lambda a: sweep.report_command(a.work, a.by, a.csv, _command()))
-    p = sub.add_parser("stability", help="the stability suite: stiff and extreme cases with "
-                       "their verdicts -> validation/stability.{csv,md}")
+    p = sub.add_parser("stability", help="stiff and extreme cases, their verdicts -> stability.md")
     p.add_argument("--level", choices=list(LEVELS), default="smoke", help="mesh level (smoke)")
     p.add_argument("--end-time", type=float, default=1.0, metavar="S", help="per case (1 s)")
     p.add_argument("--cases", nargs="+", default=list(stability.NAMES), metavar="NAME",
@@ -196,10 +187,10 @@ def _add_suites(sub) -> None:
     p.add_argument("-j", "--jobs", type=int, default=None, help="cases at once (default: cores)")
     p.add_argument("--work", type=Path, default=Path("runs/stability"), help="where the cases go")
     p.add_argument("--csv", type=Path, default=Path("validation/stability.csv"), help="the table")
-    p.set_defaults(func=lambda a: stability.suite(a.level, a.end_time, a.work,
-                                                  a.jobs or _cores(), a.cases, a.csv, _command()))
-    p = sub.add_parser("box", help="check the kinetic-theory closures the solver computes "
-                       "against their formulas, in a sheared box (every model set)")
+    _scheduler_args(p)
+    p.set_defaults(func=lambda a: stability.suite(a.level, a.end_time, a.work, a.jobs or CORES,
+                                                  a.cases, a.csv, _command(), slurm=_slurm(a)))
+    p = sub.add_parser("box", help="the solver's kinetic-theory closures against their formulas")
     p.add_argument("--work", type=Path, default=Path("runs/box"), help="where the boxes go")
     p.add_argument("--md", type=Path, default=Path("validation/models_box.md"), help="the report")
     p.add_argument("--gamma-dot", type=float, default=10.0, metavar="1/S", help="shear rate (10)")
@@ -212,9 +203,8 @@ def _add_suites(sub) -> None:
 
 
 def _add_calibrate(sub) -> None:
-    p = sub.add_parser("calibrate", help="fix the open parameters on the flat silo (screening, "
-                       "then the minimum of J on a screened surrogate, run and corrected at "
-                       "--level) -> validation/calibrated.toml")
+    p = sub.add_parser("calibrate", help="fix the open parameters on the flat silo (screening, a "
+                       "surrogate's minimum, run and corrected at --level) -> calibrated.toml")
     p.add_argument("--level", choices=list(LEVELS), default=Numerics().level,
                    help="resolution of the calibrated runs and the check over R (%(default)s)")
     p.add_argument("--screen-level", choices=list(LEVELS), default="coarse",
@@ -229,13 +219,26 @@ def _add_calibrate(sub) -> None:
     p.add_argument("-j", "--jobs", type=int, default=None, help="runs at once (default: cores)")
     p.add_argument("--work", type=Path, default=Path("runs/calibrate"), help="where the runs go")
     p.add_argument("--out", type=Path, default=Path("validation/calibrated.toml"), help="the set")
+    _scheduler_args(p)
     p.set_defaults(func=lambda a: calibrate.command(
-        a.work, a.level, a.parameters, a.jobs or _cores(), a.screen_level, tuple(a.switches),
-        tuple(a.check_R), a.out, _command()))
+        a.work, a.level, a.parameters, a.jobs or CORES, a.screen_level, tuple(a.switches),
+        tuple(a.check_R), a.out, _command(), slurm=_slurm(a)))
 
 
-def _cores() -> int:
-    return os.cpu_count() or 1
+def _scheduler_args(p, can_return: bool = False) -> None:
+    g = p.add_argument_group("where the cases run (hopperfoam.slurm)")
+    g.add_argument("--scheduler", choices=["local", "slurm"], default="local", help="local: "
+                   "processes here, -j at once (default); slurm: one sbatch --array task a case")
+    for name in ("partition", "time", "account"):
+        g.add_argument(f"--{name}", default="", help=f"with slurm: sbatch --{name} (e.g. 2:00:00)"
+                       if name == "time" else f"with slurm: sbatch --{name}")
+    if can_return:
+        g.add_argument("--no-wait", action="store_true", help="with slurm: print the job id, return")
+
+
+def _slurm(args) -> Slurm | None:
+    return None if args.scheduler == "local" else Slurm(
+        args.partition, args.time, args.account, wait=not getattr(args, "no_wait", False))
 
 
 def _command() -> str:

@@ -33,9 +33,10 @@ from .records import CorruptRecord, read_json, write_json
 from .reference import W90_ERR_G_S, measured_W_g_s
 from .run import RunError
 from .scene import Scene, SceneError, compose, layers_line
+from .slurm import SlurmError
 
-EXPECTED_ERRORS = (SceneError, FoamError, RunError, CaseBusy, CorruptRecord, FileExistsError,
-                   FileNotFoundError)
+EXPECTED_ERRORS = (SceneError, FoamError, RunError, CaseBusy, CorruptRecord, SlurmError,
+                   FileExistsError, FileNotFoundError)
 """What a wrong input, a missing tool or a failed run raises: told in one line."""
 
 
@@ -183,11 +184,17 @@ def resumable(case: Path, scene: Scene) -> bool:
         run_mod.latest_complete_time(case, scene.run.n_procs > 1) is not None
 
 
-def start(job: Job, log: Path, env: dict[str, str] | None = None) -> subprocess.Popen:
-    """:func:`run_case` of ``job`` in a process of its own, its output to ``log``."""
+def write_job(job: Job) -> Path:
+    """``job`` serialised for the case's own process; returns its file."""
     path = job_path(job.out)
     path.parent.mkdir(parents=True, exist_ok=True)
     write_json(path, job.to_dict())
+    return path
+
+
+def start(job: Job, log: Path, env: dict[str, str] | None = None) -> subprocess.Popen:
+    """:func:`run_case` of ``job`` in a process of its own, its output to ``log``."""
+    path = write_job(job)
     cmd = [sys.executable, "-m", "hopperfoam.pipeline", str(path)]
     log.write_text(" ".join(cmd) + "\n")
     with open(log, "a") as fh:  # the child keeps its own descriptor

@@ -23,6 +23,7 @@ from . import records, sweep
 from .layout import RESULTS_JSON
 from .monitor import VERDICT_JSON
 from .scene import compose
+from .slurm import Slurm
 
 
 @dataclass(frozen=True)
@@ -104,13 +105,14 @@ def common_sets(end_time_s: float) -> dict[str, dict]:
 
 
 def run(level: str, end_time_s: float, work: Path, jobs: int, names=NAMES,
-        out=sys.stdout) -> list[dict]:
+        out=None, slurm: Slurm | None = None) -> list[dict]:
     """Both passes of the chosen cases; one row per case."""
+    out = out or sys.stdout
     chosen = [c for c in CASES if c.name in names]
-    first = _pass(chosen, level, end_time_s, Path(work) / "defaults", jobs, {}, out)
+    first = _pass(chosen, level, end_time_s, Path(work) / "defaults", jobs, {}, out, slurm)
     again = [c for c in chosen if first[c.name]["verdict"] not in STABLE]
     second = _pass(again, level, end_time_s, Path(work) / "recommended", jobs, RECOMMENDED,
-                   out) if again else {}
+                   out, slurm) if again else {}
     rows = []
     for c in chosen:
         d, r = first[c.name], second.get(c.name)
@@ -137,12 +139,12 @@ def scene_of(c: StiffCase, level: str, end_time_s: float, extra: dict[str, dict]
                    sets=_merged(common_sets(end_time_s), c.sets, extra))
 
 
-def _pass(cases, level, end_time_s, work, jobs, extra, out) -> dict[str, dict]:
+def _pass(cases, level, end_time_s, work, jobs, extra, out, slurm=None) -> dict[str, dict]:
     runs = []
     for c in cases:
         scene, parameters = scene_of(c, level, end_time_s, extra)
         runs.append(sweep.case_of(work, c.name, scene, parameters, from_fill=True))
-    sweep.run_cases(runs, jobs, out=out)
+    sweep.run_cases(runs, jobs, out=out, slurm=slurm)
     return {c.name: _outcome(r) for c, r in zip(cases, runs)}
 
 
@@ -187,10 +189,11 @@ def write_markdown(rows: list[dict], path: Path, command: str) -> None:
 
 
 def suite(level: str, end_time_s: float, work: Path, jobs: int, names, csv_path: Path,
-          command: str, out=sys.stdout) -> list[dict]:
-    """``hopperfoam stability``: both passes, the table as CSV and markdown."""
-
-    rows = run(level, end_time_s, work, jobs, names, out=out)
+          command: str, out=None, slurm: Slurm | None = None) -> list[dict]:
+    """``hopperfoam stability``: both passes, the table as CSV and markdown (the cases
+    on this machine, or as Slurm job arrays with ``slurm``)."""
+    out = out or sys.stdout
+    rows = run(level, end_time_s, work, jobs, names, out=out, slurm=slurm)
     csv_path.parent.mkdir(parents=True, exist_ok=True)
     records.write_csv(rows, csv_path, FIELDS)
     write_markdown(rows, csv_path.with_suffix(".md"), command)

@@ -19,13 +19,14 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import orifice, records
+from . import orifice, records, slurm
 from .laws import jenike_conical_mass_flow_limit_deg
-from .layout import LOG_SUFFIX, RESULTS_JSON
-from .pipeline import Job, start
+from .layout import LOG_SUFFIX, RESULTS_JSON, SLURM_DIR
+from .pipeline import Job, start, write_job
 from .records import read_json
-from .scene import LEVELS, WALL_FRICTION_BAND_DEG, Layers, Scene
+from .scene import LEVELS, WALL_FRICTION_BAND_DEG, Layers, Scene, SceneError
 from .shape import shape_class
+from .slurm import Slurm
 
 ANGLES_DEG = (90, 80, 70, 60, 50, 40, 30, 20, 10)
 
@@ -86,15 +87,16 @@ def start_case(start: Path, alpha_deg: float, level: str,
 
 
 def run(alphas: list[float], layers: Layers, work: Path, jobs: int = 1,
-        report_s: float = 30.0, out=sys.stdout, radii_m: list[float] | None = None,
+        report_s: float = 30.0, out=None, radii_m: list[float] | None = None,
         resume: bool = False, start_from: Path | None = None,
-        from_fill: bool = False) -> list[Case]:
+        from_fill: bool = False, slurm: Slurm | None = None) -> list[Case]:
     """Run one case per angle (and orifice radius, if ``radii_m`` is given; at
     most ``jobs`` at once), each scene composed from ``layers`` with its angle
     (and radius); never raises for a failed case.  ``resume``: keep the
     finished runs of the same scene, continue the ones cut short.  ``start_from``:
     a sweep folder whose finished case of each angle starts that angle's run
     (run.start_from; an angle without one starts from the fill)."""
+    out = out or sys.stdout
     cases = []
     radii: list[float | None] = list(radii_m) if radii_m else [None]
     for a in alphas:
@@ -111,15 +113,19 @@ def run(alphas: list[float], layers: Layers, work: Path, jobs: int = 1,
                 options["run"] = {"start_from": str(source.resolve())}
             scene, parameters = layers.compose(**options)
             cases.append(case_of(work, case_name(a, level, R), scene, parameters, from_fill))
-    return run_cases(cases, jobs, report_s, out, resume=resume)
+    return run_cases(cases, jobs, report_s, out, resume=resume, slurm=slurm)
 
 
-def run_cases(cases: list[Case], jobs: int = 1, report_s: float = 30.0, out=sys.stdout,
-              resume: bool = False) -> list[Case]:
+def run_cases(cases: list[Case], jobs: int = 1, report_s: float = 30.0, out=None,
+              resume: bool = False, slurm: Slurm | None = None) -> list[Case]:
     """Run prepared cases (their jobs, pipeline.run_case each in its own process; at
     most ``jobs`` at once), a status line per case; never raises for a failed
     case.  ``resume``: a case whose folder holds a finished run of the same scene
-    keeps it, one cut short continues."""
+    keeps it, one cut short continues.  ``slurm``: the cases as one Slurm job array
+    instead (hopperfoam.slurm; ``jobs`` is then Slurm's business)."""
+    out = out or sys.stdout
+    if slurm is not None:
+        return _run_on_slurm(cases, slurm, report_s, out, resume)
     queue = list(cases)
     running: list[Case] = []
     t0 = time.monotonic()
@@ -138,9 +144,8 @@ def run_cases(cases: list[Case], jobs: int = 1, report_s: float = 30.0, out=sys.
                 continue
             running.remove(c)
             c.wall_s = time.monotonic() - c.t_start
-            _finish(c)
-            print(f"[sweep] {c.path.name}: {c.status}"
-                  f"{'' if c.status == 'done' else ' - ' + c.reason}", file=out, flush=True)
+            _finish(c, c.proc.returncode)
+            _say_finished(c, out)
         if time.monotonic() - last_report >= report_s and running:
             last_report = time.monotonic()
             for c in running:
@@ -153,10 +158,16 @@ def run_cases(cases: list[Case], jobs: int = 1, report_s: float = 30.0, out=sys.
 
 def command(alphas: list[float], layers: Layers, work: Path, jobs: int,
             radii_m: list[float] | None, resume: bool, start_from: Path | None,
-            from_fill: bool, csv_path: Path | None, png: Path | None, command_line: str,
-            out=sys.stdout) -> int:
-    """``hopperfoam sweep``: the cases, then the W(alpha) report (or the flat silo's
-    over R, with several radii); exit code 1 if a case failed."""
+                    from_fill: bool, csv_path: Path | None, png: Path | None, command_line: str,
+            out=None, slurm: Slurm | None = None) -> int:
+    """``hopperfoam sweep``: the cases (here, or as a Slurm job array), then the
+    W(alpha) report (or the flat silo's over R, with several radii); exit code 1
+    if a case failed.  An array not waited for leaves the report to ``hopperfoam
+    report`` once its tasks have ended."""
+    out = out or sys.stdout
+    if start_from is not None and not Path(start_from).is_dir():
+        raise SceneError(f"--start-from {start_from}: no such folder (give a sweep folder of "
+                         "finished cases, e.g. runs/sweep)")
     by_size = radii_m is not None and len(radii_m) > 1
     csv_path = csv_path or default_table(by_size)
     png = png or csv_path.with_suffix(".png")
@@ -164,7 +175,12 @@ def command(alphas: list[float], layers: Layers, work: Path, jobs: int,
           file=out, flush=True)
     t0 = time.monotonic()
     cases = run(alphas, layers, work, jobs, out=out, radii_m=radii_m, resume=resume,
-                start_from=start_from, from_fill=from_fill)
+                start_from=start_from, from_fill=from_fill, slurm=slurm)
+    if any(c.status == "submitted" for c in cases):
+        print(f"[sweep] {cases[0].reason} submitted; when squeue no longer lists it, "
+              f"`hopperfoam report {work}{' --by R' if by_size else ''}` gathers the table "
+              "(or run this sweep again with --resume)", file=out, flush=True)
+        return 0
     scene = layers.compose()[0]
     title = f"{scene.numerics.level}, {scene.numerics.mesher}"
     if by_size:
@@ -177,8 +193,9 @@ def command(alphas: list[float], layers: Layers, work: Path, jobs: int,
 
 
 def report_command(work: Path, by: str, csv_path: Path | None, command_line: str,
-                   out=sys.stdout) -> int:
+                   out=None) -> int:
     """``hopperfoam report``: the tables and figures of a sweep folder's finished cases."""
+    out = out or sys.stdout
     cases = collect(work)
     csv_path = csv_path or Path(work) / ("flat_R.csv" if by == "R" else "W_alpha.csv")
     if by == "R":
@@ -197,8 +214,9 @@ def default_table(by_size: bool) -> Path:
 
 
 def write_angle_report(rows: list[dict], csv_path: Path, png: Path, title: str, command: str,
-                       total_wall_s: float, out=sys.stdout) -> None:
+                       total_wall_s: float, out=None) -> None:
     """W(alpha) table (CSV + markdown with the command) and the two figures."""
+    out = out or sys.stdout
     csv_path.parent.mkdir(parents=True, exist_ok=True)
     write_csv(rows, csv_path)
     write_markdown(rows, csv_path.with_suffix(".md"), command, total_wall_s)
@@ -208,8 +226,9 @@ def write_angle_report(rows: list[dict], csv_path: Path, png: Path, title: str, 
     print(f"wrote {csv_path}, {csv_path.with_suffix('.md')}, {png}, {profiles_png}", file=out)
 
 
-def print_rows(rows: list[dict], out=sys.stdout) -> None:
+def print_rows(rows: list[dict], out=None) -> None:
     """One line per angle: W, W/W90 against Brown-Richards, the outlet analysis, the cost."""
+    out = out or sys.stdout
     for r in rows:
         print(f"  alpha {r['alpha_deg']:4g}: {r['status']:6s} W = {r['W_g_s']:7.1f} +- "
               f"{r['W_err_g_s']:4.1f} g/s  W/W90 = {r['W_over_W90']:.3f} (Brown-Richards "
@@ -218,13 +237,68 @@ def print_rows(rows: list[dict], out=sys.stdout) -> None:
               f"{r['cpu_time_s']:.0f} s", file=out)
 
 
-def _finish(c: Case) -> None:
+def _run_on_slurm(cases: list[Case], options: Slurm, report_s: float, out,
+                  resume: bool) -> list[Case]:
+    """The cases as one job array (one task a case); with ``options.wait``, polled
+    until every task has ended, else left "submitted" with the job id as reason."""
+    jobs = []
+    for c in cases:
+        if c.job is None:
+            raise ValueError(f"{c.path}: a case read back from its folder has no job to run")
+        jobs.append(write_job(dataclasses.replace(c.job, resume=resume)))
+    cpus = max(c.job.scene.run.n_procs for c in cases if c.job is not None)
+    t0 = time.monotonic()
+    job_id = slurm.submit(jobs, cpus, cases[0].path.parent, options)
+    print(f"[sweep] Slurm job {job_id}{slurm.environment_note()}: {len(cases)} task(s) of "
+          f"{cpus} CPU(s), one per case; task output in "
+          f"{cases[0].path.parent / SLURM_DIR}", file=out, flush=True)
+    for c in cases:
+        c.status, c.reason, c.t_start = "submitted", f"Slurm job {job_id}", t0
+    if not options.wait:
+        return cases
+    last_report = -math.inf
+    waiting = dict(enumerate(cases))
+    while waiting:
+        time.sleep(options.poll_s)
+        listed = slurm.pending(job_id)
+        for index in [i for i in waiting if i not in listed]:
+            c = waiting.pop(index)
+            c.wall_s = time.monotonic() - t0
+            code = slurm.exit_code(jobs[index])
+            _finish(c, code)
+            if code is None:
+                c.reason = (f"the Slurm task {job_id}_{index} ended without an exit code "
+                            f"(cancelled, out of time or its node lost): see "
+                            f"{c.path.parent / SLURM_DIR}/{job_id}_{index}.out; "
+                            "--resume continues it")
+            _say_finished(c, out)
+        if time.monotonic() - last_report >= report_s and waiting:
+            last_report = time.monotonic()
+            for index, c in waiting.items():
+                state = listed.get(index, "?")
+                print(f"[sweep] {c.path.name}: {state.lower()}"
+                      f"{': ' + _last_progress(c.log) if state == 'RUNNING' else ''}",
+                      file=out, flush=True)
+    done = sum(c.status == "done" for c in cases)
+    print(f"[sweep] {done}/{len(cases)} cases done in {time.monotonic() - t0:.0f} s (Slurm job "
+          f"{job_id})", file=out, flush=True)
+    return cases
+
+
+def _say_finished(c: Case, out) -> None:
+    print(f"[sweep] {c.path.name}: {c.status}"
+          f"{'' if c.status == 'done' else ' - ' + c.reason}", file=out, flush=True)
+
+
+def _finish(c: Case, returncode: int | None) -> None:
+    """The case's status from its process's exit code and results.json."""
     res = c.path / RESULTS_JSON
-    if c.proc is not None and c.proc.returncode == 0 and res.exists():
+    if returncode == 0 and res.exists():
         c.status, c.results = "done", read_json(res, "analyse the case again (`hopperfoam analyze`)")
         return
     c.status = "failed"
-    lines = [ln for ln in c.log.read_text(errors="replace").splitlines() if ln.strip()]
+    text = c.log.read_text(errors="replace") if c.log.exists() else ""
+    lines = [ln for ln in text.splitlines() if ln.strip()]
     # the CLI's own one-line verdict ("hopperfoam all: error: ..."), else the last line
     verdicts = [ln for ln in lines if ln.startswith("hopperfoam ") and ": error: " in ln]
     c.reason = (verdicts or lines or ["no output"])[-1][:300] + f" (see {c.log})"
