@@ -36,9 +36,10 @@ def _string_constants(tree: ast.AST) -> list[ast.Constant]:
             and isinstance(n.value, str) and id(n) not in docstrings]
 
 
-OTHER_MEANINGS = {"corrupt"}
+OTHER_MEANINGS = {"corrupt", "slurm"}
 """Words of a layout name that mean something else elsewhere: faults.KINDS' 'corrupt'
-is a kind of failure, not the corrupt/ folder."""
+is a kind of failure, not the corrupt/ folder; --scheduler slurm names the scheduler,
+not the slurm/ folder."""
 
 
 def test_no_module_but_layout_writes_a_case_name():
