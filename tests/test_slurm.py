@@ -104,3 +104,36 @@ def test_an_array_not_waited_for_is_gathered_by_report(cluster, tmp_path, monkey
     squeue = subprocess.run(["squeue", "-h"], capture_output=True, text=True,
                             env=cluster.env())
     assert squeue.returncode == 0 and not squeue.stdout.strip()
+
+
+@needs_openfoam
+@pytest.mark.solver
+def test_the_stability_suite_through_a_real_slurm(cluster, tmp_path, monkeypatch):
+    """stability.suite hands its passes to Slurm the same way (one case here)."""
+    from hopperfoam import stability
+
+    monkeypatch.setenv("SLURM_CONF", str(cluster.conf))
+    rows = stability.suite("smoke", 0.2, tmp_path / "work", 2, ["alpha90"],
+                           tmp_path / "stability.csv", "test", out=open(os.devnull, "w"),
+                           slurm=slurm.Slurm(poll_s=1.0))
+    assert rows[0]["outcome"] == "stable with the defaults", rows[0]
+    assert (tmp_path / "work" / "defaults" / "alpha90.exit").read_text().strip() == "0"
+
+
+def test_calibrate_sends_every_stage_to_slurm_and_waits(monkeypatch, tmp_path):
+    """calibrate's stages need each other: its runner is run_cases on Slurm, waited for."""
+    from hopperfoam import calibrate, sweep
+
+    seen = {}
+
+    def fake(work, level, names, jobs, **kw):
+        seen.update(kw)
+        raise calibrate.CalibrationError("stop here")
+
+    monkeypatch.setattr(calibrate, "calibrate", fake)
+    assert calibrate.command(tmp_path, "fine", ["Fr0_Pa"], 1, "coarse", (), (), tmp_path / "c.toml",
+                             "test", out=open(os.devnull, "w"),
+                             slurm=slurm.Slurm(wait=False, partition="p")) == 1
+    runner = seen["runner"]
+    assert runner.func is sweep.run_cases
+    assert runner.keywords["slurm"] == slurm.Slurm(wait=True, partition="p")
