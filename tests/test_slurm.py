@@ -77,6 +77,11 @@ def test_a_two_angle_sweep_through_a_real_slurm(cluster, tmp_path, monkeypatch, 
     assert list((work / "slurm").glob("*_0.out")) and list((work / "slurm").glob("array-*.sh"))
     # the report reads what the tasks wrote, as it does for a local sweep
     assert main(["report", str(work), "--csv", str(tmp_path / "again.csv")]) == 0
+    # --resume keeps the finished cases without submitting anything
+    assert main(["sweep", "--scheduler", "slurm", "--resume", "--alpha", "30", "90", "--level",
+                 "smoke", "--work", str(work), "--csv", str(table), *SHORT]) == 0
+    again = capsys.readouterr().out
+    assert again.count("a finished run of this scene: kept") == 2 and "Slurm job" not in again
 
 
 @needs_openfoam

@@ -22,7 +22,7 @@ from pathlib import Path
 from . import orifice, records, slurm
 from .laws import jenike_conical_mass_flow_limit_deg
 from .layout import LOG_SUFFIX, RESULTS_JSON, SLURM_DIR
-from .pipeline import Job, start, write_job
+from .pipeline import Job, finished, start, write_job
 from .records import read_json
 from .scene import LEVELS, WALL_FRICTION_BAND_DEG, Layers, Scene, SceneError
 from .shape import shape_class
@@ -240,12 +240,25 @@ def print_rows(rows: list[dict], out=None) -> None:
 def _run_on_slurm(cases: list[Case], options: Slurm, report_s: float, out,
                   resume: bool) -> list[Case]:
     """The cases as one job array (one task a case); with ``options.wait``, polled
-    until every task has ended, else left "submitted" with the job id as reason."""
-    jobs = []
-    for c in cases:
-        if c.job is None:
-            raise ValueError(f"{c.path}: a case read back from its folder has no job to run")
-        jobs.append(write_job(dataclasses.replace(c.job, resume=resume)))
+    until every task has ended, else left "submitted" with the job id as reason.
+    Under ``resume`` a case whose folder holds a finished run of its scene is kept
+    without a task."""
+    if any(c.job is None for c in cases):
+        raise ValueError("a case read back from its folder has no job to run")
+    kept = [c for c in cases if resume and c.job is not None and finished(c.path, c.job.scene)]
+    for c in kept:
+        c.status, c.results = "done", read_json(c.path / RESULTS_JSON)
+        print(f"[sweep] {c.path.name}: a finished run of this scene: kept", file=out, flush=True)
+    todo = [c for c in cases if c not in kept]
+    if not todo:
+        return cases
+    _submit_and_watch(todo, options, report_s, out, resume)
+    return cases
+
+
+def _submit_and_watch(cases: list[Case], options: Slurm, report_s: float, out,
+                      resume: bool) -> None:
+    jobs = [write_job(dataclasses.replace(c.job, resume=resume)) for c in cases if c.job]
     cpus = max(c.job.scene.run.n_procs for c in cases if c.job is not None)
     t0 = time.monotonic()
     job_id = slurm.submit(jobs, cpus, cases[0].path.parent, options)
@@ -255,7 +268,7 @@ def _run_on_slurm(cases: list[Case], options: Slurm, report_s: float, out,
     for c in cases:
         c.status, c.reason, c.t_start = "submitted", f"Slurm job {job_id}", t0
     if not options.wait:
-        return cases
+        return
     last_report = -math.inf
     waiting = dict(enumerate(cases))
     while waiting:
@@ -282,7 +295,6 @@ def _run_on_slurm(cases: list[Case], options: Slurm, report_s: float, out,
     done = sum(c.status == "done" for c in cases)
     print(f"[sweep] {done}/{len(cases)} cases done in {time.monotonic() - t0:.0f} s (Slurm job "
           f"{job_id})", file=out, flush=True)
-    return cases
 
 
 def _say_finished(c: Case, out) -> None:
