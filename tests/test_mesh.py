@@ -133,3 +133,27 @@ def test_3d_needs_the_quad_mesher():
 
     with pytest.raises(SceneError, match="mesh_3d"):
         Numerics(mesh_3d=True, mesher="blocks")
+
+
+def test_full_3d_cone_has_no_cells_below_a_grain(tmp_path, smoke_scene):
+    """Issue 20: the 3D core is meshed at the level's cell size.  The former O-grid
+    core (a square with as many cells a side as a quarter of the revolution) had
+    0.49 mm cells at smoke: 5.9e-10 m3 = 0.59 d^3 = 0.04 h0^3, several levels finer
+    than the wedge where the discharge passes, and the 3D W came out 13 % below the
+    wedge's at 60 deg.  The paved core's smallest cell is 2.5e-9 m3 (0.16 h0^3)."""
+    import re
+
+    scene = smoke_scene.with_overrides(geometry={"alpha_deg": 60},
+                                       numerics={"mesher": "quads", "mesh_3d": True})
+    case = tmp_path / "m3d60"
+    rep = mesh.build(scene, case)
+    assert rep.mesh_ok and rep.failed_checks == 0
+    assert abs(rep.volume_error) < 0.01
+    assert rep.max_non_orthogonality_deg < 50  # measured 40.3
+    assert rep.max_skewness < 2  # measured 0.89
+    log = (case / "log.checkMesh").read_text()
+    v_min = float(re.search(r"Min volume = ([0-9.eE+-]+?)\.\s", log).group(1))
+    assert v_min >= scene.material.d_p_m ** 3
+    assert v_min >= 0.1 * scene.h0_m ** 3
+    hexes = int(log.split("hexahedra:")[1].split()[0])
+    assert hexes > 0.9 * rep.cells  # measured 97 %

@@ -90,7 +90,7 @@ def _scene_args(p: argparse.ArgumentParser) -> None:
     g.add_argument("--level", choices=list(LEVELS), default=Numerics().level, help=LEVEL_HELP)
     g.add_argument("--mesher", choices=list(MESHERS), default=None, help=MESHER_HELP)
     g.add_argument("--3d", dest="mesh_3d", action="store_true",
-                   help="full 3D mesh (quad profile revolved around an O-grid core) instead of "
+                   help="full 3D mesh (quad profile revolved around a paved core) instead of "
                         "the 5 deg wedge; implies --mesher quads")
     g.add_argument("--R", type=float, default=None, metavar="M", help="orifice radius in m (0.010)")
     g.add_argument("--np", type=int, default=None, metavar="N", help="cores for the solver (1)")

@@ -4,12 +4,12 @@ profile the way the shape says (:attr:`hopperfoam.shape.HopperShape.mesh_recipe`
 Recipe "wedge": recombined quad surfaces of the profile in the x-z plane (three
 transfinite blocks, or one unstructured quad-dominant surface for any angle),
 rotated by -theta/2 about z and revolved by theta with one layer.  Recipe
-"revolution": the quad profile revolved through the full circle around an
-O-grid core.  Then physical groups name every boundary and the volume; MSH 2.2
-ASCII (the only format v1912's gmshToFoam reads); ``gmshToFoam``; patch types
-set in constant/polyMesh/boundary; ``checkMesh``. Cells of the wedge touching
-the axis come out as prisms (collapsed hexes), as in blockMesh wedges: no axis
-patch."""
+"revolution": the quad profile revolved through the full circle around a
+paved (unstructured quad) core.  Then physical groups name every boundary
+and the volume; MSH 2.2 ASCII (the only format v1912's gmshToFoam reads);
+``gmshToFoam``; patch types set in constant/polyMesh/boundary; ``checkMesh``.
+Cells of the wedge touching the axis come out as prisms (collapsed hexes), as
+in blockMesh wedges: no axis patch."""
 
 from __future__ import annotations
 
@@ -151,7 +151,7 @@ def _quad_profile(gmsh, scene: Scene, shape: HopperShape, core_r_m: float = 0.0
 
     With ``core_r_m`` > 0 (the 3D mesh) the profile starts at r = core_r_m
     instead of the axis; that side is the "core" curve list, with the nodes
-    of ``core_layers`` so the extruded O-grid core matches it.
+    of ``core_layers`` so the extruded core matches it.
     """
     geo, num = scene.geometry, scene.numerics
     h0 = scene.h0_m
@@ -215,15 +215,33 @@ def core_layers(scene: Scene) -> tuple[tuple[float, int], Grading]:
     return (z_mid, lower), upper
 
 
+CORE_RADIUS_OVER_R = 0.55
+"""Radius of the 3D mesh's core, in orifice radii: the revolved profile starts
+there.  0.55 R keeps the mesh within checkMesh's and the project's limits at
+every angle 10-90 deg, smoke to medium (non-orthogonality <= 47 deg, skewness
+< 1; 0.5 R gave 51.8 deg at 10 deg coarse, 0.6 R 50.6)."""
+
+
 def _full_3d(gmsh, scene: Scene, shape: HopperShape) -> None:
-    """The full silo: the quad profile for r > R/2 revolved in four quarters,
-    around an O-grid core r < R/2 (a square with corners on the axes and four
-    ring blocks, all transfinite) extruded along z with the profile's core
-    layers.  Every cell is a hex or, where the profile's recombination left a
-    triangle, a prism; none touches the axis."""
+    """The full silo: the quad profile for r > r_core = 0.55 R revolved in four
+    quarters, around a core r < r_core: a disc paved with recombined quads of the
+    level's size h0 (Frontal-Delaunay for quads, as the profile), bounded by the
+    revolved profile's nodes, extruded along z with the profile's core layers.
+    Every cell is a hex or, where a recombination left a triangle, a prism; none
+    touches the axis.
+
+    Issue 20: the core was a structured O-grid (a square with its corners on the
+    axes and four ring blocks); the square's side takes as many cells as a
+    quarter of the revolution (at least 8), so at smoke its cells were 0.49 mm
+    across (0.2 h0, half a grain) and 0.04 h0^3 in volume, against 2.5 mm in the
+    wedge: the 3D mesh was several levels finer than its level where the
+    discharge passes, and W came out 13-14 % below the wedge's (the wedge's W
+    falls under refinement too: validation/README.md, "The mesh error").  The
+    paved core's cells are 1-2.5 mm across (0.16-0.6 h0^3) and W agrees with
+    the wedge within the wedge's own spread (validation/axisymmetry.md)."""
     geo = scene.geometry
     h0 = scene.h0_m
-    r_core = 0.5 * geo.R_m
+    r_core = CORE_RADIUS_OVER_R * geo.R_m
     n_phi = max(8, math.ceil(0.5 * math.pi * geo.R_m / h0))  # cells per quarter
     g = gmsh.model.geo
     [profile_surface], patch_curves = _quad_profile(gmsh, scene, shape, core_r_m=r_core)
@@ -239,25 +257,17 @@ def _full_3d(gmsh, scene: Scene, shape: HopperShape) -> None:
         for name, (_, tag) in zip(order, out[2:]):
             lateral[name].append(tag)
 
+    # the core's bottom disc, bounded by four arcs with the revolution's nodes; its
+    # cell size is the profile's background field: h0 (to 2 %) over the whole disc
     z0 = -geo.tube_length_m
     centre = g.addPoint(0, 0, z0)
-    square = [g.addPoint(0.55 * r_core * math.cos(k * math.pi / 2),
-                         0.55 * r_core * math.sin(k * math.pi / 2), z0) for k in range(4)]
     rim = [g.addPoint(r_core * math.cos(k * math.pi / 2), r_core * math.sin(k * math.pi / 2), z0)
            for k in range(4)]
-    sides = [g.addLine(square[k], square[(k + 1) % 4]) for k in range(4)]
     arcs = [g.addCircleArc(rim[k], centre, rim[(k + 1) % 4]) for k in range(4)]
-    spokes = [g.addLine(square[k], rim[k]) for k in range(4)]
-    for curve in sides + arcs:
+    for curve in arcs:
         g.mesh.setTransfiniteCurve(curve, n_phi + 1)
-    for curve in spokes:
-        g.mesh.setTransfiniteCurve(curve, max(2, math.ceil(0.45 * r_core / h0)) + 1)
-    core = [g.addPlaneSurface([g.addCurveLoop(sides)])]
-    core += [g.addPlaneSurface([g.addCurveLoop([sides[k], spokes[(k + 1) % 4], -arcs[k], -spokes[k]])])
-             for k in range(4)]
-    for surface in core:
-        g.mesh.setTransfiniteSurface(surface)
-        g.mesh.setRecombine(2, surface)
+    core = [g.addPlaneSurface([g.addCurveLoop(arcs)])]
+    g.mesh.setRecombine(2, core[0])
 
     (z_mid, lower), upper = core_layers(scene)
     out = g.extrude([(2, s) for s in core], 0, 0, z_mid - z0, numElements=[lower], recombine=True)

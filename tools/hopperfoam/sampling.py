@@ -131,10 +131,17 @@ class PlaneField:
         r = np.concatenate([self.r_m, -self.r_m[self.r_m > 0]])
         z = np.concatenate([self.z_m, self.z_m[self.r_m > 0]])
         self._tri = mtri.Triangulation(r, z)
+        # degenerate triangles (collinear cell centres, as a 3D mesh's paved core gives)
+        # make the interpolator fail ("Triangulation is invalid"): masked, as is what
+        # lies outside the profile
+        tri = self._tri.triangles
+        area = 0.5 * np.abs((r[tri[:, 1]] - r[tri[:, 0]]) * (z[tri[:, 2]] - z[tri[:, 0]])
+                            - (r[tri[:, 2]] - r[tri[:, 0]]) * (z[tri[:, 1]] - z[tri[:, 0]]))
+        mask = area <= 1e-12
         if self.inside is not None:
-            tri = self._tri.triangles
             rc, zc = r[tri].mean(axis=1), z[tri].mean(axis=1)
-            self._tri.set_mask(~self.inside(np.abs(rc), zc))
+            mask |= ~self.inside(np.abs(rc), zc)
+        self._tri.set_mask(mask)
         self._interp = {}
         for name, v in self.values.items():
             mirror = -v[self.r_m > 0] if name in self.odd else v[self.r_m > 0]

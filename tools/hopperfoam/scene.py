@@ -418,8 +418,9 @@ class Numerics:
     default, so all angles share one method) or 'blocks' (three transfinite quad
     blocks, orthogonal at 90 deg, fails checkMesh on steep cones)."""
     mesh_3d: bool = False
-    """Full 3D mesh instead of the wedge: the quad profile outside a core radius R/2
-    revolved in four quarters, around a structured O-grid core (no cells on the axis)."""
+    """Full 3D mesh instead of the wedge: the quad profile outside a core radius 0.55 R
+    revolved in four quarters, around a core paved with quads of the level's size (no
+    cells on the axis; mesh.CORE_RADIUS_OVER_R)."""
     growth: float = 1.08
     """Largest size ratio of neighbouring cells along a graded edge."""
     max_cell_over_Rs: float = 1 / 8
