@@ -89,6 +89,17 @@ def write(rows: list[dict], out: Path, command: str) -> None:
                f"{r['time_steps']} | {r['sim_time_s']:.3g} | {r['wall_time_s']:.0f} | "
                f"{r['cpu_time_s']:.0f} | {r['speed_up']:.2f} | {r['efficiency']:.2f} | "
                f"{r['us_per_cell_step']:.1f} |" for r in rows), ""]
+    pairs = [r for r in rows if r["ranks"] > 1]
+    if pairs:
+        lines += ["Parallel efficiency against cells per rank: "
+                  + "; ".join(f"{r['cells_per_rank']} cells a rank ({r['mesh']}): "
+                              f"{r['efficiency']:.2f}" for r in pairs) + ".", "",
+                  "Guidance for a bigger machine (from these two points, 2 ranks; more ranks "
+                  "add interfaces, so take it as an upper bound): a rank needs of the order of "
+                  "10 000 cells to stay near 85 % efficient; a wedge case (1000-2000 cells at the "
+                  "fine level) is best run on one core, its angles as separate tasks "
+                  "(`hopperfoam sweep --scheduler slurm`, one task a case), and MPI kept for "
+                  "3D cases (20 000-100 000 cells at smoke-coarse: 2-8 ranks).", ""]
     out.with_suffix(".md").write_text("\n".join(lines))
 
 
@@ -103,7 +114,8 @@ def main() -> int:
         cases = [case_of(args.work, m, n) for m in args.meshes for n in RANKS]
         sweep.run_cases(sweep.unfinished(cases), 1, resume=True)  # one at a time: a clean clock
     rows = rows_of(args.work)
-    write(rows, args.out, "python validation/mpi_scaling.py " + " ".join(sys.argv[1:]))
+    runs = [a for a in sys.argv[1:] if a != "--report-only"]  # the command that ran them
+    write(rows, args.out, ".venv/bin/python validation/mpi_scaling.py " + " ".join(runs))
     print(args.out.with_suffix(".md").read_text())
     return 0
 
