@@ -713,15 +713,12 @@ def compose(parameter_set: dict[str, dict] | None = None, parameter_set_name: st
     the options (the CLI's --alpha, --level, ...), then the --set overrides, a
     later layer winning.  Returns the scene and, for every field, its value and
     its source ('default', 'parameter set <name>', 'option' or '--set')."""
-    merged: dict[str, dict] = {}
     source: dict[str, str] = {}
     for name, layer in ((f"parameter set {parameter_set_name}", parameter_set),
                         ("option", options), ("--set", sets)):
         for group, values in (layer or {}).items():
-            for field_name, value in values.items():
-                merged.setdefault(group, {})[field_name] = value
-                source[f"{group}.{field_name}"] = name
-    scene = Scene().with_overrides(**merged)
+            source.update({f"{group}.{field_name}": name for field_name in values})
+    scene = Scene().with_overrides(**merged(parameter_set or {}, options or {}, sets or {}))
     table = {}
     for part_field in dataclasses.fields(scene):
         part = getattr(scene, part_field.name)
@@ -745,10 +742,18 @@ class Layers:
     def compose(self, **options: dict) -> tuple[Scene, dict[str, dict]]:
         """The scene of these layers with ``options`` (GROUP={FIELD: VALUE}) added
         to the options layer, and each field's value and source."""
-        merged = {group: dict(values) for group, values in self.options.items()}
-        for group, values in options.items():
-            merged.setdefault(group, {}).update(values)
-        return compose(self.parameter_set, self.parameter_set_name, merged, self.sets)
+        return compose(self.parameter_set, self.parameter_set_name,
+                       merged(self.options, options), self.sets)
+
+
+def merged(*layers: dict[str, dict]) -> dict[str, dict]:
+    """The fields of ``layers`` ({GROUP: {FIELD: VALUE}} each) in one layer, a later
+    layer winning; the layers themselves are left as they are."""
+    out: dict[str, dict] = {}
+    for layer in layers:
+        for group, values in (layer or {}).items():
+            out.setdefault(group, {}).update(values)
+    return out
 
 
 def parse_sets(items: list[str]) -> dict[str, dict]:

@@ -106,7 +106,7 @@ def submit(job_files: Sequence[Path], cpus_per_task: int, work: Path, options: S
     batch.write_text(script(jobs_file, len(job_files), cpus_per_task, options, out_dir,
                             Path.cwd()))
     for j in job_files:  # an exit code of an earlier submission is not this one's
-        Path(str(j).removesuffix(JOB_SUFFIX) + EXIT_SUFFIX).unlink(missing_ok=True)
+        exit_path(j).unlink(missing_ok=True)
     done = subprocess.run([sbatch, "--parsable", str(batch)], capture_output=True, text=True)
     if done.returncode != 0:
         raise SlurmError(f"sbatch refused the array {batch}: "
@@ -132,12 +132,16 @@ def pending(job_id: str) -> dict[int, str]:
     return tasks
 
 
+def exit_path(job_file: Path) -> Path:
+    """Where the task of ``job_file`` writes its case's exit code (<case>.exit)."""
+    return Path(str(job_file).removesuffix(JOB_SUFFIX) + EXIT_SUFFIX)
+
+
 def exit_code(job_file: Path) -> int | None:
     """The exit code a task wrote for its case (None: the task did not end by itself:
     cancelled, out of time, the node lost)."""
-    path = Path(str(job_file).removesuffix(JOB_SUFFIX) + EXIT_SUFFIX)
     try:
-        return int(path.read_text().strip())
+        return int(exit_path(job_file).read_text().strip())
     except (FileNotFoundError, ValueError):
         return None
 

@@ -22,7 +22,7 @@ from pathlib import Path
 from . import records, sweep
 from .layout import RESULTS_JSON
 from .monitor import VERDICT_JSON
-from .scene import compose
+from .scene import compose, merged
 from .slurm import Slurm
 
 
@@ -52,14 +52,6 @@ def _set(**fields) -> dict[str, dict]:
         out.setdefault(group, {})[name] = value
     return out
 
-
-def _merged(*layers: dict[str, dict]) -> dict[str, dict]:
-    """The layers' fields, a later layer winning."""
-    out: dict[str, dict] = {}
-    for layer in layers:
-        for group, values in layer.items():
-            out.setdefault(group, {}).update(values)
-    return out
 
 
 CASES = (
@@ -136,7 +128,7 @@ def scene_of(c: StiffCase, level: str, end_time_s: float, extra: dict[str, dict]
     and each field's source."""
     geometry = {"alpha_deg": c.alpha_deg, **({"R_m": c.R_m} if c.R_m is not None else {})}
     return compose(options={"geometry": geometry, "numerics": {"level": c.level or level}},
-                   sets=_merged(common_sets(end_time_s), c.sets, extra))
+                   sets=merged(common_sets(end_time_s), c.sets, extra))
 
 
 def _pass(cases, level, end_time_s, work, jobs, extra, out, slurm=None) -> dict[str, dict]:

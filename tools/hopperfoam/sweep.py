@@ -104,14 +104,15 @@ def run(alphas: list[float], layers: Layers, work: Path, jobs: int = 1,
             options: dict[str, dict] = {"geometry": {"alpha_deg": a}}
             if R is not None:
                 options["geometry"]["R_m"] = R
-            level = layers.compose(**options)[0].numerics.level
+            scene, parameters = layers.compose(**options)
+            level = scene.numerics.level
             source = start_case(start_from, a, level, R) if start_from is not None else None
             if start_from is not None and source is None:
                 print(f"[sweep] {case_name(a, level, R)}: no finished case in {start_from}: "
                       "starts from the fill", file=out, flush=True)
-            if source is not None:
+            if source is not None:  # the developed start is an option of this case
                 options["run"] = {"start_from": str(source.resolve())}
-            scene, parameters = layers.compose(**options)
+                scene, parameters = layers.compose(**options)
             cases.append(case_of(work, case_name(a, level, R), scene, parameters, from_fill))
     return run_cases(cases, jobs, report_s, out, resume=resume, slurm=slurm)
 
