@@ -22,11 +22,22 @@ def test_check_mesh_passes(smoke_mesh):
     assert "Mesh OK." in (case / "log.checkMesh").read_text()
 
 
-def test_blocks_mesher_is_orthogonal_on_the_flat_silo(tmp_path, smoke_scene):
-    scene = smoke_scene.with_overrides(numerics={"mesher": "blocks"})
-    rep = mesh.build(scene, tmp_path / "blocks")
+def test_structured_mesher_is_orthogonal_on_the_flat_silo(smoke_mesh):
+    _, rep = smoke_mesh  # the default mesher: rectangular blocks at 90 deg
+    assert rep.max_non_orthogonality_deg < 1.0
+
+
+@pytest.mark.parametrize("alpha", [10, 20, 30, 40, 45, 50, 60, 70, 80, 90])
+def test_structured_mesher_passes_check_mesh_at_every_angle(tmp_path, smoke_scene, alpha):
+    """Issue 26: checkMesh clean from 10 to 90 deg; the corner angles of the two
+    topologies (column to 45 deg, core + band above) keep non-orthogonality below
+    45 deg (measured 9-43.5 deg, skewness <= 2.1)."""
+    scene = smoke_scene.with_overrides(geometry={"alpha_deg": alpha})
+    rep = mesh.build(scene, tmp_path / "m")
     assert rep.mesh_ok and rep.failed_checks == 0
-    assert rep.max_non_orthogonality_deg < 1.0  # rectangular blocks
+    assert abs(rep.volume_error) < 1e-4
+    assert rep.max_non_orthogonality_deg < 45
+    assert rep.max_skewness < 2.5
 
 
 def test_volume_matches_analytic_wedge(smoke_mesh):
@@ -99,12 +110,6 @@ def test_quad_mesher_passes_check_mesh_at_every_angle(tmp_path, smoke_scene, alp
     assert rep.max_skewness < 2
 
 
-def test_block_mesher_on_a_steep_cone_fails_with_a_hint(tmp_path, smoke_scene):
-    scene = smoke_scene.with_overrides(geometry={"alpha_deg": 30}, numerics={"mesher": "blocks"})
-    with pytest.raises(Exception, match="mesher=quads"):
-        mesh.build(scene, tmp_path / "m")
-
-
 @pytest.mark.parametrize("alpha", [90, 10])
 def test_full_3d_mesh(tmp_path, smoke_scene, alpha):
     """The 3D mesh: same patches without the wedges, volume within 1 % of the
@@ -132,7 +137,7 @@ def test_3d_needs_the_quad_mesher():
     from hopperfoam.scene import Numerics, SceneError
 
     with pytest.raises(SceneError, match="mesh_3d"):
-        Numerics(mesh_3d=True, mesher="blocks")
+        Numerics(mesh_3d=True, mesher="structured")
 
 
 def test_full_3d_cone_has_no_cells_below_a_grain(tmp_path, smoke_scene):

@@ -148,7 +148,7 @@ def test_rotated_flat_silo_is_wrong_with_stock_solver(tmp_path, smoke_scene, mon
 
     monkeypatch.setenv("HOPPERFOAM_BUILD", "stock")
     flat, rotated = _one_step_pair(tmp_path, smoke_scene.with_overrides(granular=BUILTIN),
-                                   face_momentum=False, mesher="blocks", n_outer=3)
+                                   face_momentum=False, mesher="structured", n_outer=3)
     run.solve(flat, poll_s=0.5, report_s=1e9)  # axis-aligned: runs
     try:
         run.solve(rotated, poll_s=0.5, report_s=1e9)

@@ -1,8 +1,9 @@
 import math
 
+import numpy as np
 import pytest
 
-from hopperfoam.scene import (Geometry, Granular, Material, Numerics, RunControl, Scene,
+from hopperfoam.scene import (LEVELS, Geometry, Granular, Material, Numerics, RunControl, Scene,
                               SceneError, chialvo_sundaresan_e_eff)
 
 
@@ -61,10 +62,12 @@ def test_phi_min_above_phi_max_rejected():
         Granular(phi_min=0.64)
 
 
-def test_subgrain_level_needs_the_mesh_study_switch():
-    with pytest.raises(SceneError, match="smaller than a grain"):
-        Numerics(level="subgrain")
-    assert Numerics(level="subgrain", allow_subgrain_cells=True).h0_over_d == 0.5
+def test_levels_below_a_grain_need_no_switch_and_step_by_sqrt2():
+    """Issue 26: a mesh study goes below 1 d without a special flag; the ladder
+    coarse -> fine035 steps by sqrt 2."""
+    assert Numerics(level="fine05").h0_over_d == 0.5
+    ladder = [LEVELS[k] for k in ("coarse", "medium", "fine", "fine07", "fine05", "fine035")]
+    assert np.allclose(np.array(ladder[:-1]) / np.array(ladder[1:]), 2 ** 0.5)
     assert Scene().with_overrides(numerics={"level": "fine"}).h0_m == pytest.approx(1e-3)
 
 

@@ -17,7 +17,7 @@ SHORT = {"run": {"end_time_s": 0.2, "write_interval_s": 0.1, "stop_when_steady":
 def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
     # the block mesher cannot mesh a 30 deg cone (checkMesh fails): a broken case
     out = io.StringIO()
-    layers = Layers(options={"numerics": {"level": "smoke", "mesher": "blocks"}}, sets=SHORT)
+    layers = Layers(options={"numerics": {"level": "smoke", "mesher": "structured"}}, sets=SHORT)
     cases = sweep.run([30, 90], layers, tmp_path / "work", jobs=2, report_s=1e9, out=out)
     by = {c.alpha_deg: c for c in cases}
     assert by[90].status == "done" and by[90].results["W_kg_s"] > 0

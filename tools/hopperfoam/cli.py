@@ -24,12 +24,11 @@ EPILOG = """examples:
       --set run.stop_when_steady=false --set run.steady_min_window_s=0.2  # a 0.5 s look
 """
 LEVEL_HELP = ("mesh resolution: cell size at the orifice in particle diameters d = "
-              + ", ".join(f"{k} {v:g} d" for k, v in LEVELS.items())
-              + f" (default {Numerics().level}; cells below 1 d are outside the continuum "
-              "model: subgrain needs --set numerics.allow_subgrain_cells=true)")
+              + ", ".join(f"{k} {v:.3g} d" for k, v in LEVELS.items())
+              + f" (default {Numerics().level}; the ladder steps by sqrt 2)")
 CORES = os.cpu_count() or 1
-MESHER_HELP = ("profile mesh: quads (quad-dominant, any angle 10..90; the default) or blocks "
-               "(transfinite, orthogonal at 90 deg, fails checkMesh on steep cones)")
+MESHER_HELP = ("profile mesh: structured (quad blocks, every cell scaled by the level; the "
+               "default) or quads (unstructured quad-dominant; the 3D mesh's)")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -151,7 +150,7 @@ def _add_sweep(sub) -> None:
     p.add_argument("--alpha", type=float, nargs="+", default=list(sweep.ANGLES_DEG),
                    metavar="DEG", help="angles (default: 90 80 ... 10)")
     p.add_argument("--level", choices=list(LEVELS), default=Numerics().level, help=LEVEL_HELP)
-    p.add_argument("--mesher", choices=list(MESHERS), default="quads", help=MESHER_HELP)
+    p.add_argument("--mesher", choices=list(MESHERS), default=Numerics().mesher, help=MESHER_HELP)
     p.add_argument("--R", type=float, nargs="+", default=None, metavar="M",
                    help="orifice radii in m (several: the flat silo over R, Beverloo / Mankoc)")
     p.add_argument("-j", "--jobs", type=int, default=None, help="cases at once (cores / --np)")

@@ -20,7 +20,9 @@ import shutil
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from . import MESH_SKELETON, foam
+import numpy as np
+
+from . import MESH_SKELETON, foam, structured
 from .geometry import Grading, graded_edge
 from .layout import CONSTANT_DIR, MESH_JSON, MESH_MSH, MESH_PNG, SYSTEM_DIR
 from .scene import Scene
@@ -73,6 +75,9 @@ def write_msh(scene: Scene, path: Path) -> None:
 
     shape = shape_of(scene.geometry, scene.numerics.mesh_3d)
     recipe = shape.mesh_recipe
+    if recipe.kind == "wedge" and scene.numerics.mesher == "structured":
+        write_wedge_msh(structured.profile_grid(scene, shape), recipe.angle_deg, path)
+        return
     gmsh.initialize(["-noenv"], readConfigFiles=False)
     try:
         gmsh.option.setNumber("General.Terminal", 0)
@@ -82,8 +87,7 @@ def write_msh(scene: Scene, path: Path) -> None:
             gmsh.model.mesh.generate(3)
             gmsh.model.mesh.removeDuplicateNodes()  # the 360 deg seam and the core interface
         elif recipe.kind == "wedge":
-            profile_mesher = {"blocks": _block_profile, "quads": _quad_profile}[scene.numerics.mesher]
-            surfaces, patch_curves = profile_mesher(gmsh, scene, shape)
+            surfaces, patch_curves = _quad_profile(gmsh, scene, shape)
             _revolve(gmsh, surfaces, patch_curves, recipe.angle_deg)
             gmsh.model.mesh.generate(3)
         else:
@@ -94,49 +98,6 @@ def write_msh(scene: Scene, path: Path) -> None:
         gmsh.write(str(path))
     finally:
         gmsh.finalize()
-
-
-def _block_profile(gmsh, scene: Scene, shape: HopperShape
-                   ) -> tuple[list[int], dict[str, list[int]]]:
-    """Three transfinite quad blocks (tube, core r < R, outer r > R), graded
-    from the orifice edge; orthogonal at 90 deg (see geometry.py)."""
-    geo, num = scene.geometry, scene.numerics
-    prof = shape.profile(scene.h0_m, num.growth, num.max_cell_over_Rs * geo.Rs_m)
-    g = gmsh.model.geo
-    p = {k: g.addPoint(r, 0.0, z) for k, (r, z) in prof.points.items()}
-
-    def line(a: str, b: str, grading) -> int:
-        tag = g.addLine(p[a], p[b])
-        g.mesh.setTransfiniteCurve(tag, grading.cells + 1, "Progression", grading.ratio)
-        return tag
-
-    c = {
-        "outlet": line("outlet_axis", "outlet_edge", prof.radial_core),
-        "tubeWall": line("outlet_edge", "orifice_edge", prof.tube),
-        "tubeAxis": line("outlet_axis", "orifice_axis", prof.tube),
-        "orifice": line("orifice_axis", "orifice_edge", prof.radial_core),
-        "coreAxis": line("orifice_axis", "top_axis", prof.vertical),
-        "interface": line("orifice_edge", "top_core", prof.vertical),
-        "topCore": line("top_axis", "top_core", prof.radial_core),
-        "hopperWall": line("orifice_edge", "hopper_top", prof.radial_outer),
-        "siloWall": line("hopper_top", "top_wall", prof.vertical),
-        "topOuter": line("top_core", "top_wall", prof.radial_outer),
-    }
-
-    def block(*loop: int) -> int:
-        s = g.addPlaneSurface([g.addCurveLoop(list(loop))])
-        g.mesh.setTransfiniteSurface(s)
-        g.mesh.setRecombine(2, s)
-        return s
-
-    surfaces = [
-        block(c["outlet"], c["tubeWall"], -c["orifice"], -c["tubeAxis"]),
-        block(c["orifice"], c["interface"], -c["topCore"], -c["coreAxis"]),
-        block(c["hopperWall"], c["siloWall"], -c["topOuter"], -c["interface"]),
-    ]
-    patches = {name: [c[name]] for name in ("outlet", "tubeWall", "hopperWall", "siloWall")}
-    patches["top"] = [c["topCore"], c["topOuter"]]
-    return surfaces, patches
 
 
 def _quad_profile(gmsh, scene: Scene, shape: HopperShape, core_r_m: float = 0.0
@@ -289,6 +250,61 @@ def _full_3d(gmsh, scene: Scene, shape: HopperShape) -> None:
     gmsh.model.setPhysicalName(3, gmsh.model.addPhysicalGroup(3, volumes), "silo")
 
 
+def write_wedge_msh(grid: structured.ProfileGrid, wedge_angle_deg: float, path: Path) -> None:
+    """The profile grid revolved into a one-cell wedge, written as MSH 2.2 ASCII:
+    the profile at -theta/2 (front) and +theta/2 (back) about z; a node on the axis
+    is one node, so a quad with an edge on the axis becomes a prism (as blockMesh's
+    collapsed hexes); hexes elsewhere.  Boundary faces: each patch edge swept (a
+    triangle where it touches the axis), and the two wedge planes."""
+    theta = math.radians(wedge_angle_deg)
+    r, z = grid.points[:, 0], grid.points[:, 1]
+    n = len(r)
+    on_axis = r == 0.0
+    off = np.flatnonzero(~on_axis)
+    back_id = np.arange(1, n + 1)  # gmsh ids are 1-based; an axis node is its own back copy
+    back_id[off] = n + 1 + np.arange(len(off))
+    front_id = np.arange(1, n + 1)
+    c, s_ = math.cos(theta / 2), math.sin(theta / 2)
+    nodes = [(i + 1, r[i] * c, -r[i] * s_, z[i]) for i in range(n)]
+    nodes += [(int(back_id[i]), r[i] * c, r[i] * s_, z[i]) for i in off]
+
+    physical = {"outlet": 1, "tubeWall": 2, "hopperWall": 3, "siloWall": 4, "top": 5,
+                "front": 6, "back": 7, "silo": 8}
+    elements: list[tuple[int, int, list[int]]] = []  # (gmsh type, physical, node ids)
+    for q in grid.quads:
+        axis = on_axis[q]
+        f, b = front_id[q], back_id[q]
+        if not axis.any():
+            # front face (q0 q3 q2 q1) then back: its normal points into the cell
+            elements.append((5, physical["silo"], [f[0], f[3], f[2], f[1], b[0], b[3], b[2], b[1]]))
+        else:
+            if not (axis[0] and axis[3] and not axis[1] and not axis[2]):
+                raise ValueError("structured mesh: a cell touches the axis other than by its "
+                                 "left edge")
+            # the axis edge is the prism's edge 0-3; its triangles are the z faces
+            elements.append((6, physical["silo"], [f[0], f[1], b[1], f[3], f[2], b[2]]))
+        elements.append((3, physical["front"], [f[0], f[3], f[2], f[1]]))
+        elements.append((3, physical["back"], list(b)))
+    for name, edges in grid.patches.items():
+        for p, q in edges:
+            if on_axis[p] or on_axis[q]:
+                a, o = (p, q) if on_axis[p] else (q, p)
+                elements.append((2, physical[name], [front_id[a], front_id[o], back_id[o]]))
+            else:
+                elements.append((3, physical[name], [front_id[p], front_id[q], back_id[q],
+                                                     back_id[p]]))
+    dims = {name: 3 if name == "silo" else 2 for name in physical}
+    lines = ["$MeshFormat", "2.2 0 8", "$EndMeshFormat", "$PhysicalNames", str(len(physical))]
+    lines += [f'{dims[k]} {v} "{k}"' for k, v in physical.items()]
+    lines += ["$EndPhysicalNames", "$Nodes", str(len(nodes))]
+    lines += [f"{i} {x:.12g} {y:.12g} {zz:.12g}" for i, x, y, zz in nodes]
+    lines += ["$EndNodes", "$Elements", str(len(elements))]
+    lines += [f"{k} {t} 2 {ph} {ph} {' '.join(str(int(v)) for v in ids)}"
+              for k, (t, ph, ids) in enumerate(elements, start=1)]
+    lines += ["$EndElements"]
+    Path(path).write_text("\n".join(lines) + "\n")
+
+
 def _revolve(gmsh, surfaces: list[int], patch_curves: dict[str, list[int]],
              wedge_angle_deg: float) -> None:
     """Rotate the profile by -theta/2, revolve it by theta in one layer, and
@@ -335,8 +351,7 @@ def build(scene: Scene, case: Path) -> MeshReport:
     report.write(case / MESH_JSON)
     plot_profile(msh, case / MESH_PNG, scene.name)
     if not report.mesh_ok:
-        hint = (" (the 'blocks' mesher cannot take steep cones: use --set numerics.mesher=quads)"
-                if scene.numerics.mesher == "blocks" and geo.alpha_deg < 90 else "")
+        hint = ""
         raise foam.FoamError(f"checkMesh failed {report.failed_checks} checks: see {log}{hint}")
     if abs(report.volume_error) > 0.01:
         raise foam.FoamError(

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import REPO, outlet, series
+from . import REPO, fill, outlet, series
 from .analysis import batch_means, cumulative, solids_balance, steady_window
 from .cap import case_cap_stats
 from .case import read_scene
@@ -72,7 +72,8 @@ def analyze(case: Path) -> dict:
         )
 
     balance, discharged = solids_balance(t, W, t_top, top_flux * to_full, inv * rho * to_full)
-    fill_analytic_kg = scene.granular.phi_0 * rho * shape.fill_volume_m3()
+    fill_analytic_kg = fill.fill_mass_kg(scene, shape)
+    top_kg = float(np.sum(0.5 * (top_flux[1:] + top_flux[:-1]) * np.diff(t_top))) * to_full
     retries = run.get("retries", [])
     inside = [x["crash_s"] for x in retries if x.get("crash_s", -1.0) >= window.t_start_s]
     if inside:
@@ -116,9 +117,13 @@ def analyze(case: Path) -> dict:
         "mass_initial_kg": balance.initial_kg,
         "mass_final_kg": balance.final_kg,
         "mass_discharged_kg": balance.discharged_kg,
-        # a developed start (run.start_from) is not the homogeneous fill
+        # a developed start (run.start_from) is not the fill
+        "fill": scene.run.fill if not scene.run.start_from else "developed",
+        "fill_mass_kg": fill_analytic_kg,
         "fill_mass_vs_analytic": (balance.initial_kg / fill_analytic_kg - 1.0
                                   if not scene.run.start_from else float("nan")),
+        "mass_out_top_kg": top_kg,
+        "mass_out_top_fraction": top_kg / balance.initial_kg,
         "alpha_min": float(alpha.min.min()),
         "alpha_max": float(alpha.max.max()),
         "phi_max": scene.granular.phi_max,

@@ -21,7 +21,7 @@ import time
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
-from . import faults, foam, monitor, series
+from . import faults, fill, foam, monitor, series
 from .analysis import steady_window
 from .case import read_scene
 from .layout import (
@@ -106,7 +106,7 @@ def _edit_entries(path: Path, edits) -> None:
 
 
 def prepare(case: Path) -> None:
-    """Fresh 0/ from 0.orig and the initial fill (setFields)."""
+    """Fresh 0/ from 0.orig and the initial fill (hopperfoam.fill)."""
     case = Path(case)
     scene = read_scene(case)  # refuses a directory that is not a hopperfoam case
     if (case / SOLVER_LOG).exists() or any(float(d.name) > 0 for d in time_dirs(case)):
@@ -116,7 +116,7 @@ def prepare(case: Path) -> None:
         )
     shutil.rmtree(case / "0", ignore_errors=True)
     shutil.copytree(case / ORIG_DIR, case / "0")
-    foam.run_step(case, ["setFields"], overwrite=True)
+    fill.write_fields(case, scene)
     if scene.run.start_from:
         source, t_source = developed_source(scene)
         # same domain, same patch names, but gmsh may order the patches differently

@@ -363,7 +363,7 @@ WALL_MODELS = {
 """Particle wall models (cases/silo/constant/wallModels/<name>) and what they are."""
 DRAG_MODELS = {"none", "GidaspowErgunWenYu", "SyamlalOBrien", "WenYu", "Ergun"}
 
-MESHERS = ("blocks", "quads")
+MESHERS = ("structured", "quads")
 
 CONVECTION_SCHEMES: dict[str, tuple[str, str]] = {
     "upwind": ("Gauss upwind", "Gauss upwind"),
@@ -377,21 +377,23 @@ CONVECTION_SCHEMES: dict[str, tuple[str, str]] = {
 LEVELS: dict[str, float] = {
     "smoke": 2.5,
     "coarse": 2.0,
-    "medium": 1.4,
+    "medium": 2.0 ** -0.5 * 2.0,
     "fine": 1.0,
-    "subgrain07": 0.7,
-    "subgrain": 0.5,
+    "fine07": 2.0 ** -0.5,
+    "fine05": 0.5,
+    "fine035": 2.0 ** -1.5,
 }
-"""Resolution levels: cell size h0 at the orifice in particle diameters.  A
-two-fluid model averages over several grains, so a cell smaller than a grain is
-outside what it describes (shared/reference: 'the wall and the grain'); such
-levels (SUBGRAIN_LEVELS) need numerics.allow_subgrain_cells = true and are for
-mesh studies only.  Before issue 16 the levels were R/4 ... R/32, i.e. 2.5 d to
-0.31 d at R = 10 mm."""
+"""Resolution levels: cell size at the orifice in particle diameters, a ratio of
+sqrt 2 from coarse (2 d) to fine035 (0.35 d); the structured mesher scales every
+cell with it (hopperfoam.structured).  A cell smaller than a grain discretises the
+continuum equations more finely; it is no claim about grains (whether the
+equations describe the grains is a question of the solution's own lengths), and a
+mesh study needs those levels to find the numerical limit (issue 26).  Before
+issue 26 the levels below 1 d needed a switch, and before issue 16 the levels were
+R/4 ... R/32."""
 MIN_ORIFICE_CELLS = 4
 """Fewest cells across the orifice radius the quad mesher takes (3 left an
 unassigned 'defaultFaces' patch at R = 6 mm, 2 d cells)."""
-SUBGRAIN_LEVELS = tuple(k for k, v in LEVELS.items() if v < 1.0)
 MIN_ORIFICE_GRAINS = 5.0
 """Narrowest orifice diameter, in grains: below about 5 d real silos clog
 intermittently (arches; Zuriguel et al. 2005, To et al. 2001), so there is no
@@ -411,12 +413,12 @@ class Numerics:
     diameters).  fine (1 d): the finest level a two-fluid model describes.  It is not
     mesh-converged: medium -> fine moves W by -2.0 % (90 deg), +1.2 % (60), -4.5 % (30)
     (validation/error_vs_runtime.md).  coarse or smoke for a quick look."""
-    allow_subgrain_cells: bool = False
-    """Allow a level whose orifice cells are smaller than a grain (mesh studies only)."""
-    mesher: str = "quads"
-    """Profile mesh: 'quads' (unstructured quad-dominant, every angle 10-90 deg: the
-    default, so all angles share one method) or 'blocks' (three transfinite quad
-    blocks, orthogonal at 90 deg, fails checkMesh on steep cones)."""
+    mesher: str = "structured"
+    """Profile mesh: 'structured' (quad blocks whose every cell is the level's h times
+    a level-independent function of position, so that each level refines every cell
+    by the same ratio: the mesh study's mesher, issue 26; hopperfoam.structured) or
+    'quads' (unstructured quad-dominant, Frontal-Delaunay + Blossom: its pattern
+    changes with any parameter and moved W by up to 3 %; the 3D mesh uses it)."""
     mesh_3d: bool = False
     """Full 3D mesh instead of the wedge: the quad profile outside a core radius 0.55 R
     revolved in four quarters, around a core paved with quads of the level's size (no
@@ -424,7 +426,10 @@ class Numerics:
     growth: float = 1.08
     """Largest size ratio of neighbouring cells along a graded edge."""
     max_cell_over_Rs: float = 1 / 8
-    """Largest cell size, in units of the silo radius."""
+    """Largest cell size, in units of the silo radius, at the 1 d level (the
+    structured mesher scales it with the level's h; the quad mesher does not)."""
+    tube_cell_aspect: float = 1.0
+    """Height over width of the free-fall tube's cells (structured mesher)."""
     max_co: float = 0.3
     max_alpha_co: float = 0.3
     max_dt_s: float = 1.0e-3
@@ -450,12 +455,6 @@ class Numerics:
             raise SceneError(
                 f"level = {self.level!r}: choose one of {', '.join(LEVELS)}"
             )
-        if self.level in SUBGRAIN_LEVELS and not self.allow_subgrain_cells:
-            raise SceneError(
-                f"level = {self.level!r}: its cells ({LEVELS[self.level]:g} d) are smaller than a "
-                "grain, outside the continuum model's validity; choose one of "
-                f"{', '.join(k for k in LEVELS if k not in SUBGRAIN_LEVELS)}, or set "
-                "numerics.allow_subgrain_cells=true for a mesh study")
         if self.mesher not in MESHERS:
             raise SceneError(f"mesher = {self.mesher!r}: choose one of {', '.join(MESHERS)}")
         if self.mesh_3d and self.mesher != "quads":
@@ -463,7 +462,7 @@ class Numerics:
                              "quad profile): use --3d, which selects it")
         if not 1.0 < self.growth <= 1.3:
             raise SceneError(f"growth = {self.growth}: must be in (1, 1.3]")
-        for name in ("max_cell_over_Rs", "max_co", "max_alpha_co", "max_dt_s", "initial_dt_s"):
+        for name in ("max_cell_over_Rs", "tube_cell_aspect", "max_co", "max_alpha_co", "max_dt_s", "initial_dt_s"):
             _positive(name, getattr(self, name))
         if not isinstance(self.face_momentum, bool):
             raise SceneError(f"face_momentum = {self.face_momentum!r}: must be true or false")
@@ -511,6 +510,12 @@ class RunControl:
     write_closures: bool = False
     """Also write gs0, g0prime, pf and pfPrime of the particles
     (ChialvoSundaresanKineticTheory only; the box checks use them)."""
+    fill: str = "balanced"
+    """The initial fill, one of fill.FILLS: 'balanced' (phi(z) at rest in hydrostatic
+    balance with the frictional pressure, phi_min at the surface: nothing erupts;
+    hopperfoam.fill) or 'homogeneous' (granular.phi_0 throughout, the start before
+    issue 26: its 16 kPa of frictional pressure threw 4.5-4.8 % of the fill out
+    through the top)."""
     start_from: str = ""
     """A finished case of the same geometry (any level) whose fields start this run
     (mapFields, patches by name; the first written time of its steady window) instead
@@ -545,6 +550,9 @@ class RunControl:
         if not self.steady_window_taus >= 0:
             raise SceneError(f"steady_window_taus = {self.steady_window_taus!r}: must be >= 0 "
                              "(0 switches the correlation-time rule off)")
+        if self.fill not in ("balanced", "homogeneous"):
+            raise SceneError(f"fill = {self.fill!r}: choose 'balanced' (at rest, in balance) or "
+                             "'homogeneous' (granular.phi_0 throughout)")
         if not (isinstance(self.n_procs, int) and self.n_procs >= 1):
             raise SceneError(f"n_procs = {self.n_procs!r}: must be an integer >= 1")
         if not (isinstance(self.crash_retries, int) and self.crash_retries >= 0):

@@ -1,0 +1,291 @@
+"""The structured profile mesh (issue 26): quad blocks of the silo's (r, z)
+profile whose every cell is the level's orifice cell size h times a function of
+position that does not depend on the level.
+
+So one level refines every cell of the one before by the same ratio -- the
+largest cells too -- and a small change of a mesh parameter moves the nodes a
+little instead of re-meshing the profile (the quad mesher's Frontal-Delaunay
+pattern moved W by 3 % for a grading of 1.07 instead of 1.08).
+
+Sizes.  Along a graded edge the cell size at a distance s from its fine end is
+
+    size(s) = h * min(1 + (growth - 1) s / h_ref, max_ratio),
+
+h = R / n_r the orifice cell (n_r = round(R / (level x d)) cells across the
+orifice radius), h_ref = 1 d: at the 1 d level neighbouring cells grow by
+``growth`` (1.08), at a finer level by less, so the distribution is the same
+function sampled more densely.  The largest cell is max_ratio x h
+(max_ratio = max_cell_over_Rs x Rs / d: Rs / 8 at 1 d).  The nodes of an edge
+are uniform in G(s) = integral ds / size(s), with round(G(L)) cells.
+
+Blocks (z = 0 the orifice plane, O the orifice edge (R, 0), H the hopper top at
+the wall (Rs, Hc), Lt the free-fall tube, Ht the silo top):
+
+- ``tube``: r < R, -Lt < z < 0; n_r uniform cells across, cells of
+  ``tube_cell_aspect`` x h along z.
+- topology "column" (alpha <= 45 deg, steep cones): one block above the
+  orifice from the axis to the wall (hopper wall, then silo wall): lines
+  z = const from the axis to the wall, cut into n_r equal parts (so the radial
+  cells grow with the cone's radius, R tan(alpha) per unit height), heights
+  graded from the orifice.  Its corner at O takes the whole angle 90 + alpha
+  (<= 135 deg); the wall meets the lines z = const at 90 - alpha.
+- topology "band" (alpha > 45 deg, shallow cones and the flat silo): a core
+  column r < R (n_r uniform cells across, heights graded from the orifice)
+  and a band between r = R and the walls, graded along the hopper wall from O,
+  transfinite (Coons) between the line r = R, the hopper wall, the silo wall
+  and the top; its corners at O and H take alpha and 180 - alpha.  At 90 deg
+  every block is a rectangle and the mesh is orthogonal.
+
+The wedge or 3D recipe then revolves this profile (:mod:`hopperfoam.mesh`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .scene import Scene
+from .shape import HopperShape
+
+COLUMN_MAX_ALPHA_DEG = 45.0
+"""Largest half-angle meshed with the one-block "column" topology; above it the
+core + band topology (its corners at the orifice edge and the hopper top take
+alpha and 180 - alpha, both within 45 deg of a right angle from 45 deg on)."""
+
+
+@dataclass(frozen=True)
+class SizeFunction:
+    """size(s) = h min(1 + (growth - 1) s / h_ref, max_ratio), s >= 0 the distance
+    from the fine end of an edge."""
+
+    h_m: float
+    growth: float
+    h_ref_m: float
+    max_ratio: float
+
+    @property
+    def _k(self) -> float:
+        """d(size/h)/ds."""
+        return (self.growth - 1.0) / self.h_ref_m
+
+    @property
+    def _s_cap(self) -> float:
+        """Where the size reaches its largest value."""
+        return max(0.0, (self.max_ratio - 1.0) / self._k)
+
+    def size(self, s):
+        return self.h_m * np.minimum(1.0 + self._k * np.asarray(s, float), self.max_ratio)
+
+    def cells_to(self, s):
+        """G(s) = integral_0^s ds / size (fractional cells from the fine end)."""
+        s = np.asarray(s, float)
+        k, sc = self._k, self._s_cap
+        below = np.log1p(k * np.minimum(s, sc)) / (k * self.h_m)
+        above = np.maximum(s - sc, 0.0) / (self.h_m * self.max_ratio)
+        return below + above
+
+    def position(self, g):
+        """The inverse of :meth:`cells_to`."""
+        g = np.asarray(g, float)
+        k, sc = self._k, self._s_cap
+        g_cap = float(self.cells_to(sc))
+        below = np.expm1(np.minimum(g, g_cap) * k * self.h_m) / k
+        return np.where(g <= g_cap, below, sc + (g - g_cap) * self.h_m * self.max_ratio)
+
+    def nodes(self, s0: float, s1: float) -> np.ndarray:
+        """Node distances from s0 to s1 (s1 > s0 >= 0), uniform in G, round(G(s1) - G(s0))
+        cells (at least one); the first is s0 and the last s1 exactly."""
+        g0, g1 = float(self.cells_to(s0)), float(self.cells_to(s1))
+        n = max(1, round(g1 - g0))
+        s = self.position(np.linspace(g0, g1, n + 1))
+        s[0], s[-1] = s0, s1
+        return s
+
+
+@dataclass
+class ProfileGrid:
+    """The quad mesh of the (r, z) profile."""
+
+    points: np.ndarray
+    """(N, 2) node coordinates r, z in m."""
+    quads: np.ndarray
+    """(M, 4) node indices, counter-clockwise in (r, z)."""
+    patches: dict[str, np.ndarray]
+    """Boundary edges (K, 2) by patch name (the axis is not a patch)."""
+    blocks: dict[str, tuple[int, int]] = field(default_factory=dict)
+    """Cells of each block along its two directions."""
+    topology: str = ""
+    h_m: float = 0.0
+    """The orifice cell size R / n_r."""
+
+    @property
+    def cells(self) -> int:
+        return len(self.quads)
+
+    def cell_sizes_m(self) -> np.ndarray:
+        """sqrt(area) of every quad."""
+        p = self.points[self.quads]
+        x, y = p[..., 0], p[..., 1]
+        area = 0.5 * np.abs(np.sum(x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y, axis=1))
+        return np.sqrt(area)
+
+    def signed_areas_m2(self) -> np.ndarray:
+        p = self.points[self.quads]
+        x, y = p[..., 0], p[..., 1]
+        return 0.5 * np.sum(x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y, axis=1)
+
+
+def sizes_of(scene: Scene) -> tuple[int, SizeFunction]:
+    """n_r (cells across the orifice radius) and the scene's size function."""
+    geo, num, d = scene.geometry, scene.numerics, scene.material.d_p_m
+    n_r = max(2, round(geo.R_m / scene.h0_m))
+    h = geo.R_m / n_r
+    return n_r, SizeFunction(h_m=h, growth=num.growth, h_ref_m=d,
+                             max_ratio=max(1.0, num.max_cell_over_Rs * geo.Rs_m / d))
+
+
+def topology_of(alpha_deg: float) -> str:
+    return "column" if alpha_deg <= COLUMN_MAX_ALPHA_DEG else "band"
+
+
+def profile_grid(scene: Scene, shape: HopperShape) -> ProfileGrid:
+    """The structured quad mesh of the scene's profile (see the module text)."""
+    geo, num = scene.geometry, scene.numerics
+    n_r, size = sizes_of(scene)
+    pts = shape.profile(scene.h0_m, num.growth, num.max_cell_over_Rs * geo.Rs_m).points
+    R, Lt = geo.R_m, geo.tube_length_m
+    Hc, Ht, Rs = pts["hopper_top"][1], pts["top_axis"][1], pts["hopper_top"][0]
+    topology = topology_of(geo.alpha_deg)
+
+    blocks: dict[str, np.ndarray] = {}
+    across = np.linspace(0.0, R, n_r + 1)
+    n_t = max(1, round(Lt / (size.h_m * num.tube_cell_aspect)))
+    z_tube = np.linspace(-Lt, 0.0, n_t + 1)
+    blocks["tube"] = coons(_line(across, -Lt), _line(across, 0.0),
+                           _vertical(0.0, z_tube), _vertical(R, z_tube))
+    if topology == "column":
+        # heights graded from the orifice, with a node at the hopper top (the wall's kink)
+        z_axis = np.concatenate([size.nodes(0.0, Hc), size.nodes(Hc, Ht)[1:]])
+        wall = np.c_[shape.wall_radius_m(z_axis), z_axis]
+        blocks["column"] = coons(_line(across, 0.0), _line(np.linspace(0.0, Rs, n_r + 1), Ht),
+                                 _vertical(0.0, z_axis), wall)
+    else:
+        # the core's heights graded from the orifice; the silo wall takes their fractions
+        z_core = size.nodes(0.0, Ht)
+        frac = z_core / Ht
+        z_silo = Hc + frac * (Ht - Hc)
+        wall_len = math.hypot(Rs - R, Hc)
+        t = size.nodes(0.0, wall_len) / wall_len
+        hopper = np.c_[R + t * (Rs - R), t * Hc]
+        top = np.c_[R + t * (Rs - R), np.full_like(t, Ht)]
+        blocks["core"] = coons(_line(across, 0.0), _line(across, Ht),
+                               _vertical(0.0, z_core), _vertical(R, z_core))
+        blocks["band"] = coons(hopper, top, _vertical(R, z_core), _vertical(Rs, z_silo))
+    return assemble(blocks, shape, geo, topology, size.h_m)
+
+
+def _line(r: np.ndarray, z: float) -> np.ndarray:
+    return np.c_[r, np.full_like(r, z)]
+
+
+def _vertical(r: float, z: np.ndarray) -> np.ndarray:
+    return np.c_[np.full_like(z, r), z]
+
+
+def _fractions(curve: np.ndarray) -> np.ndarray:
+    seg = np.hypot(*np.diff(curve, axis=0).T)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    return s / s[-1]
+
+
+def coons(bottom: np.ndarray, top: np.ndarray, left: np.ndarray, right: np.ndarray
+          ) -> np.ndarray:
+    """Transfinite (Coons) interpolation of a four-sided block from its sides'
+    nodes: bottom and top (ni + 1, 2) from left to right, left and right
+    (nj + 1, 2) from bottom to top; the sides' node spacings are blended across
+    (each node's parameters from its row's and column's arc-length fractions).
+    Returns (ni + 1, nj + 1, 2)."""
+    for a, b in ((bottom[0], left[0]), (bottom[-1], right[0]), (top[0], left[-1]),
+                 (top[-1], right[-1])):
+        if not np.allclose(a, b, rtol=0, atol=1e-12):
+            raise ValueError(f"coons: the sides do not meet ({a} vs {b})")
+    if len(bottom) != len(top) or len(left) != len(right):
+        raise ValueError("coons: opposite sides need the same number of nodes")
+    xb, xt = _fractions(bottom)[:, None], _fractions(top)[:, None]
+    el, er = _fractions(left)[None, :], _fractions(right)[None, :]
+    den = 1.0 - (xt - xb) * (er - el)
+    xi = (xb + el * (xt - xb)) / den
+    eta = (el + xb * (er - el)) / den
+    xi, eta = xi[..., None], eta[..., None]
+    B, T = bottom[:, None, :], top[:, None, :]
+    L, Rt = left[None, :, :], right[None, :, :]
+    p00, p10, p01, p11 = bottom[0], bottom[-1], top[0], top[-1]
+    grid = ((1 - eta) * B + eta * T + (1 - xi) * L + xi * Rt
+            - ((1 - xi) * (1 - eta) * p00 + xi * (1 - eta) * p10
+               + (1 - xi) * eta * p01 + xi * eta * p11))
+    grid[:, 0], grid[:, -1], grid[0, :], grid[-1, :] = bottom, top, left, right
+    return grid
+
+
+def assemble(blocks: dict[str, np.ndarray], shape: HopperShape, geo, topology: str,
+             h_m: float) -> ProfileGrid:
+    """One node list and quad list from the blocks (shared side nodes merged), the
+    boundary edges classified into the patches."""
+    scale = max(geo.Rs_m, geo.top_height_m)
+    tol = 1e-9 * scale
+    coords, quads, shapes = [], [], {}
+    offset = 0
+    for name, grid in blocks.items():
+        ni, nj = grid.shape[0] - 1, grid.shape[1] - 1
+        shapes[name] = (ni, nj)
+        idx = np.arange((ni + 1) * (nj + 1)).reshape(ni + 1, nj + 1) + offset
+        coords.append(grid.reshape(-1, 2))
+        quads.append(np.stack([idx[:-1, :-1], idx[1:, :-1], idx[1:, 1:], idx[:-1, 1:]],
+                              axis=-1).reshape(-1, 4))
+        offset += (ni + 1) * (nj + 1)
+    allpts = np.concatenate(coords)
+    keys = np.round(allpts / tol).astype(np.int64)
+    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    order = np.argsort(first)  # keep the blocks' node order
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    points = allpts[first[order]]
+    points[np.abs(points[:, 0]) < tol, 0] = 0.0
+    q = rank[inverse][np.concatenate(quads)]
+    grid = ProfileGrid(points=points, quads=q, patches={}, blocks=shapes, topology=topology,
+                       h_m=h_m)
+    if np.any(grid.signed_areas_m2() <= 0):
+        bad = int(np.sum(grid.signed_areas_m2() <= 0))
+        raise ValueError(f"structured mesh: {bad} folded or inverted cells "
+                         f"({topology} topology at alpha = {geo.alpha_deg:g} deg)")
+    grid.patches = classify_boundary(points, q, shape, geo, tol)
+    return grid
+
+
+def classify_boundary(points: np.ndarray, quads: np.ndarray, shape: HopperShape, geo,
+                      tol: float) -> dict[str, np.ndarray]:
+    """The edges used by one quad only, by patch (from each edge's midpoint)."""
+    edges = np.stack([quads, np.roll(quads, -1, axis=1)], axis=-1).reshape(-1, 2)
+    key = np.sort(edges, axis=1)
+    _, inv, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    boundary = edges[counts[inv.reshape(-1)] == 1]
+    mid = points[boundary].mean(axis=1)
+    r, z = mid[:, 0], mid[:, 1]
+    Lt, Ht, R, Rs, Hc = geo.tube_length_m, geo.top_height_m, geo.R_m, geo.Rs_m, geo.hopper_height_m
+    on_wall = np.abs(r - shape.wall_radius_m(z)) < 1e3 * tol
+    names = np.full(len(boundary), "", dtype=object)
+    names[np.abs(z + Lt) < tol] = "outlet"
+    names[np.abs(z - Ht) < tol] = "top"
+    names[(r < tol) & (names == "")] = "axis"
+    names[(z < 0) & (np.abs(r - R) < tol) & (names == "")] = "tubeWall"
+    floor = (np.abs(z) < tol) & (r > R) if Hc <= 0 else (z > 0) & (z < Hc) & on_wall
+    names[floor & (names == "")] = "hopperWall"
+    names[(np.abs(r - Rs) < tol) & (z > Hc) & (names == "")] = "siloWall"
+    if np.any(names == ""):
+        raise ValueError(f"structured mesh: boundary edges at {mid[names == ''][:3]} belong "
+                         "to no patch")
+    return {n: boundary[names == n] for n in ("outlet", "tubeWall", "hopperWall", "siloWall",
+                                              "top")}
