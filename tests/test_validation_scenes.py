@@ -31,22 +31,21 @@ def test_cell_step_cost_meshes_are_short_runs_from_the_fill(tmp_path):
         s = c.job.scene
         assert s.geometry.alpha_deg == 90.0
         assert {k: getattr(s.run, k) for k in sets["run"]} == sets["run"]
-    s = cell_step_cost.case_of(tmp_path, "subgrain_Rs16", 0.15).job.scene
-    assert (s.numerics.level, s.numerics.allow_subgrain_cells, s.numerics.max_cell_over_Rs) \
-        == ("subgrain", True, 0.0625)
+    s = cell_step_cost.case_of(tmp_path, "fine05_Rs16", 0.15).job.scene
+    assert (s.numerics.level, s.numerics.max_cell_over_Rs) == ("fine05", 0.0625)
     assert cell_step_cost.case_of(tmp_path, "coarse", 0.15).job.scene.numerics.level == "coarse"
 
 
 def test_error_vs_runtime_rungs_and_an_override_of_every_rung(tmp_path):
-    c = error_vs_runtime.case_of(tmp_path, 30.0, "subgrain07", 0.3,
+    c = error_vs_runtime.case_of(tmp_path, 30.0, "fine07", 0.3,
                                  {"numerics": {"max_co": 0.2}, "granular": {"drag": "none"}})
-    assert c.path == tmp_path / "alpha30_subgrain07_co0.3"
+    assert c.path == tmp_path / "alpha30_fine07_co0.3"
     n = c.job.scene.numerics
-    assert (n.level, n.max_co, n.max_alpha_co, n.allow_subgrain_cells) == \
-        ("subgrain07", 0.2, 0.3, True)  # the override wins over the rung's own
+    assert (n.level, n.max_co, n.max_alpha_co) == \
+        ("fine07", 0.2, 0.3)  # the override wins over the rung's own
     assert c.job.scene.granular.drag == "none"
-    assert not error_vs_runtime.case_of(tmp_path, 30.0, "medium", 0.15).job.scene \
-        .numerics.allow_subgrain_cells
+    assert error_vs_runtime.case_of(tmp_path, 30.0, "medium", 0.15).job.scene \
+        .numerics.level == "medium"
 
 
 def test_models_sets_are_their_granular_fields(tmp_path):

@@ -32,16 +32,15 @@ from hopperfoam.scene import compose
 HERE = Path(__file__).resolve().parent
 TARGET_US = 8.0
 """The issue's bar for the cost of a cell-step."""
-SUBGRAIN = {"allow_subgrain_cells": True}
 MESHES: dict[str, dict] = {
     "smoke": {"level": "smoke"},
     "coarse": {"level": "coarse"},
     "medium": {"level": "medium"},
     "fine": {"level": "fine"},
-    "subgrain07": {"level": "subgrain07", **SUBGRAIN},
-    "subgrain": {"level": "subgrain", **SUBGRAIN},
-    "subgrain_Rs16": {"level": "subgrain", **SUBGRAIN, "max_cell_over_Rs": 0.0625},
-    "subgrain_Rs32": {"level": "subgrain", **SUBGRAIN, "max_cell_over_Rs": 0.03125},
+    "fine07": {"level": "fine07"},
+    "fine05": {"level": "fine05"},
+    "fine05_Rs16": {"level": "fine05", "max_cell_over_Rs": 0.0625},
+    "fine05_Rs32": {"level": "fine05", "max_cell_over_Rs": 0.03125},
 }
 """Mesh name -> its numerics fields (the level an option, the rest --set overrides, as
 `hopperfoam all --level L --set numerics.F=V` gave them).  The last two keep the 0.5 d

@@ -35,7 +35,7 @@ MESHES = ("coarse", "medium", "fine")
 """The valid meshes (cells >= 1 d), coarsest first."""
 REFINEMENT = 2.0 ** 0.5
 """Ratio of the orifice cell sizes of neighbouring meshes (2, 1.4, 1 d)."""
-SUBGRAIN = [("subgrain07", 0.3), ("subgrain", 0.3)]
+SUBGRAIN = [("fine07", 0.3), ("fine05", 0.3)]
 """Beyond the model's validity (0.7 and 0.5 d): shown where they were run
 (--subgrain), never the reference."""
 FIELDS = ["alpha_deg", "level", "max_co", "status", "cells", "time_steps", "t_steady_start_s",
@@ -53,8 +53,6 @@ def case_of(work: Path, alpha: float, level: str, co: float,
     """The rung (level, maxCo) at ``alpha``; ``sets``: overrides of every rung, over
     the rung's own."""
     num: dict = {"max_co": co, "max_alpha_co": co}
-    if (level, co) in SUBGRAIN:
-        num["allow_subgrain_cells"] = True
     layer: dict[str, dict] = {"numerics": six_digits(num)}
     for group, values in (sets or {}).items():
         layer.setdefault(group, {}).update(values)
@@ -196,7 +194,7 @@ def plot(rows: list[dict], path: Path) -> None:
 
     fig, ax = plt.subplots(figsize=(7, 5))
     marks = {("coarse", 0.3): "s", ("medium", 0.3): "^", ("fine", 0.3): "v",
-             ("medium", 0.15): "D", ("subgrain07", 0.3): "+", ("subgrain", 0.3): "x"}
+             ("medium", 0.15): "D", ("fine07", 0.3): "+", ("fine05", 0.3): "x"}
     for i, a in enumerate(sorted({r["alpha_deg"] for r in rows})):
         mine = [r for r in rows if r["alpha_deg"] == a and math.isfinite(r["rel_error"])
                 and r["rel_error"] > 0]

@@ -109,6 +109,9 @@ def scene_dict_text(scene: Scene) -> str:
     lines.append(f"\n// particle wall conditions ({scene.granular.wall_model}): "
                  "particleWallU, particleWallTheta")
     lines.append(f'#include "$FOAM_CASE/constant/wallModels/{scene.granular.wall_model}"')
+    lines.append(f"\n// the silo top for the particles ({scene.numerics.particle_top}): "
+                 "particleTopU, particleTopAlpha")
+    lines.append(f'#include "$FOAM_CASE/constant/particleTop/{scene.numerics.particle_top}"')
     return "\n".join(lines) + "\n"
 
 

@@ -18,8 +18,21 @@ comes with the flow).
 "homogeneous": phi_0 from the orifice plane to the fill height (setFields), the
 start before issue 26.
 
-The fields are written cell by cell from the cell centres OpenFOAM computes
-(``postProcess -func writeCellCentres``), so any mesh takes it.
+On the mesh the balance is the solver's own, not the continuum's.  twoPhaseEulerFoam
+applies the particle pressure as a face force, the linear interpolate of p_f' =
+dp_f/dphi times the face-normal gradient of phi.  p_f is steep and convex, so at a
+sharp free surface (phi = 0.57 under air) that force is 35 times the real jump of
+p_f.  The surface layer then shot up at 2.7 m/s, even from the continuum-balanced
+profile (coarse flat silo).  So every cell's phi is set from the discrete balance
+with the cell above it, from the surface down:
+
+    (p_f'(phi_c) + p_f'(phi_u)) (phi_c - phi_u) = (phi_c + phi_u) (rho_p - rho_air) g dz,
+
+dz the distance of the two centres (faces taken midway).  Under air (phi_u = 0) this
+reduces to p_f'(phi_c) = (rho_p - rho_air) g dz.  The fill's bed is the cells whose
+centres lie between the orifice plane and the fill height.  The cell centres and
+the face neighbours come from OpenFOAM (``postProcess -func writeCellCentres``,
+constant/polyMesh/owner and neighbour), so any mesh takes it.
 """
 
 from __future__ import annotations
@@ -81,6 +94,76 @@ def balanced_phi(scene: Scene, z_m) -> np.ndarray:
     return np.where((z >= 0.0) & (z <= z_f), phi, 0.0)
 
 
+def pressure_prime_Pa(scene: Scene, phi):
+    """dp_f/dphi of the scene's frictional model (closures; v1912's constant-Fr
+    model by a central difference)."""
+    g = scene.granular
+    if g.frictional_model == "JohnsonJacksonFrPhi":
+        return closures.pf_prime_johnson_jackson_fr_phi(phi, g.Fr0_Pa, g.phi_min, g.phi_max,
+                                                        g.Fr_eta, g.Fr_p, g.alpha_delta_min)
+    step = 1e-7
+    return (frictional_pressure_Pa(scene, np.asarray(phi) + step)
+            - frictional_pressure_Pa(scene, np.asarray(phi) - step)) / (2 * step)
+
+
+def upper_neighbours(centres_m: np.ndarray, owner: np.ndarray, neighbour: np.ndarray
+                     ) -> np.ndarray:
+    """For every cell the face neighbour straight above it (the one reached by the
+    most vertical of its connections upward), -1 where there is none."""
+    d = centres_m[neighbour] - centres_m[owner[: len(neighbour)]]
+    up_is_nei = d[:, 2] > 0
+    lower = np.where(up_is_nei, owner[: len(neighbour)], neighbour)
+    upper = np.where(up_is_nei, neighbour, owner[: len(neighbour)])
+    slope = np.abs(d[:, 2]) / np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-300)
+    keep = slope > 1.0  # more vertical than horizontal
+    lower, upper, slope = lower[keep], upper[keep], slope[keep]
+    out = np.full(len(centres_m), -1)
+    best = np.full(len(centres_m), -np.inf)
+    for lo, up, sl in zip(lower, upper, slope):
+        if sl > best[lo]:
+            best[lo], out[lo] = sl, up
+    return out
+
+
+def discrete_balanced_phi(scene: Scene, centres_m: np.ndarray, upper: np.ndarray
+                          ) -> np.ndarray:
+    """phi of every cell in the solver's discrete balance (module text), row by row
+    from the surface down."""
+    z = centres_m[:, 2]
+    z_f = scene.geometry.fill_m
+    weight = (scene.material.rho_p_kg_m3 - air_density_kg_m3(scene)) * G_M_S2
+    bed = (z >= 0.0) & (z <= z_f)
+    phi = np.zeros(len(z))
+    done = ~bed
+    hi_bound = scene.granular.phi_max + 0.2
+    while not done.all():
+        # the bed cells whose upper neighbour is settled (air, the boundary, or set)
+        ready = ~done & ((upper < 0) | done[np.maximum(upper, 0)])
+        if not ready.any():
+            raise ValueError("fill: the cells' upward links form a loop")
+        cells = np.flatnonzero(ready)
+        up = upper[cells]
+        phi_u = np.where(up >= 0, phi[np.maximum(up, 0)], 0.0)
+        dz = np.where(up >= 0, z[np.maximum(up, 0)] - z[cells],
+                      2.0 * (z_f - z[cells]))  # no cell above: the top boundary
+        pp_u = pressure_prime_Pa(scene, phi_u)
+
+        def residual(phi_c):
+            return ((pressure_prime_Pa(scene, phi_c) + pp_u) * (phi_c - phi_u)
+                    - (phi_c + phi_u) * weight * dz)
+
+        lo = np.maximum(phi_u, scene.granular.phi_min)
+        hi = np.full_like(lo, hi_bound)
+        for _ in range(80):
+            mid = 0.5 * (lo + hi)
+            above = residual(mid) > 0
+            hi = np.where(above, mid, hi)
+            lo = np.where(above, lo, mid)
+        phi[cells] = 0.5 * (lo + hi)
+        done[cells] = True
+    return phi
+
+
 def fill_phi(scene: Scene, z_m) -> np.ndarray:
     """The scene's initial phi at heights z (either fill)."""
     z = np.asarray(z_m, float)
@@ -111,10 +194,12 @@ def write_fields(case: Path, scene: Scene) -> None:
         return
     foam.run_step(case, ["postProcess", "-func", "writeCellCentres", "-time", "0"],
                   overwrite=True)
-    z = read_vector_field(case / "0" / "C")[:, 2]
-    for name in ("C", "Cx", "Cy", "Cz", "V"):
+    centres = read_vector_field(case / "0" / "C")
+    for name in ("Cx", "Cy", "Cz"):  # 0/C stays: the sampling reads it
         (case / "0" / name).unlink(missing_ok=True)
-    phi = fill_phi(scene, z)
+    mesh = case / "constant" / "polyMesh"
+    upper = upper_neighbours(centres, read_labels(mesh / "owner"), read_labels(mesh / "neighbour"))
+    phi = discrete_balanced_phi(scene, centres, upper)
     set_internal_field(case / "0" / "alpha.particles", phi)
     set_internal_field(case / "0" / "alpha.air", 1.0 - phi)
 
@@ -132,6 +217,21 @@ def read_vector_field(path: Path) -> np.ndarray:
     if values.size != 3 * n:
         raise foam.FoamError(f"{path}: {values.size // 3} vectors where {n} were announced")
     return values.reshape(n, 3)
+
+
+def read_labels(path: Path) -> np.ndarray:
+    """An ASCII labelList (polyMesh/owner, neighbour)."""
+    text = Path(path).read_text()
+    body = text[text.index("FoamFile"):]
+    body = body[body.index("}") + 1:]
+    m = re.search(r"(\d+)\s*\(", body)
+    if not m:
+        raise foam.FoamError(f"{path}: no label list")
+    n = int(m.group(1))
+    values = np.array(body[m.end(): body.index(")", m.end())].split(), dtype=np.int64)
+    if values.size != n:
+        raise foam.FoamError(f"{path}: {values.size} labels where {n} were announced")
+    return values
 
 
 def set_internal_field(path: Path, values: np.ndarray) -> None:

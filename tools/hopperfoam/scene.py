@@ -364,6 +364,8 @@ WALL_MODELS = {
 DRAG_MODELS = {"none", "GidaspowErgunWenYu", "SyamlalOBrien", "WenYu", "Ergun"}
 
 MESHERS = ("structured", "quads")
+PARTICLE_TOPS = ("lid", "open")
+"""The particle phase at the silo top (cases/silo/constant/particleTop/<name>)."""
 
 CONVECTION_SCHEMES: dict[str, tuple[str, str]] = {
     "upwind": ("Gauss upwind", "Gauss upwind"),
@@ -419,6 +421,13 @@ class Numerics:
     by the same ratio: the mesh study's mesher, issue 26; hopperfoam.structured) or
     'quads' (unstructured quad-dominant, Frontal-Delaunay + Blossom: its pattern
     changes with any parameter and moved W by up to 3 %; the 3D mesh uses it)."""
+    particle_top: str = "lid"
+    """The silo top for the particle phase, one of PARTICLE_TOPS (the air's top is
+    open either way): 'lid' (a slip wall) or 'open' (outflow).  The domain ends 6 cm
+    above the fill; the model's dilute free surface launches particles from the
+    sheared surface at up to 2 m/s (the air barely moving), and with an open top
+    0.4-0.8 % of the fill left in the first second at the 1 d level even from the
+    balanced fill (issue 26, validation/start_state.md)."""
     mesh_3d: bool = False
     """Full 3D mesh instead of the wedge: the quad profile outside a core radius 0.55 R
     revolved in four quarters, around a core paved with quads of the level's size (no
@@ -455,6 +464,9 @@ class Numerics:
             raise SceneError(
                 f"level = {self.level!r}: choose one of {', '.join(LEVELS)}"
             )
+        if self.particle_top not in PARTICLE_TOPS:
+            raise SceneError(f"particle_top = {self.particle_top!r}: choose one of "
+                             f"{', '.join(PARTICLE_TOPS)}")
         if self.mesher not in MESHERS:
             raise SceneError(f"mesher = {self.mesher!r}: choose one of {', '.join(MESHERS)}")
         if self.mesh_3d and self.mesher != "quads":
