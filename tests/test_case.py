@@ -25,8 +25,17 @@ def wall_model_files():
     return sorted(WALL_MODELS_DIR.iterdir())
 
 
+def test_every_particle_top_defines_both_conditions():
+    from hopperfoam.scene import PARTICLE_TOPS
+
+    for name in PARTICLE_TOPS:
+        text = (WALL_MODELS_DIR.parent / "particleTop" / name).read_text()
+        assert "particleTopU" in text and "particleTopAlpha" in text, name
+
+
 def test_every_template_variable_is_defined_by_the_scene():
-    defined = {name for name, _, _ in scene_entries(Scene())} | {"particleWallU", "particleWallTheta"}
+    defined = {name for name, _, _ in scene_entries(Scene())} | {
+        "particleWallU", "particleWallTheta", "particleTopU", "particleTopAlpha"}
     # OpenFOAM's own macros used in the template (none besides FOAM_CASE)
     used = set()
     for path in template_files() + wall_model_files():
