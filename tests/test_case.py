@@ -16,13 +16,17 @@ WALL_MODELS_DIR = CASE_TEMPLATE / "constant" / "wallModels"
 
 
 def template_files():
-    """The dictionaries of the template (not Allrun, not the wall-model fragments)."""
+    """The dictionaries of the template (not Allrun, not the wall and top fragments)."""
     return [p for p in CASE_TEMPLATE.rglob("*")
-            if p.is_file() and p.name != "Allrun" and p.parent != WALL_MODELS_DIR]
+            if p.is_file() and p.name != "Allrun" and p.parent not in FRAGMENT_DIRS]
+
+
+FRAGMENT_DIRS = (WALL_MODELS_DIR, WALL_MODELS_DIR.parent / "particleTop")
+"""Fragments sceneDict includes (the particle walls, the particle top)."""
 
 
 def wall_model_files():
-    return sorted(WALL_MODELS_DIR.iterdir())
+    return sorted(f for d in FRAGMENT_DIRS for f in d.iterdir())
 
 
 def test_every_particle_top_defines_both_conditions():
