@@ -26,6 +26,10 @@ FRAGMENT_DIRS = (WALL_MODELS_DIR, WALL_MODELS_DIR.parent / "particleTop")
 
 
 def wall_model_files():
+    return sorted(WALL_MODELS_DIR.iterdir())
+
+
+def fragment_files():
     return sorted(f for d in FRAGMENT_DIRS for f in d.iterdir())
 
 
@@ -42,7 +46,7 @@ def test_every_template_variable_is_defined_by_the_scene():
         "particleWallU", "particleWallTheta", "particleTopU", "particleTopAlpha"}
     # OpenFOAM's own macros used in the template (none besides FOAM_CASE)
     used = set()
-    for path in template_files() + wall_model_files():
+    for path in template_files() + fragment_files():
         text = strip_comments(path.read_text())
         names = set(re.findall(r"\$([A-Za-z_][A-Za-z0-9_]*)", text))
         local = {n for n in names if re.search(rf"^\s*{n}\s*$|^\s*{n}\s", text, re.M)}
@@ -53,7 +57,7 @@ def test_every_template_variable_is_defined_by_the_scene():
 
 
 def test_every_scene_entry_is_used_by_the_template():
-    text = "".join(p.read_text() for p in template_files() + wall_model_files())
+    text = "".join(p.read_text() for p in template_files() + fragment_files())
     unused = [n for n, _, _ in scene_entries(Scene()) if f"${n}" not in text]
     assert not unused, f"sceneDict entries no dictionary reads: {unused}"
 
