@@ -11,7 +11,7 @@ statistical error is stated beside it.
 
 A lever's value may name another lever's case of the same angle as
 ``{case:NAME}`` (e.g. ``run.start_from={case:wall17.7}``): those levers run after
-the rest.  Writes validation/<study>.{csv,md}; resumable.
+the rest; ``{alpha}`` is the angle (``run.start_from=runs/grid/alpha{alpha}_coarse``).  Writes validation/<study>.{csv,md}; resumable.
 
     .venv/bin/python validation/levers.py --study mesh_realisation --alphas 30 90 \\
         --lever growth1.07 numerics.growth=1.07 --lever tube_aspect1.5 numerics.tube_cell_aspect=1.5
@@ -44,8 +44,11 @@ def case_path(work: Path, alpha: float, lever: str) -> Path:
 
 
 def _resolve(items: list[str], work: Path, alpha: float) -> list[str]:
+    """The settings with ``{alpha}`` (the angle, as case names write it) and
+    ``{case:NAME}`` (the path of lever NAME's case of this angle) filled in."""
     out = []
     for item in items:
+        item = item.replace("{alpha}", f"{alpha:g}")
         while "{case:" in item:
             start = item.index("{case:")
             end = item.index("}", start)

@@ -9,14 +9,16 @@ pattern moved W by 3 % for a grading of 1.07 instead of 1.08).
 
 Sizes.  Along a graded edge the cell size at a distance s from its fine end is
 
-    size(s) = h * min(1 + (growth - 1) s / h_ref, max_ratio),
+    size(s) = h * min(1 + (growth - 1) max(s - s0, 0) / h_ref, max_ratio),
 
 h = R / n_r the orifice cell (n_r = round(R / (level x d)) cells across the
 orifice radius), h_ref = 1 d: at the 1 d level neighbouring cells grow by
 ``growth`` (1.08), at a finer level by less, so the distribution is the same
 function sampled more densely.  The largest cell is max_ratio x h
-(max_ratio = max_cell_over_Rs x Rs / d: Rs / 8 at 1 d).  The nodes of an edge
-are uniform in G(s) = integral ds / size(s), with round(G(L)) cells.
+(max_ratio = max_cell_over_Rs x Rs / d: Rs / 8 at 1 d), s0 = 1.5 R the
+plateau of cells of h around the orifice (the quad mesher's: the flow
+accelerates over about 2 R above the orifice).  The nodes of an edge are uniform
+in G(s) = integral ds / size(s), with round(G(L)) cells.
 
 Blocks (z = 0 the orifice plane, O the orifice edge (R, 0), H the hopper top at
 the wall (Rs, Hc), Lt the free-fall tube, Ht the silo top):
@@ -55,15 +57,20 @@ core + band topology (its corners at the orifice edge and the hopper top take
 alpha and 180 - alpha, both within 45 deg of a right angle from 45 deg on)."""
 
 
+ORIFICE_PLATEAU_R = 1.5
+"""Distance from the orifice, in orifice radii, within which the cells are h."""
+
+
 @dataclass(frozen=True)
 class SizeFunction:
-    """size(s) = h min(1 + (growth - 1) s / h_ref, max_ratio), s >= 0 the distance
-    from the fine end of an edge."""
+    """size(s) = h min(1 + (growth - 1) max(s - s0, 0) / h_ref, max_ratio), s >= 0
+    the distance from the fine end of an edge."""
 
     h_m: float
     growth: float
     h_ref_m: float
     max_ratio: float
+    plateau_m: float = 0.0
 
     @property
     def _k(self) -> float:
@@ -76,23 +83,29 @@ class SizeFunction:
         return max(0.0, (self.max_ratio - 1.0) / self._k)
 
     def size(self, s):
-        return self.h_m * np.minimum(1.0 + self._k * np.asarray(s, float), self.max_ratio)
+        grown = np.maximum(np.asarray(s, float) - self.plateau_m, 0.0)
+        return self.h_m * np.minimum(1.0 + self._k * grown, self.max_ratio)
 
     def cells_to(self, s):
         """G(s) = integral_0^s ds / size (fractional cells from the fine end)."""
         s = np.asarray(s, float)
         k, sc = self._k, self._s_cap
+        flat = np.minimum(s, self.plateau_m) / self.h_m
+        s = np.maximum(s - self.plateau_m, 0.0)
         below = np.log1p(k * np.minimum(s, sc)) / (k * self.h_m)
         above = np.maximum(s - sc, 0.0) / (self.h_m * self.max_ratio)
-        return below + above
+        return flat + below + above
 
     def position(self, g):
         """The inverse of :meth:`cells_to`."""
         g = np.asarray(g, float)
         k, sc = self._k, self._s_cap
-        g_cap = float(self.cells_to(sc))
-        below = np.expm1(np.minimum(g, g_cap) * k * self.h_m) / k
-        return np.where(g <= g_cap, below, sc + (g - g_cap) * self.h_m * self.max_ratio)
+        g_flat = self.plateau_m / self.h_m
+        g_cap = g_flat + np.log1p(k * sc) / (k * self.h_m)
+        flat = np.minimum(g, g_flat) * self.h_m
+        below = np.expm1(np.clip(g - g_flat, 0.0, g_cap - g_flat) * k * self.h_m) / k
+        above = np.maximum(g - g_cap, 0.0) * self.h_m * self.max_ratio
+        return flat + below + above
 
     def nodes(self, s0: float, s1: float) -> np.ndarray:
         """Node distances from s0 to s1 (s1 > s0 >= 0), uniform in G, round(G(s1) - G(s0))
@@ -143,7 +156,8 @@ def sizes_of(scene: Scene) -> tuple[int, SizeFunction]:
     n_r = max(2, round(geo.R_m / scene.h0_m))
     h = geo.R_m / n_r
     return n_r, SizeFunction(h_m=h, growth=num.growth, h_ref_m=d,
-                             max_ratio=max(1.0, num.max_cell_over_Rs * geo.Rs_m / d))
+                             max_ratio=max(1.0, num.max_cell_over_Rs * geo.Rs_m / d),
+                             plateau_m=ORIFICE_PLATEAU_R * geo.R_m)
 
 
 def topology_of(alpha_deg: float) -> str:
