@@ -65,3 +65,34 @@ def test_vector_field_is_read(tmp_path):
     path = tmp_path / "C"
     path.write_text("internalField   nonuniform List<vector> 2\n(\n(1 2 3)\n(4 5 6e-3)\n)\n;\n")
     assert np.allclose(fill.read_vector_field(path), [[1, 2, 3], [4, 5, 6e-3]])
+
+
+def test_discrete_fill_of_a_column_is_in_the_solvers_balance():
+    """A column of cells 10 mm apart: the cell the surface cuts holds phi_min times
+    its share, each full cell below balances the face force with the cell above,
+    and the column weighs what the continuum profile weighs (to a fraction of the
+    half-cell the discretisation blurs)."""
+    scene = Scene()
+    dz = 0.01
+    z = np.arange(0.005, 0.4, dz)  # centres; the fill height 0.3 m cuts no cell in half
+    z_f = scene.geometry.fill_m
+    upper = np.append(np.arange(1, len(z)), -1)
+    phi = fill.discrete_balanced_phi(scene, np.c_[0 * z, 0 * z, z], upper)
+    assert np.all(phi[z > z_f + dz] == 0.0)
+    weight = (scene.material.rho_p_kg_m3 - fill.air_density_kg_m3(scene)) * fill.G_M_S2
+    full = np.flatnonzero((z < z_f - dz) & (phi > 0))
+    pp = fill.pressure_prime_Pa(scene, phi)
+    for c in full[:-1]:
+        u = c + 1
+        lhs = (pp[c] + pp[u]) * (phi[c] - phi[u])
+        assert lhs == pytest.approx((phi[c] + phi[u]) * weight * dz, rel=1e-6)
+    cont = fill.balanced_phi(scene, np.linspace(0, z_f, 3001))
+    assert np.sum(phi) * dz == pytest.approx(np.trapezoid(cont, np.linspace(0, z_f, 3001)),
+                                             rel=0.01)
+
+
+def test_surface_share_cuts_the_top_cell():
+    z = np.array([0.005, 0.015, 0.025])
+    upper = np.array([1, 2, -1])
+    share = fill.surface_share(z, upper, 0.0125)
+    assert share == pytest.approx([1.0, 0.25, 0.0])

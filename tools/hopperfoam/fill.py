@@ -29,8 +29,10 @@ with the cell above it, from the surface down:
     (p_f'(phi_c) + p_f'(phi_u)) (phi_c - phi_u) = (phi_c + phi_u) (rho_p - rho_air) g dz,
 
 dz the distance of the two centres (faces taken midway).  Under air (phi_u = 0) this
-reduces to p_f'(phi_c) = (rho_p - rho_air) g dz.  The fill's bed is the cells whose
-centres lie between the orifice plane and the fill height.  The cell centres and
+reduces to p_f'(phi_c) = (rho_p - rho_air) g dz.  The cell the free surface cuts
+holds phi_min times its share below the surface (its faces midway between the
+centres): no particle pressure, so it rests on the cell below and weighs what the
+fill above the orifice plane weighs; the cells below are in balance with it.  The cell centres and
 the face neighbours come from OpenFOAM (``postProcess -func writeCellCentres``,
 constant/polyMesh/owner and neighbour), so any mesh takes it.
 """
@@ -132,12 +134,12 @@ def discrete_balanced_phi(scene: Scene, centres_m: np.ndarray, upper: np.ndarray
     z = centres_m[:, 2]
     z_f = scene.geometry.fill_m
     weight = (scene.material.rho_p_kg_m3 - air_density_kg_m3(scene)) * G_M_S2
-    bed = (z >= 0.0) & (z <= z_f)
-    phi = np.zeros(len(z))
-    done = ~bed
+    share = surface_share(z, upper, z_f)
+    phi = np.where(share < 1.0, share * scene.granular.phi_min, 0.0)
+    done = share < 1.0
     hi_bound = scene.granular.phi_max + 0.2
     while not done.all():
-        # the bed cells whose upper neighbour is settled (air, the boundary, or set)
+        # the full cells whose upper neighbour is settled (air, the cut cell, or set)
         ready = ~done & ((upper < 0) | done[np.maximum(upper, 0)])
         if not ready.any():
             raise ValueError("fill: the cells' upward links form a loop")
@@ -162,6 +164,25 @@ def discrete_balanced_phi(scene: Scene, centres_m: np.ndarray, upper: np.ndarray
         phi[cells] = 0.5 * (lo + hi)
         done[cells] = True
     return phi
+
+
+def surface_share(z_m: np.ndarray, upper: np.ndarray, z_fill_m: float) -> np.ndarray:
+    """Each cell's share of its height between the orifice plane and the fill height,
+    its faces taken midway between its centre and its upper and lower neighbours'."""
+    z = np.asarray(z_m, float)
+    n = len(z)
+    lower = np.full(n, -1)
+    has_up = upper >= 0
+    lower[upper[has_up]] = np.flatnonzero(has_up)
+    up_gap = np.where(has_up, z[np.maximum(upper, 0)] - z, np.nan)
+    low_gap = np.where(lower >= 0, z - z[np.maximum(lower, 0)], np.nan)
+    up_gap = np.where(np.isnan(up_gap), low_gap, up_gap)  # a top row: as tall as below
+    low_gap = np.where(np.isnan(low_gap), up_gap, low_gap)
+    top, bottom = z + 0.5 * up_gap, z - 0.5 * low_gap
+    with np.errstate(invalid="ignore"):
+        share = np.clip((z_fill_m - bottom) / (top - bottom), 0.0, 1.0)
+    share = np.where(np.isnan(share), (z <= z_fill_m).astype(float), share)  # no neighbours
+    return np.where(z >= 0.0, share, 0.0)
 
 
 def fill_phi(scene: Scene, z_m) -> np.ndarray:
