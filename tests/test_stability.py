@@ -22,7 +22,7 @@ def test_each_case_is_a_valid_scene(case):
 def test_the_cases_change_what_they_describe():
     by = {c.name: scene_of(c) for c in stability.CASES}
     base = Scene()
-    assert by["phi0_062"].granular.phi_0 == 0.62
+    assert by["phi0_062"].granular.phi_0 == 0.62 and by["phi0_062"].run.fill == "homogeneous"
     assert by["deltamin_0005"].granular.alpha_delta_min == 0.005
     assert by["courant_x2"].numerics.max_co == 2 * base.numerics.max_co
     assert by["R_5d"].geometry.R_m == 5 * base.material.d_p_m

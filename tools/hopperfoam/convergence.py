@@ -79,5 +79,8 @@ def ladder(h: list[float], f: list[float]) -> list[Triplet]:
     """Every three consecutive meshes of a ladder given in any order, finest
     triplet first."""
     pairs = sorted(zip(h, f))
-    return [triplet(tuple(x for x, _ in pairs[i:i + 3]), tuple(y for _, y in pairs[i:i + 3]))
-            for i in range(len(pairs) - 2)]
+    out = []
+    for i in range(len(pairs) - 2):
+        (h1, f1), (h2, f2), (h3, f3) = pairs[i:i + 3]
+        out.append(triplet((h1, h2, h3), (f1, f2, f3)))
+    return out

@@ -149,16 +149,13 @@ def discrete_balanced_phi(scene: Scene, centres_m: np.ndarray, upper: np.ndarray
         dz = np.where(up >= 0, z[np.maximum(up, 0)] - z[cells],
                       2.0 * (z_f - z[cells]))  # no cell above: the top boundary
         pp_u = pressure_prime_Pa(scene, phi_u)
-
-        def residual(phi_c):
-            return ((pressure_prime_Pa(scene, phi_c) + pp_u) * (phi_c - phi_u)
-                    - (phi_c + phi_u) * weight * dz)
-
         lo = np.maximum(phi_u, scene.granular.phi_min)
         hi = np.full_like(lo, hi_bound)
-        for _ in range(80):
+        for _ in range(80):  # bisection of the face balance, residual rising in phi_c
             mid = 0.5 * (lo + hi)
-            above = residual(mid) > 0
+            residual = ((pressure_prime_Pa(scene, mid) + pp_u) * (mid - phi_u)
+                        - (mid + phi_u) * weight * dz)
+            above = residual > 0
             hi = np.where(above, mid, hi)
             lo = np.where(above, lo, mid)
         phi[cells] = 0.5 * (lo + hi)

@@ -345,14 +345,12 @@ def build(scene: Scene, case: Path) -> MeshReport:
     foam.run_step(case, ["gmshToFoam", msh.name], overwrite=True)
     set_patch_types(case, patch_types(shape))
     log = foam.run_step(case, ["checkMesh", "-constant"], overwrite=True)
-    geo = scene.geometry
     report = parse_check_mesh(log.read_text(), analytic_volume_m3=shape.mesh_volume_m3,
                               h0_m=scene.h0_m)
     report.write(case / MESH_JSON)
     plot_profile(msh, case / MESH_PNG, scene.name)
     if not report.mesh_ok:
-        hint = ""
-        raise foam.FoamError(f"checkMesh failed {report.failed_checks} checks: see {log}{hint}")
+        raise foam.FoamError(f"checkMesh failed {report.failed_checks} checks: see {log}")
     if abs(report.volume_error) > 0.01:
         raise foam.FoamError(
             f"mesh volume {report.volume_m3:.6e} m3 differs from the analytic "

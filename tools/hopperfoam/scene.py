@@ -474,7 +474,8 @@ class Numerics:
                              "quad profile): use --3d, which selects it")
         if not 1.0 < self.growth <= 1.3:
             raise SceneError(f"growth = {self.growth}: must be in (1, 1.3]")
-        for name in ("max_cell_over_Rs", "tube_cell_aspect", "max_co", "max_alpha_co", "max_dt_s", "initial_dt_s"):
+        for name in ("max_cell_over_Rs", "tube_cell_aspect", "max_co", "max_alpha_co", "max_dt_s",
+                     "initial_dt_s"):
             _positive(name, getattr(self, name))
         if not isinstance(self.face_momentum, bool):
             raise SceneError(f"face_momentum = {self.face_momentum!r}: must be true or false")

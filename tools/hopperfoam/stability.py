@@ -57,8 +57,8 @@ def _set(**fields) -> dict[str, dict]:
 CASES = (
     StiffCase("alpha10", "steepest cone, alpha = 10 deg", 10),
     StiffCase("alpha90", "flat bottom, alpha = 90 deg", 90),
-    StiffCase("phi0_062", "initial fill phi_0 = 0.62, next to phi_max = 0.63 (60 deg)", 60,
-              _set(granular__phi_0=0.62)),
+    StiffCase("phi0_062", "homogeneous initial fill phi_0 = 0.62, next to phi_max = 0.63 "
+              "(60 deg)", 60, _set(granular__phi_0=0.62, run__fill="homogeneous")),
     StiffCase("deltamin_0005", "alphaDeltaMin = 0.005: the frictional pressure near "
               "packing (0.03/0.005)^5 ~ 8e3 times stiffer (60 deg)", 60,
               _set(granular__alpha_delta_min=0.005)),

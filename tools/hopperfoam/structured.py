@@ -251,11 +251,11 @@ def assemble(blocks: dict[str, np.ndarray], shape: HopperShape, geo, topology: s
     tol = 1e-9 * scale
     coords, quads, shapes = [], [], {}
     offset = 0
-    for name, grid in blocks.items():
-        ni, nj = grid.shape[0] - 1, grid.shape[1] - 1
+    for name, block in blocks.items():
+        ni, nj = block.shape[0] - 1, block.shape[1] - 1
         shapes[name] = (ni, nj)
         idx = np.arange((ni + 1) * (nj + 1)).reshape(ni + 1, nj + 1) + offset
-        coords.append(grid.reshape(-1, 2))
+        coords.append(block.reshape(-1, 2))
         quads.append(np.stack([idx[:-1, :-1], idx[1:, :-1], idx[1:, 1:], idx[:-1, 1:]],
                               axis=-1).reshape(-1, 4))
         offset += (ni + 1) * (nj + 1)
