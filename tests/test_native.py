@@ -119,15 +119,16 @@ def test_rotated_flat_silo_matches_unrotated(tmp_path, smoke_scene):
 @pytest.mark.stock
 def test_flat_silo_is_wrong_with_stock_solver_on_the_quad_mesh(tmp_path, smoke_scene,
                                                                monkeypatch):
-    """The default mesh (quads) is unstructured even in the flat silo, its cells not
+    """The quad mesh (the default before issue 26) is unstructured even in the flat silo, its cells not
     aligned with the axes: Debian's binary is wrong there too (one 1e-7 s step,
     against the project's build; measured: 75.8 against 0.02 m/s with cell-centred
     momentum, 2.4e3 m/s with face momentum)."""
-    flat, _ = _one_step_pair(tmp_path / "project", smoke_scene)
+    quads = smoke_scene.with_overrides(numerics={"mesher": "quads"})
+    flat, _ = _one_step_pair(tmp_path / "project", quads)
     run.solve(flat, poll_s=0.5, report_s=1e9)
     U_project = float(np.abs(read_field(flat, "1e-07", "U.particles")).max())
     monkeypatch.setenv("HOPPERFOAM_BUILD", "stock")
-    stock, _ = _one_step_pair(tmp_path / "stock", smoke_scene)
+    stock, _ = _one_step_pair(tmp_path / "stock", quads)
     try:
         run.solve(stock, poll_s=0.5, report_s=1e9)
     except run.RunError:

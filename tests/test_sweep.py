@@ -15,14 +15,20 @@ SHORT = {"run": {"end_time_s": 0.2, "write_interval_s": 0.1, "stop_when_steady":
 @needs_openfoam
 @pytest.mark.solver
 def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
-    # the block mesher cannot mesh a 30 deg cone (checkMesh fails): a broken case
+    # the 30 deg case's process is handed a build that does not exist: a broken case
     out = io.StringIO()
-    layers = Layers(options={"numerics": {"level": "smoke", "mesher": "structured"}}, sets=SHORT)
-    cases = sweep.run([30, 90], layers, tmp_path / "work", jobs=2, report_s=1e9, out=out)
+    layers = Layers(options={"numerics": {"level": "smoke"}}, sets=SHORT)
+    cases = []
+    for a in (30, 90):
+        scene, parameters = layers.compose(geometry={"alpha_deg": a})
+        env = {"HOPPERFOAM_BUILD": "broken"} if a == 30 else {}
+        cases.append(sweep.case_of(tmp_path / "work", sweep.case_name(a, "smoke"), scene,
+                                   parameters, env=env))
+    cases = sweep.run_cases(cases, jobs=2, report_s=1e9, out=out)
     by = {c.alpha_deg: c for c in cases}
     assert by[90].status == "done" and by[90].results["W_kg_s"] > 0
     assert by[30].status == "failed"
-    assert "checkMesh failed" in by[30].reason
+    assert "HOPPERFOAM_BUILD='broken'" in by[30].reason
     assert "alpha30_smoke: failed" in out.getvalue()
     assert "1/2 cases done" in out.getvalue()
 

@@ -46,6 +46,7 @@ from pathlib import Path
 import numpy as np
 
 from . import closures, foam
+from .layout import ALPHA_FIELD, CONSTANT_DIR
 from .scene import Scene
 from .shape import HopperShape
 
@@ -213,12 +214,14 @@ def write_fields(case: Path, scene: Scene) -> None:
     foam.run_step(case, ["postProcess", "-func", "writeCellCentres", "-time", "0"],
                   overwrite=True)
     centres = read_vector_field(case / "0" / "C")
-    for name in ("Cx", "Cy", "Cz"):  # 0/C stays: the sampling reads it
+    # not left in 0/: a restart needs the first written time to hold what 0/ holds
+    # (run.latest_complete_time); the analysis writes 0/C again (sampling.cell_centres)
+    for name in ("C", "Cx", "Cy", "Cz"):
         (case / "0" / name).unlink(missing_ok=True)
-    mesh = case / "constant" / "polyMesh"
+    mesh = case / CONSTANT_DIR / "polyMesh"
     upper = upper_neighbours(centres, read_labels(mesh / "owner"), read_labels(mesh / "neighbour"))
     phi = discrete_balanced_phi(scene, centres, upper)
-    set_internal_field(case / "0" / "alpha.particles", phi)
+    set_internal_field(case / "0" / ALPHA_FIELD, phi)
     set_internal_field(case / "0" / "alpha.air", 1.0 - phi)
 
 
