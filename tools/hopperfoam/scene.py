@@ -421,13 +421,17 @@ class Numerics:
     by the same ratio: the mesh study's mesher, issue 26; hopperfoam.structured) or
     'quads' (unstructured quad-dominant, Frontal-Delaunay + Blossom: its pattern
     changes with any parameter and moved W by up to 3 %; the 3D mesh uses it)."""
-    particle_top: str = "lid"
+    particle_top: str = "open"
     """The silo top for the particle phase, one of PARTICLE_TOPS (the air's top is
-    open either way): 'lid' (a slip wall) or 'open' (outflow).  The domain ends 6 cm
-    above the fill; the model's dilute free surface launches particles from the
-    sheared surface at up to 2 m/s (the air barely moving), and with an open top
-    0.4-0.8 % of the fill left in the first second at the 1 d level even from the
-    balanced fill (issue 26, validation/start_state.md)."""
+    open either way): 'open' (outflow) or 'lid' (a slip wall).  The domain ends 6 cm
+    above the fill, and the model's dilute free surface launches particles from the
+    sheared surface at up to 2 m/s with the air barely moving (the algebraic Theta
+    grows as 1/phi in near-empty cells): through the open top 0.4-0.8 % of the fill
+    left in the first second at the 1 d level, even from the balanced fill.  The lid
+    keeps them, but the cloud it traps (phi up to 0.2 under it) made the 60 deg case
+    crash twice on a negative particle temperature and lose 0.12 % of its solid
+    through the alpha equation's compressibility sources (issue 26,
+    validation/start_state.md)."""
     mesh_3d: bool = False
     """Full 3D mesh instead of the wedge: the quad profile outside a core radius 0.55 R
     revolved in four quarters, around a core paved with quads of the level's size (no
