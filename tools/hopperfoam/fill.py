@@ -51,13 +51,11 @@ from .scene import Scene
 from .shape import HopperShape
 
 FILLS = ("balanced", "homogeneous")
-GAS_CONSTANT_J_KMOL_K = 8314.46
 G_M_S2 = 9.81
 
 
 def air_density_kg_m3(scene: Scene) -> float:
-    m = scene.material
-    return m.p_Pa * m.air_molar_mass_kg_kmol / (GAS_CONSTANT_J_KMOL_K * m.T_K)
+    return scene.material.air_rho_kg_m3
 
 
 def frictional_pressure_Pa(scene: Scene, phi):

@@ -15,6 +15,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 
+GAS_CONSTANT_J_KMOL_K = 8314.46
+"""The universal gas constant."""
+
+
 class SceneError(ValueError):
     """An impossible or unsupported scene parameter."""
 
@@ -124,6 +128,14 @@ class Material:
     air_molar_mass_kg_kmol: float = 28.9
     T_K: float = 300.0
     p_Pa: float = 1.0e5
+    air_compressible: bool = False
+    """The air's density: the perfect-gas law (true) or constant at p M / (R T) =
+    1.16 kg/m3 (false).  Its compressibility plays no part here (pressure changes
+    of order 100 Pa against 1e5 Pa: 0.1 % in density), but twoPhaseEulerFoam's
+    alpha equation carries it as non-conservative sources (div(phi) alpha and the
+    dgdt terms), and on the structured band mesh they destroyed solid: 0.12 % of
+    the 60 deg fill a second, 8 % of its W, until the monitor stopped the run;
+    with the constant density 8e-7 over the same 0.6 s (issue 26)."""
 
     def __post_init__(self) -> None:
         for name in ("d_p_m", "rho_p_kg_m3", "air_mu_Pa_s", "air_molar_mass_kg_kmol", "T_K", "p_Pa"):
@@ -134,6 +146,11 @@ class Material:
             raise SceneError(
                 f"friction_angle_deg = {self.friction_angle_deg}: must be in (0, 90) deg"
             )
+
+    @property
+    def air_rho_kg_m3(self) -> float:
+        """p M / (R T): the air's density (constant, or the perfect gas's at p_Pa)."""
+        return self.p_Pa * self.air_molar_mass_kg_kmol / (GAS_CONSTANT_J_KMOL_K * self.T_K)
 
     @property
     def mu_friction(self) -> float:
