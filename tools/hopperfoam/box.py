@@ -92,7 +92,12 @@ def write(scene: Scene, out: Path, phis: np.ndarray | None = None,
         raise ValueError(f"box solid fractions must lie in ({FD_STEP}, {1 - FD_STEP})")
     if not gamma_dot_1_s > 0:
         raise ValueError(f"gamma_dot_1_s = {gamma_dot_1_s}: the shear rate must be positive")
-    scene = dataclasses.replace(scene, run=dataclasses.replace(scene.run, write_closures=True))
+    # the closed box keeps the perfect-gas air: with both phases incompressible its
+    # pressure equation had no level to hold on to (GAMG stopped on a floating-point
+    # exception); the particle closures the box checks do not depend on the air
+    scene = dataclasses.replace(scene, run=dataclasses.replace(scene.run, write_closures=True),
+                                material=dataclasses.replace(scene.material,
+                                                             air_compressible=True))
     values, centre = cell_values(phis)
     n = len(values)
     try:
