@@ -14,7 +14,6 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-
 GAS_CONSTANT_J_KMOL_K = 8314.46
 """The universal gas constant."""
 
