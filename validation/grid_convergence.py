@@ -170,6 +170,34 @@ def plot(rows: list[dict], path: Path) -> None:
     plt.close(fig)
 
 
+def plot_meshes(alphas, path: Path, levels=("coarse", "fine")) -> None:
+    """The structured profile meshes (r, z) of each angle at two levels, the region
+    within 60 mm of the orifice."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import PolyCollection
+
+    fig, axes = plt.subplots(len(levels), len(alphas), figsize=(2.6 * len(alphas), 5.6),
+                             squeeze=False)
+    for row, lv in zip(axes, levels):
+        for ax, a in zip(row, alphas):
+            scene, _ = scene_of(a, lv)
+            grid = structured.profile_grid(scene, shape_of(scene.geometry))
+            polys = grid.points[grid.quads] * 1e3
+            ax.add_collection(PolyCollection(polys, facecolors="none", edgecolors="k",
+                                             linewidths=0.3))
+            ax.set_xlim(0, 60)
+            ax.set_ylim(-20, 60)
+            ax.set_aspect("equal")
+            ax.set_title(f"{a:g} deg, {lv}: {grid.cells} cells ({grid.topology})", fontsize=7)
+            ax.tick_params(labelsize=6)
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--alphas", type=float, nargs="+", default=[10, 30, 60, 90])
@@ -187,6 +215,7 @@ def main() -> int:
     rows = rows_of(args.alphas, args.levels, args.work, sets)
     write(rows, args.out, ".venv/bin/python validation/grid_convergence.py "
           + " ".join(sys.argv[1:]))
+    plot_meshes(args.alphas, args.out.with_name(args.out.stem + "_meshes.png"))
     print(args.out.with_suffix(".md").read_text())
     return 0
 
