@@ -64,6 +64,9 @@ def test_every_scene_entry_is_used_by_the_template():
 
 def test_every_template_dictionary_includes_scene_dict():
     for path in template_files():
+        if path.name == "fvOptions":  # it takes every sub-dictionary for an option
+            assert "sceneDict\"" not in path.read_text()
+            continue
         assert '#include "$FOAM_CASE/constant/sceneDict"' in path.read_text(), path
 
 
