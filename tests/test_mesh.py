@@ -31,7 +31,7 @@ def test_structured_mesher_is_orthogonal_on_the_flat_silo(smoke_mesh):
 def test_structured_mesher_passes_check_mesh_at_every_angle(tmp_path, smoke_scene, alpha):
     """Issue 26: checkMesh clean from 10 to 90 deg; the corner angles of the two
     topologies (column to 45 deg, core + band above) keep non-orthogonality below
-    45 deg (measured 9-43.5 deg, skewness <= 2.1)."""
+    45 deg (measured 9-43.5 deg at fine, 44.3 at 45 deg fine05; skewness <= 2.1)."""
     scene = smoke_scene.with_overrides(geometry={"alpha_deg": alpha})
     rep = mesh.build(scene, tmp_path / "m")
     assert rep.mesh_ok and rep.failed_checks == 0
