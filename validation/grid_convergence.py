@@ -214,7 +214,7 @@ def main() -> int:
         run(args.alphas, args.levels, args.work, args.jobs, sets)
     rows = rows_of(args.alphas, args.levels, args.work, sets)
     write(rows, args.out, ".venv/bin/python validation/grid_convergence.py "
-          + " ".join(sys.argv[1:]))
+          + " ".join(a for a in sys.argv[1:] if a != "--report-only"))
     plot_meshes(args.alphas, args.out.with_name(args.out.stem + "_meshes.png"))
     print(args.out.with_suffix(".md").read_text())
     return 0

@@ -155,7 +155,7 @@ def main() -> int:
     rows = rows_of(args.alphas, args.level, levers, work, args.baseline_work)
     out = HERE / f"{args.study}.csv"
     write(rows, out, args.study, ".venv/bin/python validation/levers.py " + " ".join(
-        f"'{a}'" if " " in a else a for a in sys.argv[1:]))
+        f"'{a}'" if " " in a or "{" in a else a for a in sys.argv[1:] if a != "--report-only"))
     print(out.with_suffix(".md").read_text())
     return 0
 

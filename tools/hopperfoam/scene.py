@@ -134,7 +134,9 @@ class Material:
     alpha equation carries it as non-conservative sources (div(phi) alpha and the
     dgdt terms), and on the structured band mesh they destroyed solid: 0.12 % of
     the 60 deg fill a second, 8 % of its W, until the monitor stopped the run;
-    with the constant density 8e-7 over the same 0.6 s (issue 26)."""
+    with the constant density 8e-7 over the same 0.6 s.  W30 with the perfect gas:
+    +0.58 % (4.9 errors), as large as the other numerical levers there while W does
+    not converge (issue 26, validation/numerical_levers.md)."""
 
     def __post_init__(self) -> None:
         for name in ("d_p_m", "rho_p_kg_m3", "air_mu_Pa_s", "air_molar_mass_kg_kmol", "T_K", "p_Pa"):
