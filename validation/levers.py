@@ -11,7 +11,8 @@ statistical error is stated beside it.
 
 A lever's value may name another lever's case of the same angle as
 ``{case:NAME}`` (e.g. ``run.start_from={case:wall17.7}``): those levers run after
-the rest; ``{alpha}`` is the angle (``run.start_from=runs/grid/alpha{alpha}_coarse``).  Writes validation/<study>.{csv,md}; resumable.
+the rest; ``{alpha}`` is the angle (``run.start_from=runs/grid/alpha{alpha}_coarse``).
+Writes validation/<study>.{csv,md}; resumable.
 
     .venv/bin/python validation/levers.py --study mesh_realisation --alphas 30 90 \\
         --lever growth1.07 numerics.growth=1.07 --lever tube_aspect1.5 numerics.tube_cell_aspect=1.5
