@@ -157,7 +157,8 @@ def plot(rows: list[dict], path: Path) -> None:
             ax.errorbar([r["h_d"] for r in mine], [r["W_g_s"] for r in mine],
                         yerr=[r["W_err_g_s"] for r in mine], fmt="o-", ms=4, capsize=2)
             for t, _ in triplets_of(rows, a)[:1]:
-                if t.verdict == "converging":
+                # an order below 0.5 (or above 4) extrapolates far outside the data
+                if t.verdict == "converging" and 0.5 <= t.order <= 4.0:
                     ax.plot([0.0], [t.f_ext], "k*", label=f"W_ext, p = {t.order:.2f}")
                     ax.legend(fontsize=7)
         ax.set_xlim(left=0.0)
