@@ -23,7 +23,6 @@ from pathlib import Path
 import numpy as np
 
 from hopperfoam import sweep
-from hopperfoam.fill import read_vector_field
 from hopperfoam.layout import ALPHA_FIELD, RESULTS_JSON, U_FIELD
 from hopperfoam.sampling import cell_centres
 from hopperfoam.scene import compose
@@ -67,7 +66,7 @@ def row_of(work: Path, alpha: float, level: str, fill: str) -> dict:
         t = float(d.name)
         if t <= 0:
             continue
-        U = read_vector_field(d / U_FIELD)
+        U = read_field(case, d.name, U_FIELD)
         ups.append((t, float(U[above, 2].max())))
     t_up = np.array(ups)
     launched = t_up[t_up[:, 1] > LAUNCH_M_S]

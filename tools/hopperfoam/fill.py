@@ -45,7 +45,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import closures, foam
+from . import closures, foam, series
 from .layout import ALPHA_FIELD, CONSTANT_DIR
 from .scene import Scene
 from .shape import HopperShape
@@ -211,7 +211,7 @@ def write_fields(case: Path, scene: Scene) -> None:
         return
     foam.run_step(case, ["postProcess", "-func", "writeCellCentres", "-time", "0"],
                   overwrite=True)
-    centres = read_vector_field(case / "0" / "C")
+    centres = series.read_field(case, "0", "C")
     # not left in 0/: a restart needs the first written time to hold what 0/ holds
     # (run.latest_complete_time); the analysis writes 0/C again (sampling.cell_centres)
     for name in ("C", "Cx", "Cy", "Cz"):
@@ -221,21 +221,6 @@ def write_fields(case: Path, scene: Scene) -> None:
     phi = discrete_balanced_phi(scene, centres, upper)
     set_internal_field(case / "0" / ALPHA_FIELD, phi)
     set_internal_field(case / "0" / "alpha.air", 1.0 - phi)
-
-
-def read_vector_field(path: Path) -> np.ndarray:
-    """The internalField of an ASCII volVectorField as an (n, 3) array."""
-    text = Path(path).read_text()
-    m = re.search(r"internalField\s+nonuniform\s+List<vector>\s*(\d+)\s*\(", text)
-    if not m:
-        raise foam.FoamError(f"{path}: no nonuniform vector internalField")
-    n = int(m.group(1))
-    body = text[m.end():]
-    values = np.array(body[: body.index("\n)")].replace("(", " ").replace(")", " ").split(),
-                      float)
-    if values.size != 3 * n:
-        raise foam.FoamError(f"{path}: {values.size // 3} vectors where {n} were announced")
-    return values.reshape(n, 3)
 
 
 def read_labels(path: Path) -> np.ndarray:
