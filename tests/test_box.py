@@ -54,7 +54,8 @@ def test_fr_is_proportional_to_phi(project_box):
     assert np.allclose(got["pf"][i][inner] / const[inner], b.phi[i][inner], rtol=1e-6)
 
 
-@pytest.mark.parametrize("name", ["project, Schaeffer", "v1912 built-in"])
+@pytest.mark.parametrize("name", ["project, Schaeffer", "project, I from p_f + p_k",
+                                  "v1912 built-in"])
 def test_other_model_sets_match_their_formulas(tmp_path, name):
     scene = Scene().with_overrides(granular=box.MODEL_SETS[name])
     b = box.write(scene, tmp_path / "b", gamma_dot_1_s=25.0)

@@ -79,6 +79,17 @@ def test_frictional_viscosities_give_coulomb_stress_in_shear():
     tau = rho * closures.nu_mu_I(pf, rho, gd, d, mus, a) * gd
     I = closures.inertial_number(pf, rho, gd, d)
     assert tau == pytest.approx((mus + a * I) * pf)
+    # issue 27: I from p_f + p_k -- smaller I, the same Coulomb part, and a rate
+    # part that vanishes with p_f (with p_I = p_f it goes as sqrt(p_f))
+    pk = 3000.0
+    tau = rho * closures.nu_mu_I(pf, rho, gd, d, mus, a, pf + pk) * gd
+    assert tau == pytest.approx((mus + a * closures.inertial_number(pf + pk, rho, gd, d)) * pf)
+    small = np.array([1e-6, 1e-2])
+    rate_total = closures.nu_mu_I(small, rho, gd, d, 0.0, a, small + pk)
+    rate_alone = closures.nu_mu_I(small, rho, gd, d, 0.0, a)
+    assert rate_total[0] / rate_total[1] == pytest.approx(1e-4, rel=1e-3)
+    assert rate_alone[0] / rate_alone[1] == pytest.approx(1e-2, rel=1e-3)
+    assert closures.nu_mu_I(0.0, rho, gd, d, mus, a, pk) == 0.0
 
 
 def test_algebraic_theta_balances_production_and_dissipation():

@@ -85,6 +85,38 @@ def test_wall_friction_and_dilute_limiter_validated():
     assert Granular().wall_friction_angle_deg == 15.3  # seed 000 Table I, Lucite
 
 
+def test_inertial_pressure_validated():
+    """Issue 27: I of mu(I) from p_f or from p_f + p_k; the total needs the project's
+    kinetic theory and the muI viscosity, and an unknown name is refused by name."""
+    assert Granular().inertial_pressure == "frictional"
+    Granular(inertial_pressure="total")
+    with pytest.raises(SceneError, match="inertial_pressure"):
+        Granular(inertial_pressure="kinetic")
+    with pytest.raises(SceneError, match="inertial_pressure = 'total' needs"):
+        Granular(inertial_pressure="total", frictional_viscosity="Schaeffer")
+
+
+def test_theta_transport_and_srivastava_sundaresan_validated():
+    """Issue 27 (b): the transported Theta has its own conduction, and the
+    Srivastava-Sundaresan strain rate needs it (as MFiX)."""
+    g = Granular(theta_model="transport", theta_conduction=False,
+                 frictional_strain_rate="SrivastavaSundaresan")
+    assert g.theta_model == "transport"
+    with pytest.raises(SceneError, match="theta_conduction = false"):
+        Granular(theta_model="transport")
+    with pytest.raises(SceneError, match="needs theta_model"):
+        Granular(frictional_strain_rate="SrivastavaSundaresan")
+    with pytest.raises(SceneError, match="theta_model"):
+        Granular(theta_model="partial")
+
+
+def test_wall_viscosity_validated():
+    assert Granular().wall_viscosity == "face"
+    Granular(wall_viscosity="cell")
+    with pytest.raises(SceneError, match="wall_viscosity"):
+        Granular(wall_viscosity="wall")
+
+
 def test_too_few_cells_across_the_orifice_rejected():
     with pytest.raises(SceneError, match="cells across the radius"):
         Scene().with_overrides(numerics={"level": "coarse"}, geometry={"R_m": 0.006})

@@ -102,14 +102,21 @@ def nu_schaeffer(pf_Pa, rho_kg_m3: float, gamma_dot_1_s, friction_angle_deg: flo
         / np.asarray(gamma_dot_1_s)
 
 
-def nu_mu_I(pf_Pa, rho_kg_m3: float, gamma_dot_1_s, d_m: float, mu_s: float, slope: float):
-    """mu(I) p_f/(rho gammaDot), mu = mu_s + slope I, I = gammaDot d/sqrt(p_f/rho)."""
+def nu_mu_I(pf_Pa, rho_kg_m3: float, gamma_dot_1_s, d_m: float, mu_s: float, slope: float,
+            p_I_Pa=None):
+    """mu(I) p_f/(rho gammaDot), mu = mu_s + slope I, I = gammaDot d/sqrt(p_I/rho),
+    with p_I = p_f (None) or the pressure given (p_f + p_k: Granular.inertial_pressure
+    'total')."""
     pk = np.asarray(pf_Pa) / rho_kg_m3
-    return mu_s * pk / np.asarray(gamma_dot_1_s) + slope * d_m * np.sqrt(pk)
+    pi = pk if p_I_Pa is None else np.maximum(np.asarray(p_I_Pa) / rho_kg_m3, pk)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rate = np.where(pk > 0, pk / np.sqrt(np.where(pi > 0, pi, 1.0)), 0.0)
+    return mu_s * pk / np.asarray(gamma_dot_1_s) + slope * d_m * rate
 
 
-def inertial_number(pf_Pa, rho_kg_m3: float, gamma_dot_1_s, d_m: float):
-    return np.asarray(gamma_dot_1_s) * d_m / np.sqrt(np.asarray(pf_Pa) / rho_kg_m3)
+def inertial_number(p_Pa, rho_kg_m3: float, gamma_dot_1_s, d_m: float):
+    """gammaDot d / sqrt(p/rho), p the pressure of mu(I) (p_f, or p_f + p_k)."""
+    return np.asarray(gamma_dot_1_s) * d_m / np.sqrt(np.asarray(p_Pa) / rho_kg_m3)
 
 
 # --- kinetic theory (Lun et al. stresses, Gidaspow viscosity) -----------------

@@ -207,6 +207,11 @@ class Granular:
     """mu(I) static friction coefficient (seed 001, 1 mm glass beads)."""
     mu_I_slope: float = 0.827
     """mu(I) slope a in mu = mu_s + a I (seed 001)."""
+    inertial_pressure: str = "frictional"
+    """The pressure p of mu(I)'s inertial number I = gammaDot d / sqrt(p / rho_p):
+    'frictional' (p_f alone: I -> infinity as phi -> phi_min) or 'total' (p_f + p_k,
+    the kinetic-collisional pressure too; ChialvoSundaresanKineticTheory with the muI
+    viscosity only).  Issue 27's first consistency fix."""
     Fr_Pa: float = 0.06
     """JohnsonJacksonSchaeffer (v1912) constant prefactor: seed 002's 0.1 phi Pa
     taken at phi_0 = 0.6."""
@@ -231,6 +236,12 @@ class Granular:
     'JohnsonJackson' (collisional stress with the wall cell's Theta plus Coulomb
     friction), 'JohnsonJacksonBalance' (Theta from the wall's own energy balance:
     the pre-issue-16 default) or 'partialSlip' (fixed wall_slip_fraction)."""
+    wall_viscosity: str = "face"
+    """The particle viscosity on wall faces, through which the momentum equation
+    and the Johnson-Jackson slip transmit the wall traction: 'face' (the closures
+    evaluated on the face: the frictional mu p_f / |dU/dn| then depends on the slip
+    it produces and runs to max_nut) or 'cell' (the wall cell's viscosity, as the
+    open boundaries have).  Issue 27's consistency fix of the Coulomb wall."""
     wall_slip_fraction: float = 0.1
     """partialSlip valueFraction (0 = full slip, 1 = no slip), wall_model partialSlip only."""
     mean_free_path_max_d: float = 10.0
@@ -241,6 +252,19 @@ class Granular:
     and the algebraic Theta blow up in the near-empty cells below the orifice.
     10 d is the orifice radius of the reference experiment (R = 10 mm); the
     limiter acts below phi ~ 0.01 and leaves phi > 0.12 within 1 %."""
+    theta_model: str = "algebraic"
+    """The granular temperature: 'algebraic' (the local balance of production and
+    dissipation, seed 002's form) or 'transport' (the fluctuation-energy equation
+    with convection, conduction, compression work, e_eff dissipation, the drag's
+    damping and the wall flux of the JohnsonJacksonWallTheta condition, with
+    wall_model 'JohnsonJacksonBalance'; ChialvoSundaresanKineticTheory only, with
+    theta_conduction off).  Issue 27's closure (b)."""
+    frictional_strain_rate: str = "shear"
+    """The strain rate of the frictional viscosity mu p_f / gammaDot: 'shear' (the
+    mean flow's, sqrt(2 D':D')) or 'SrivastavaSundaresan' (sqrt(2 D':D' + Theta/d^2),
+    Srivastava & Sundaresan 2003, as MFiX: the fluctuations keep the viscosity
+    finite where the mean flow does not shear; theta_model 'transport' only, as
+    MFiX refuses it with the algebraic Theta)."""
     theta_conduction: bool = True
     """Spread the algebraic granular temperature over the conduction length
     (about 1.4 d in a dense bed): the linearised, convection-free Theta equation
@@ -324,6 +348,40 @@ class Granular:
             raise SceneError(
                 f"frictional_viscosity = {self.frictional_viscosity!r} needs frictional_model = "
                 "'JohnsonJacksonFrPhi' (v1912's models have their own viscosity)")
+        for name, table in (("theta_model", THETA_MODELS),
+                            ("frictional_strain_rate", FRICTIONAL_STRAIN_RATES)):
+            if getattr(self, name) not in table:
+                raise SceneError(f"{name} = {getattr(self, name)!r}: choose one of "
+                                 f"{', '.join(table)}")
+        if self.theta_model == "transport":
+            if self.kinetic_theory != "ChialvoSundaresanKineticTheory":
+                raise SceneError("theta_model = 'transport' needs kinetic_theory = "
+                                 "'ChialvoSundaresanKineticTheory'; or theta_model = 'algebraic'")
+            if self.theta_conduction:
+                raise SceneError("theta_model = 'transport' conducts through its own "
+                                 "equation: set theta_conduction = false (the filter is the "
+                                 "algebraic Theta's)")
+        if self.frictional_strain_rate == "SrivastavaSundaresan" and self.theta_model != "transport":
+            raise SceneError("frictional_strain_rate = 'SrivastavaSundaresan' needs theta_model "
+                             "= 'transport' (with the algebraic Theta, Theta/d^2 is about "
+                             "gammaDot^2/2 and adds no length); or frictional_strain_rate = "
+                             "'shear'")
+        if self.wall_viscosity not in WALL_VISCOSITIES:
+            raise SceneError(f"wall_viscosity = {self.wall_viscosity!r}: choose one of "
+                             f"{', '.join(WALL_VISCOSITIES)}")
+        if self.wall_viscosity == "cell" and self.kinetic_theory != "ChialvoSundaresanKineticTheory":
+            raise SceneError("wall_viscosity = 'cell' needs kinetic_theory = "
+                             "'ChialvoSundaresanKineticTheory'; or set wall_viscosity = 'face'")
+        if self.inertial_pressure not in INERTIAL_PRESSURES:
+            raise SceneError(f"inertial_pressure = {self.inertial_pressure!r}: choose one of "
+                             f"{', '.join(INERTIAL_PRESSURES)}")
+        if self.inertial_pressure == "total" and (
+                self.frictional_viscosity != "muI"
+                or self.kinetic_theory != "ChialvoSundaresanKineticTheory"):
+            raise SceneError(
+                "inertial_pressure = 'total' needs frictional_viscosity = 'muI' and "
+                "kinetic_theory = 'ChialvoSundaresanKineticTheory' (the project's model "
+                "passes p_f + p_k to mu(I)); or set inertial_pressure = 'frictional'")
         for name in ("Fr0_Pa", "mu_s", "alpha_delta_jam"):
             _positive(name, getattr(self, name))
         if self.mu_I_slope < 0:
@@ -364,6 +422,12 @@ FRICTIONAL_MODELS = {
     "JohnsonJacksonSchaeffer": "v1912: constant Fr, Schaeffer viscosity",
 }
 FRICTIONAL_VISCOSITIES = ("Schaeffer", "muI")
+INERTIAL_PRESSURES = ("frictional", "total")
+WALL_VISCOSITIES = ("face", "cell")
+THETA_MODELS = ("algebraic", "transport")
+FRICTIONAL_STRAIN_RATES = ("shear", "SrivastavaSundaresan")
+"""Where the wall faces' particle viscosity comes from (Granular.wall_viscosity)."""
+"""The pressure in mu(I)'s inertial number (Granular.inertial_pressure)."""
 
 WALL_FRICTION_BAND_DEG = (15.3, 17.7)
 """Measured angles of wall friction of glass beads on smooth walls (seed 000

@@ -7,6 +7,8 @@
 #include "mathematicalConstants.H"
 #include "fvc.H"
 #include "fvm.H"
+#include "JohnsonJacksonFrPhiFrictionalStress.H"
+#include "twoPhaseSystem.H"
 
 using Foam::RASModels::ChialvoSundaresanKineticTheory;
 
@@ -69,6 +71,10 @@ ChialvoSundaresanKineticTheory::ChialvoSundaresanKineticTheory
     maxNut_("maxNut", dimViscosity, 1000, coeffDict_),
     meanFreePathMax_("meanFreePathMax", dimLength, 0, coeffDict_),
     conduction_(coeffDict_.lookupOrDefault<Switch>("conduction", false)),
+    inertialTotal_(false),
+    wallViscosityCell_(false),
+    transport_(false),
+    srivastavaSundaresan_(false),
     gidaspowConductivity_(coeffDict_.get<word>("conductivityModel") == "Gidaspow"),
     writeDiagnostics_(coeffDict_.lookupOrDefault<Switch>("writeDiagnostics", false)),
     Theta_
@@ -113,12 +119,21 @@ ChialvoSundaresanKineticTheory::ChialvoSundaresanKineticTheory
 
 void ChialvoSundaresanKineticTheory::readCoeffs()
 {
-    if (!coeffDict_.get<Switch>("equilibrium"))
+    transport_ = !coeffDict_.get<Switch>("equilibrium");
+    const word strain(coeffDict_.lookupOrDefault<word>("frictionalStrainRate", "shear"));
+    if (strain != "shear" && strain != "SrivastavaSundaresan")
     {
         FatalIOErrorInFunction(coeffDict_)
-            << typeName << " solves the algebraic granular temperature only: set "
-            << "equilibrium on, or use v1912's kineticTheory for the transport equation"
+            << "frictionalStrainRate " << strain << ": choose shear or SrivastavaSundaresan"
             << exit(FatalIOError);
+    }
+    srivastavaSundaresan_ = strain == "SrivastavaSundaresan";
+    if (srivastavaSundaresan_ && !transport_)
+    {
+        FatalIOErrorInFunction(coeffDict_)
+            << "frictionalStrainRate SrivastavaSundaresan needs the transported granular "
+            << "temperature (equilibrium off; MFiX refuses it with the algebraic one too): "
+            << "set equilibrium off, or frictionalStrainRate shear" << exit(FatalIOError);
     }
     e_.readIfPresent(coeffDict_);
     muParticle_.readIfPresent(coeffDict_);
@@ -127,6 +142,13 @@ void ChialvoSundaresanKineticTheory::readCoeffs()
     meanFreePathMax_.readIfPresent(coeffDict_);
     conduction_ = coeffDict_.lookupOrDefault<Switch>("conduction", false);
     gidaspowConductivity_ = coeffDict_.get<word>("conductivityModel") == "Gidaspow";
+    if (conduction_ && transport_)
+    {
+        FatalIOErrorInFunction(coeffDict_)
+            << "conduction on filters the algebraic Theta; the transported Theta "
+            << "(equilibrium off) conducts through its own equation: set conduction off"
+            << exit(FatalIOError);
+    }
     if (conduction_ && !gidaspowConductivity_)
     {
         FatalIOErrorInFunction(coeffDict_)
@@ -134,6 +156,39 @@ void ChialvoSundaresanKineticTheory::readCoeffs()
             << "with the mean free path): set conductivityModel Gidaspow, or conduction off"
             << exit(FatalIOError);
     }
+    const word inertial
+    (
+        coeffDict_.lookupOrDefault<word>("inertialNumberPressure", "frictional")
+    );
+    if (inertial != "frictional" && inertial != "total")
+    {
+        FatalIOErrorInFunction(coeffDict_)
+            << "inertialNumberPressure " << inertial << ": choose frictional (I from p_f) "
+            << "or total (I from p_f + p_k)" << exit(FatalIOError);
+    }
+    inertialTotal_ = inertial == "total";
+    if (inertialTotal_)
+    {
+        const auto* jj = dynamic_cast
+        <
+            const kineticTheoryModels::frictionalStressModels::JohnsonJacksonFrPhi*
+        >(frictionalStressModel_.get());
+        if (!jj || !jj->muI())
+        {
+            FatalIOErrorInFunction(coeffDict_)
+                << "inertialNumberPressure total needs frictionalStressModel "
+                << "JohnsonJacksonFrPhi with viscosity muI (the only mu(I) viscosity): "
+                << "set it, or inertialNumberPressure frictional" << exit(FatalIOError);
+        }
+    }
+    const word wallVisc(coeffDict_.lookupOrDefault<word>("wallViscosity", "face"));
+    if (wallVisc != "face" && wallVisc != "cell")
+    {
+        FatalIOErrorInFunction(coeffDict_)
+            << "wallViscosity " << wallVisc << ": choose face (the closures on the wall "
+            << "face) or cell (the wall cell's viscosity)" << exit(FatalIOError);
+    }
+    wallViscosityCell_ = wallVisc == "cell";
     eDissipation_.value() = effectiveRestitution(e_.value(), muParticle_.value());
     if (meanFreePathMax_.value() < 0)
     {
@@ -166,7 +221,12 @@ void ChialvoSundaresanKineticTheory::readCoeffs()
     Info<< typeName << ": e = " << e_.value() << " (pressure, viscosities, conductivity), "
         << "e_eff = " << eDissipation_.value() << " (collisional dissipation), "
         << "mean free path limit " << meanFreePathMax_.value() << " m (0: none), "
-        << "conduction " << (conduction_ ? "on" : "off") << endl;
+        << "conduction " << (conduction_ ? "on" : "off") << ", "
+        << "inertial number from " << (inertialTotal_ ? "p_f + p_k" : "p_f") << ", "
+        << "wall viscosity of the " << (wallViscosityCell_ ? "wall cell" : "face") << ", "
+        << "Theta " << (transport_ ? "transported" : "algebraic") << ", "
+        << "frictional strain rate "
+        << (srivastavaSundaresan_ ? "sqrt(gammaDot^2 + Theta/d^2)" : "gammaDot") << endl;
 }
 
 
@@ -184,6 +244,85 @@ Foam::tmp<Foam::volScalarField> ChialvoSundaresanKineticTheory::meanFreePathFact
     // with alpha_l = d/(6 sqrt2 g0 L), finite at alpha = 0
     const volScalarField alphaL(da/(6.0*sqrt(2.0)*gs0_*meanFreePathMax_));
     return alpha/(alpha + alphaL);
+}
+
+
+Foam::tmp<Foam::volScalarField> ChialvoSundaresanKineticTheory::nuKinetic
+(
+    const volScalarField& alpha,
+    const volScalarField& rho,
+    const volScalarField& da,
+    const volScalarField& fl
+) const
+{
+    tmp<volScalarField> tnu(viscosityModel_->nu(alpha, Theta_, gs0_, rho, da, e_));
+    if (meanFreePathMax_.value() > 0)
+    {
+        // Gidaspow's alpha-independent (dilute streaming) term, limited by f_l
+        const scalar sqrtPi = sqrt(constant::mathematical::pi);
+        tnu.ref() -= (1.0 - fl)*da*sqrt(Theta_)*(10.0/96.0)*sqrtPi/((1.0 + e_)*gs0_);
+    }
+    return tnu;
+}
+
+
+void ChialvoSundaresanKineticTheory::solveTheta
+(
+    const volScalarField& alpha,
+    const volScalarField& rho,
+    const volScalarField& da,
+    const volScalarField& fl,
+    const volSymmTensorField& D,
+    const volScalarField& trD,
+    const volScalarField& kappaByRootTheta,
+    const volScalarField& K4
+)
+{
+    const scalar sqrtPi = sqrt(constant::mathematical::pi);
+    const dimensionedScalar ThetaSmall("ThetaSmall", sqr(dimVelocity), 1e-12);
+
+    // Production by the kinetic-collisional stress, tau_k:D (explicit)
+    const volScalarField nuK(min(nuKinetic(alpha, rho, da, fl), maxNut_));
+    const volScalarField lambdaK
+    (
+        (4.0/3.0)*sqr(alpha)*da*gs0_*(1.0 + e_)*sqrt(Theta_)/sqrtPi
+    );
+    const volSymmTensorField Ddev(dev(D));
+    const volScalarField production(rho*(2.0*nuK*(Ddev && Ddev) + lambdaK*sqr(trD)));
+
+    // p_s tr(D) = PsCoeff tr(D) Theta: a sink in compression, a source in dilation
+    const volScalarField PsCoeff
+    (
+        granularPressureModel_->granularPressureCoeff(alpha, gs0_, rho, e_)
+    );
+    // gamma/Theta and the drag's damping 3 K_d, implicit
+    const volScalarField sink
+    (
+        K4*sqr(alpha)*sqrt(max(Theta_, ThetaSmall)) + 3.0*phase_.fluid().Kd()
+    );
+    const volScalarField kappa("kappaTheta", kappaByRootTheta*sqrt(Theta_));
+    // In near-empty cells every coefficient of the balance vanishes with
+    // alpha; a residual heat capacity (residualAlpha rho) keeps the matrix
+    // regular there (Theta keeps its value where there is nothing to heat).
+    const volScalarField residualRho("residualRho", residualAlpha_*rho);
+
+    fvScalarMatrix ThetaEqn
+    (
+        1.5
+       *(
+            fvm::ddt(alpha_, rho, Theta_)
+          + fvm::div(alphaRhoPhi_, Theta_)
+          - fvc::Sp(fvc::ddt(alpha_, rho) + fvc::div(alphaRhoPhi_), Theta_)
+          + fvm::ddt(residualRho, Theta_)
+        )
+      - fvm::laplacian(kappa, Theta_, "laplacian(kappa,Theta)")
+     ==
+        production
+      - fvm::SuSp(PsCoeff*trD, Theta_)
+      - fvm::Sp(sink, Theta_)
+    );
+    ThetaEqn.relax();
+    ThetaEqn.solve();
 }
 
 
@@ -337,9 +476,13 @@ void ChialvoSundaresanKineticTheory::correct()
     const volScalarField l2(sqr(t1)*tr2D);
     const volScalarField l3(4.0*K4*alpha*(2.0*K3*trD2 + K2*tr2D));
 
-    Theta_ = sqr((l1 + sqrt(l2 + l3))/(2.0*max(alpha, residualAlpha_)*K4));
-    Theta_.max(0);
-    Theta_.min(100);
+    if (!transport_ || max(Theta_).value() <= 0)
+    {
+        // the algebraic Theta; with transport, the start of a zero field
+        Theta_ = sqr((l1 + sqrt(l2 + l3))/(2.0*max(alpha, residualAlpha_)*K4));
+        Theta_.max(0);
+        Theta_.min(100);
+    }
 
     // kappa/sqrt(Theta): the conductivity at unit temperature (kappa ~ sqrt(Theta))
     volScalarField kappaByRootTheta
@@ -356,7 +499,13 @@ void ChialvoSundaresanKineticTheory::correct()
         // Gidaspow's alpha-independent (dilute streaming) conduction, limited by f_l
         kappaByRootTheta -= (1.0 - fl)*rho*da*(25.0/64.0)*sqrtPi/((1.0 + e)*gs0_);
     }
-    if (conduction_)
+    if (transport_)
+    {
+        solveTheta(alpha, rho, da, fl, D, trD, kappaByRootTheta, K4);
+        Theta_.max(0);
+        Theta_.min(100);
+    }
+    else if (conduction_)
     {
         // the linearised, convection-free Theta equation: a Helmholtz filter of
         // the algebraic Theta over the conduction length
@@ -382,7 +531,40 @@ void ChialvoSundaresanKineticTheory::correct()
     lambda_ = (4.0/3.0)*sqr(alpha)*da*gs0_*(1.0 + e)*sqrt(Theta_)/sqrtPi;
 
     pf_ = frictionalStressModel_->frictionalPressure(phase_, alphaMinFriction_, alphaMax_);
-    nuFric_ = frictionalStressModel_->nu(phase_, alphaMinFriction_, alphaMax_, pf_/rho, D);
+    // Srivastava & Sundaresan's fluctuation part of the frictional strain
+    // rate, Theta/d^2 (null: the mean strain rate alone)
+    auto strain2 = [&]() -> const volScalarField*
+    {
+        if (!srivastavaSundaresan_)
+        {
+            return nullptr;
+        }
+        ThetaByD2_.reset(new volScalarField("ThetaByD2", Theta_/sqr(da)));
+        return ThetaByD2_.get();
+    };
+    if (inertialTotal_)
+    {
+        // I from the whole particle pressure: p_f + PsCoeff Theta
+        const volScalarField pk
+        (
+            granularPressureModel_->granularPressureCoeff(alpha, gs0_, rho, e_)*Theta_
+        );
+        nuFric_ = refCast<const kineticTheoryModels::frictionalStressModels::JohnsonJacksonFrPhi>
+        (
+            frictionalStressModel_()
+        ).nu(phase_, alphaMinFriction_, alphaMax_, pf_/rho, (pf_ + pk)/rho, D, strain2());
+    }
+    else if (srivastavaSundaresan_)
+    {
+        nuFric_ = refCast<const kineticTheoryModels::frictionalStressModels::JohnsonJacksonFrPhi>
+        (
+            frictionalStressModel_()
+        ).nu(phase_, alphaMinFriction_, alphaMax_, pf_/rho, pf_/rho, D, strain2());
+    }
+    else
+    {
+        nuFric_ = frictionalStressModel_->nu(phase_, alphaMinFriction_, alphaMax_, pf_/rho, D);
+    }
 
     nut_.min(maxNut_);
     nuFric_ = min(nuFric_, maxNut_ - nut_);
@@ -394,12 +576,14 @@ void ChialvoSundaresanKineticTheory::correct()
     // dense material at the outlet (phi > phi_min) had nut = maxNut there, and
     // the explicit part of the stress, rho nut dev2(T(grad U)), on the outlet
     // face accelerated the outlet's axis cell by ~1e7 m/s2 in one step (the
-    // outlet blow-ups of README "Open").  Walls keep their own face value: the
-    // Johnson-Jackson wall conditions use it.
+    // outlet blow-ups of README "Open").  Walls keep their own face value
+    // (wallViscosity face) or take the wall cell's too (wallViscosity cell):
+    // the Johnson-Jackson wall conditions read it.
     forAll(nut_.boundaryField(), patchi)
     {
         const fvPatch& p = nut_.boundaryField()[patchi].patch();
-        if (!polyPatch::constraintType(p.type()) && !isA<wallFvPatch>(p))
+        const bool wall = isA<wallFvPatch>(p);
+        if (!polyPatch::constraintType(p.type()) && (!wall || wallViscosityCell_))
         {
             nut_.boundaryFieldRef()[patchi] == nut_.boundaryField()[patchi].patchInternalField();
             nuFric_.boundaryFieldRef()[patchi] ==

@@ -14,9 +14,23 @@
   uses e_eff.  (v1912's kineticTheory has one e for all of them: putting
   e_eff there also lowers the pressure and the viscosities.)
 
-  Granular temperature: algebraic only (production by shear and compression
-  = dissipation, the local-equilibrium form seed 002 uses); equilibrium off
-  is refused with a message.  Sub-models are v1912's run-time selected ones
+  Granular temperature: algebraic (equilibrium on: production by shear and
+  compression = dissipation, the local-equilibrium form seed 002 uses), or
+  transported (equilibrium off), the fluctuation-energy balance per unit
+  volume (Gidaspow 1994, ch. 9; Lun et al. 1984):
+
+      3/2 [d(alpha rho Theta)/dt + div(alpha rho U Theta)]
+          = div(kappa grad Theta) + tau_k:grad U - p_s tr(D) - gamma - 3 K_d Theta,
+
+      tau_k:grad U = rho (2 nu_k D':D' + lambda tr(D)^2),   p_s = PsCoeff Theta,
+      gamma        = 12 (1 - e_eff^2) g0 rho alpha^2 Theta^1.5/(d sqrt(pi)),
+
+  with nu_k the kinetic-collisional viscosity (the frictional work is
+  dissipated in contacts and does not feed Theta), K_d the gas-particle drag
+  coefficient (the drag's damping of the fluctuations) and the wall flux of
+  the JohnsonJacksonWallTheta condition.  A zero Theta field is started from
+  the algebraic balance (Theta = 0 is a fixed point: nu_k, kappa ~ sqrt(Theta)).
+  Production is explicit, compression SuSp, dissipation and drag implicit.  Sub-models are v1912's run-time selected ones
   (viscosityModel, conductivityModel, radialModel, granularPressureModel,
   frictionalStressModel), so the project's ChialvoSundaresan radial model and
   JohnsonJacksonFrPhi frictional stress plug in by name.
@@ -30,6 +44,24 @@
       meanFreePathMax  0.01;     // m, L below; 0 or absent: unlimited (v1912)
       conduction       off;      // on: spread the algebraic Theta over the
                                  // conduction length (below)
+      inertialNumberPressure frictional; // or total: the mu(I) frictional
+                                 // viscosity takes I = gammaDot d/sqrt(p/rho)
+                                 // with p = p_f + p_k (needs JohnsonJacksonFrPhi
+                                 // with viscosity muI); frictional: p = p_f
+      wallViscosity    face;     // or cell: wall faces take the wall cell's
+                                 // nut and nuFric (below)
+      frictionalStrainRate shear; // or SrivastavaSundaresan: mu p_f/rho over
+                                 // sqrt(gammaDot^2 + Theta/d^2) in the frictional
+                                 // viscosity (Srivastava & Sundaresan 2003, as
+                                 // MFiX; equilibrium off only, as MFiX)
+
+  Wall viscosity.  On a wall face the frictional viscosity mu p_f/|dU/dn|
+  takes the face's strain rate, (u_c - u_s) deltaCoeffs: it depends on the
+  slip the wall condition produces from it, and runs to maxNut as the slip
+  takes up the cell's velocity.  With wallViscosity cell the wall faces take
+  the wall cell's viscosity, so the Johnson-Jackson slip and the momentum
+  equation transmit the wall traction with the viscosity of the material
+  beside the wall.
       writeDiagnostics off;      // on: also write gs0, g0prime, pf, pfPrime
 
   The dilute limit.  The kinetic (streaming) transport of the theory is a
@@ -117,6 +149,16 @@ class ChialvoSundaresanKineticTheory
     dimensionedScalar meanFreePathMax_;
     //- Spread the algebraic Theta over the conduction length
     Switch conduction_;
+    //- The inertial number of mu(I) from p_f + p_k (true) or p_f (false)
+    bool inertialTotal_;
+    //- Wall faces take the wall cell's viscosity (true) or their own (false)
+    bool wallViscosityCell_;
+    //- Theta transported (equilibrium off) instead of algebraic
+    bool transport_;
+    //- Srivastava-Sundaresan strain rate sqrt(gammaDot^2 + Theta/d^2) in nu_f
+    bool srivastavaSundaresan_;
+    //- Theta/d^2 of the last correct() (Srivastava-Sundaresan only)
+    autoPtr<volScalarField> ThetaByD2_;
     //- conductivityModel is Gidaspow's (whose dilute term f_l limits)
     bool gidaspowConductivity_;
     Switch writeDiagnostics_;
@@ -131,6 +173,28 @@ class ChialvoSundaresanKineticTheory
     // diagnostics (written only with writeDiagnostics on)
     volScalarField g0prime_;
     volScalarField pfPrime_;
+
+    //- The kinetic-collisional shear viscosity at Theta (dilute term limited)
+    tmp<volScalarField> nuKinetic
+    (
+        const volScalarField& alpha,
+        const volScalarField& rho,
+        const volScalarField& da,
+        const volScalarField& fl
+    ) const;
+
+    //- Solve the fluctuation-energy balance for Theta_ (equilibrium off)
+    void solveTheta
+    (
+        const volScalarField& alpha,
+        const volScalarField& rho,
+        const volScalarField& da,
+        const volScalarField& fl,
+        const volSymmTensorField& D,
+        const volScalarField& trD,
+        const volScalarField& kappaByRootTheta,
+        const volScalarField& K4
+    );
 
     //- f_l, the dilute limiter of the kinetic transport (1 when unlimited)
     tmp<volScalarField> meanFreePathFactor

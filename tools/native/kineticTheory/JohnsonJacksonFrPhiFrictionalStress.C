@@ -207,7 +207,23 @@ Foam::tmp<Foam::volScalarField> JohnsonJacksonFrPhi::nu
     const volSymmTensorField& D
 ) const
 {
-    // pf is the kinematic frictional pressure p_f/rho here (m2/s2)
+    return nu(phase, alphaMinFriction, alphaMax, pf, pf, D);
+}
+
+
+Foam::tmp<Foam::volScalarField> JohnsonJacksonFrPhi::nu
+(
+    const phaseModel& phase,
+    const dimensionedScalar& alphaMinFriction,
+    const dimensionedScalar& alphaMax,
+    const volScalarField& pf,
+    const volScalarField& pI,
+    const volSymmTensorField& D,
+    const volScalarField* strain2
+) const
+{
+    // pf is the kinematic frictional pressure p_f/rho here (m2/s2), pI the
+    // kinematic pressure of the inertial number (pf itself, or p_f + p_k)
     const volScalarField& alpha = phase;
     tmp<volScalarField> td(phase.d());
     const volScalarField& d = td();
@@ -215,7 +231,7 @@ Foam::tmp<Foam::volScalarField> JohnsonJacksonFrPhi::nu
     const scalar sinPhi = sin(phi_);
     const viscosityType visc = viscosity_;
     const scalar mus = mus_, slope = muISlope_;
-    auto nuOf = [=](scalar pk, scalar gammaDot, scalar dp)
+    auto nuOf = [=](scalar pk, scalar gammaDot, scalar dp, scalar pInertial)
     {
         if (pk <= 0)
         {
@@ -225,8 +241,10 @@ Foam::tmp<Foam::volScalarField> JohnsonJacksonFrPhi::nu
         {
             return sinPhi*pk/(gammaDot + SMALL);
         }
-        // mu(I) pk/gammaDot with I = gammaDot d/sqrt(pk): no 1/I singularity
-        return mus*pk/(gammaDot + SMALL) + slope*dp*sqrt(pk);
+        // mu(I) pk/gammaDot with I = gammaDot d/sqrt(pInertial): no 1/I singularity
+        // (pInertial >= pk > 0; pInertial = pk gives slope d sqrt(pk))
+        return mus*pk/(gammaDot + SMALL)
+             + slope*dp*(pInertial > pk ? pk/sqrt(pInertial) : sqrt(pk));
     };
 
     tmp<volScalarField> tnu
@@ -254,7 +272,8 @@ Foam::tmp<Foam::volScalarField> JohnsonJacksonFrPhi::nu
         if (alpha[celli] > amin)
         {
             const symmTensor Dd(dev(D[celli]));
-            nuf[celli] = nuOf(pf[celli], sqrt(2.0*(Dd && Dd)), d[celli]);
+            const scalar s2 = strain2 ? max((*strain2)[celli], scalar(0)) : scalar(0);
+            nuf[celli] = nuOf(pf[celli], sqrt(2.0*(Dd && Dd) + s2), d[celli], pI[celli]);
         }
     }
 
@@ -264,12 +283,17 @@ Foam::tmp<Foam::volScalarField> JohnsonJacksonFrPhi::nu
     {
         if (!nufBf[patchi].coupled())
         {
-            const scalarField gammaDot(mag(U.boundaryField()[patchi].snGrad()));
+            scalarField gammaDot(mag(U.boundaryField()[patchi].snGrad()));
+            if (strain2)
+            {
+                gammaDot = sqrt(sqr(gammaDot) + max(strain2->boundaryField()[patchi], scalar(0)));
+            }
             const scalarField& pfp = pf.boundaryField()[patchi];
             const scalarField& dp = d.boundaryField()[patchi];
+            const scalarField& pip = pI.boundaryField()[patchi];
             forAll(pfp, facei)
             {
-                nufBf[patchi][facei] = nuOf(pfp[facei], gammaDot[facei], dp[facei]);
+                nufBf[patchi][facei] = nuOf(pfp[facei], gammaDot[facei], dp[facei], pip[facei]);
             }
         }
     }

@@ -17,8 +17,14 @@
 
       viscosity Schaeffer:  nu_f = sin(phi_f) (p_f/rho) / gammaDot
       viscosity muI:        nu_f = mu(I) (p_f/rho) / gammaDot,
-                            mu(I) = mus + muISlope I,  I = gammaDot d / sqrt(p_f/rho)
+                            mu(I) = mus + muISlope I,  I = gammaDot d / sqrt(p_I/rho)
                             (seed 001: mus = 0.365, muISlope = 0.827 for 1 mm glass)
+
+  p_I, the pressure in the inertial number, is p_f through the virtual nu()
+  (v1912's interface) and whatever the caller passes through the overload
+  with pI: the kinetic theory passes p_f + p_k (the collisional-kinetic
+  pressure) when its inertialNumberPressure is total, so that I stays finite
+  as phi -> phi_min (with p_I = p_f, I -> infinity there).
 
   so that the frictional shear stress is rho nu_f gammaDot = mu p_f.  On
   non-coupled patches gammaDot is |snGrad U| (as v1912's Schaeffer models).
@@ -123,6 +129,24 @@ public:
         const volScalarField& pf,
         const volSymmTensorField& D
     ) const;
+
+    //- As nu() with the kinematic pressure of the inertial number, pI
+    //  (m2/s2), apart from the frictional pressure pf that mu multiplies,
+    //  and, if given, a fluctuation part of the strain rate: gammaDot =
+    //  sqrt(2 D':D' + strain2) (Srivastava & Sundaresan: strain2 = Theta/d^2)
+    tmp<volScalarField> nu
+    (
+        const phaseModel& phase,
+        const dimensionedScalar& alphaMinFriction,
+        const dimensionedScalar& alphaMax,
+        const volScalarField& pf,
+        const volScalarField& pI,
+        const volSymmTensorField& D,
+        const volScalarField* strain2 = nullptr
+    ) const;
+
+    //- True for the mu(I) viscosity (the one that uses pI)
+    bool muI() const { return viscosity_ == viscosityType::muI; }
 
     virtual bool read();
 };
