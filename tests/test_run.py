@@ -384,3 +384,27 @@ def test_a_run_that_cannot_start_the_new_one_is_not_kept(tmp_path, smoke_scene, 
              "other model": smoke_scene.with_overrides(material={"e_n": 0.9})}.get(why, smoke_scene)
     assert run.keep_previous(old, scene) is scene
     assert old.exists() and not (tmp_path / "previous").exists()
+
+
+def test_transported_theta_smoke_run(tmp_path, smoke_scene):
+    """Issue 27 (b): the granular temperature's transport equation with the
+    Johnson-Jackson wall flux and the Srivastava-Sundaresan frictional strain rate
+    runs, keeps Theta finite and non-negative, and conserves mass."""
+    from hopperfoam import case, report, series
+
+    scene = smoke_scene.with_overrides(
+        granular={"theta_model": "transport", "theta_conduction": False,
+                  "wall_model": "JohnsonJacksonBalance",
+                  "frictional_strain_rate": "SrivastavaSundaresan"},
+        run={"end_time_s": 0.1, "write_interval_s": 0.05, "stop_when_steady": False,
+             "steady_min_window_s": 0.05})
+    path = tmp_path / "transport"
+    case.write(scene, path)
+    record = run.run(path)
+    res = report.analyze(path)
+    assert record.status == "endTime" and record.build == "native"
+    log = (path / "log.twoPhaseEulerFoam").read_text()
+    assert "Theta transported" in log and "Solving for Theta.particles" in log
+    theta = series.read_field(path, "0.1", "Theta.particles")
+    assert (theta >= 0).all() and theta.max() < 100 and theta.max() > 0
+    assert abs(res["mass_balance_error"]) < 1e-3
