@@ -196,8 +196,9 @@ class Granular:
     """JohnsonJacksonFrPhi: Fr = Fr0 phi (seed 002 Eq. 9: Fr = 0.1 phi Pa)."""
     frictional_viscosity: str = "muI"
     """JohnsonJacksonFrPhi viscosity: 'muI' (mu(I) p_f / gammaDot, mu = mu_s +
-    mu_I_slope I, seed 001's fit for 1 mm glass beads, measured independently of
-    any hopper) or 'Schaeffer' (sin(phi_f) p_f / gammaDot, rate-independent).  mu(I)
+    mu_I_slope I, seed 001's fit from DEM of a 15 deg wedge hopper with
+    frictionless walls, in the total mean stress, valid for I > 0.02: not an
+    independent measurement of the glass beads) or 'Schaeffer' (sin(phi_f) p_f / gammaDot, rate-independent).  mu(I)
     is rate-strengthening: its shear stress mu_s p_f + mu_I_slope d sqrt(rho p_f)
     gammaDot keeps the yield stress and adds a finite viscosity, the regularisation
     issue 16 asked for.  With Schaeffer's the steep cones pulsed (W10 swinging
