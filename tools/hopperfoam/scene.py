@@ -198,12 +198,12 @@ class Granular:
     """JohnsonJacksonFrPhi viscosity: 'muI' (mu(I) p_f / gammaDot, mu = mu_s +
     mu_I_slope I, seed 001's fit from DEM of a 15 deg wedge hopper with
     frictionless walls, in the total mean stress, valid for I > 0.02: not an
-    independent measurement of the glass beads) or 'Schaeffer' (sin(phi_f) p_f / gammaDot, rate-independent).  mu(I)
-    is rate-strengthening: its shear stress mu_s p_f + mu_I_slope d sqrt(rho p_f)
-    gammaDot keeps the yield stress and adds a finite viscosity, the regularisation
-    issue 16 asked for.  With Schaeffer's the steep cones pulsed (W10 swinging
-    40-300 g/s over ~0.5 s at coarse) and with mu(I) they drain steadily
-    (validation/model_form.md)."""
+    independent measurement of the glass beads) or 'Schaeffer' (sin(phi_f) p_f /
+    gammaDot, rate-independent).  mu(I) is rate-strengthening: its shear stress
+    mu_s p_f + mu_I_slope d sqrt(rho p_f) gammaDot keeps the yield stress and adds
+    a finite viscosity, the regularisation issue 16 asked for.  With Schaeffer's
+    the steep cones pulsed (W10 swinging 40-300 g/s over ~0.5 s at coarse) and with
+    mu(I) they drain steadily (validation/model_form.md)."""
     mu_s: float = 0.365
     """mu(I) static friction coefficient (seed 001, 1 mm glass beads)."""
     mu_I_slope: float = 0.827
