@@ -266,6 +266,17 @@ Foam::tmp<Foam::volScalarField> ChialvoSundaresanKineticTheory::nuKinetic
 }
 
 
+Foam::tmp<Foam::volScalarField> ChialvoSundaresanKineticTheory::lambdaKinetic
+(
+    const volScalarField& alpha,
+    const volScalarField& da
+) const
+{
+    const scalar sqrtPi = sqrt(constant::mathematical::pi);
+    return (4.0/3.0)*sqr(alpha)*da*gs0_*(1.0 + e_)*sqrt(Theta_)/sqrtPi;
+}
+
+
 void ChialvoSundaresanKineticTheory::solveTheta
 (
     const volScalarField& alpha,
@@ -278,15 +289,11 @@ void ChialvoSundaresanKineticTheory::solveTheta
     const volScalarField& K4
 )
 {
-    const scalar sqrtPi = sqrt(constant::mathematical::pi);
     const dimensionedScalar ThetaSmall("ThetaSmall", sqr(dimVelocity), 1e-12);
 
     // Production by the kinetic-collisional stress, tau_k:D (explicit)
     const volScalarField nuK(min(nuKinetic(alpha, rho, da, fl), maxNut_));
-    const volScalarField lambdaK
-    (
-        (4.0/3.0)*sqr(alpha)*da*gs0_*(1.0 + e_)*sqrt(Theta_)/sqrtPi
-    );
+    const volScalarField lambdaK(lambdaKinetic(alpha, da));
     const volSymmTensorField Ddev(dev(D));
     const volScalarField production(rho*(2.0*nuK*(Ddev && Ddev) + lambdaK*sqr(trD)));
 
@@ -522,44 +529,33 @@ void ChialvoSundaresanKineticTheory::correct()
     }
 
     kappa_ = kappaByRootTheta*sqrt(Theta_);
-    nut_ = viscosityModel_->nu(alpha, Theta_, gs0_, rho, da, e);
-    if (meanFreePathMax_.value() > 0)
-    {
-        // Gidaspow's alpha-independent (dilute streaming) term, limited by f_l
-        nut_ -= (1.0 - fl)*da*sqrt(Theta_)*(10.0/96.0)*sqrtPi/((1.0 + e)*gs0_);
-    }
-    lambda_ = (4.0/3.0)*sqr(alpha)*da*gs0_*(1.0 + e)*sqrt(Theta_)/sqrtPi;
+    nut_ = nuKinetic(alpha, rho, da, fl);
+    lambda_ = lambdaKinetic(alpha, da);
 
     pf_ = frictionalStressModel_->frictionalPressure(phase_, alphaMinFriction_, alphaMax_);
-    // Srivastava & Sundaresan's fluctuation part of the frictional strain
-    // rate, Theta/d^2 (null: the mean strain rate alone)
-    auto strain2 = [&]() -> const volScalarField*
+    if (inertialTotal_ || srivastavaSundaresan_)
     {
-        if (!srivastavaSundaresan_)
-        {
-            return nullptr;
-        }
-        ThetaByD2_.reset(new volScalarField("ThetaByD2", Theta_/sqr(da)));
-        return ThetaByD2_.get();
-    };
-    if (inertialTotal_)
-    {
-        // I from the whole particle pressure: p_f + PsCoeff Theta
-        const volScalarField pk
+        // the project's mu(I) with I from p_f + PsCoeff Theta (or p_f), and
+        // Srivastava & Sundaresan's Theta/d^2 in the strain rate (or none)
+        const volScalarField pI
         (
-            granularPressureModel_->granularPressureCoeff(alpha, gs0_, rho, e_)*Theta_
+            inertialTotal_
+          ? (pf_ + granularPressureModel_->granularPressureCoeff(alpha, gs0_, rho, e_)*Theta_)/rho
+          : pf_/rho
         );
+        tmp<volScalarField> tStrain2;
+        if (srivastavaSundaresan_)
+        {
+            tStrain2 = Theta_/sqr(da);
+        }
         nuFric_ = refCast<const kineticTheoryModels::frictionalStressModels::JohnsonJacksonFrPhi>
         (
             frictionalStressModel_()
-        ).nu(phase_, alphaMinFriction_, alphaMax_, pf_/rho, (pf_ + pk)/rho, D, strain2());
-    }
-    else if (srivastavaSundaresan_)
-    {
-        nuFric_ = refCast<const kineticTheoryModels::frictionalStressModels::JohnsonJacksonFrPhi>
+        ).nu
         (
-            frictionalStressModel_()
-        ).nu(phase_, alphaMinFriction_, alphaMax_, pf_/rho, pf_/rho, D, strain2());
+            phase_, alphaMinFriction_, alphaMax_, pf_/rho, pI, D,
+            tStrain2.valid() ? &tStrain2() : nullptr
+        );
     }
     else
     {

@@ -157,8 +157,6 @@ class ChialvoSundaresanKineticTheory
     bool transport_;
     //- Srivastava-Sundaresan strain rate sqrt(gammaDot^2 + Theta/d^2) in nu_f
     bool srivastavaSundaresan_;
-    //- Theta/d^2 of the last correct() (Srivastava-Sundaresan only)
-    autoPtr<volScalarField> ThetaByD2_;
     //- conductivityModel is Gidaspow's (whose dilute term f_l limits)
     bool gidaspowConductivity_;
     Switch writeDiagnostics_;
@@ -181,6 +179,13 @@ class ChialvoSundaresanKineticTheory
         const volScalarField& rho,
         const volScalarField& da,
         const volScalarField& fl
+    ) const;
+
+    //- The bulk viscosity lambda at Theta
+    tmp<volScalarField> lambdaKinetic
+    (
+        const volScalarField& alpha,
+        const volScalarField& da
     ) const;
 
     //- Solve the fluctuation-energy balance for Theta_ (equilibrium off)
