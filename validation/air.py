@@ -161,7 +161,8 @@ def analyse(case: Path, zone_R: float) -> tuple[list[dict], dict]:
     axis = np.flatnonzero(r < 1.5 * r.min())
     axis = axis[np.argsort(z[axis])]
     fa = force_fraction(dpdz[axis], phi[axis], rho_p)
-    rows = [{"case": case.name, "z_m": z[j], "phi": phi[j], "p_rel_Pa": p_rel[j],
+    label = f"{case.parent.name}/{case.name}"
+    rows = [{"case": label, "z_m": z[j], "phi": phi[j], "p_rel_Pa": p_rel[j],
              "v_z_particles_m_s": f["U.particles"][j, 2], "v_z_air_m_s": f["U.air"][j, 2],
              "slip_z_m_s": slip[j], "air_force_fraction": fa[i]} for i, j in enumerate(axis)]
     zone = np.hypot(r, z) < zone_R * R
