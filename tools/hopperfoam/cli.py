@@ -9,7 +9,7 @@ import os
 import sys
 from pathlib import Path
 
-from . import box, calibrate, foam, pipeline, stability, sweep
+from . import box, calibrate, foam, pipeline, stability, stop, sweep
 from . import case as case_mod
 from . import run as run_mod
 from .lock import owned
@@ -31,10 +31,16 @@ MESHER_HELP = ("profile mesh: structured (quad blocks, every cell scaled by the 
                "default) or quads (unstructured quad-dominant; the 3D mesh's)")
 
 
+RESUMABLE = ("run", "all", "sweep")
+"""Commands with --resume: a stopped one is continued by the same line with it."""
+
+
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
     args = build_parser().parse_args(argv)
     where = getattr(args, "out", None) or getattr(args, "case", None)
-    return pipeline.guarded(args.command, lambda: args.func(args), where)
+    resume = stop.hint_resume(argv) if args.command in RESUMABLE else ""
+    return pipeline.guarded(args.command, lambda: args.func(args), where, resume)
 
 
 def build_parser() -> argparse.ArgumentParser:

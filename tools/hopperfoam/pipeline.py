@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import case as case_mod
-from . import mesh, report
+from . import mesh, report, stop
 from . import run as run_mod
 from .foam import FoamError
 from .layout import JOB_SUFFIX, PARAMETERS_JSON, RESULTS_JSON, SCENE_JSON, W_CSV, W_PNG
@@ -199,16 +199,24 @@ def start(job: Job, log: Path, env: dict[str, str] | None = None) -> subprocess.
     log.write_text(" ".join(cmd) + "\n")
     with open(log, "a") as fh:  # the child keeps its own descriptor
         return subprocess.Popen(cmd, stdout=fh, stderr=subprocess.STDOUT,
-                                env={**os.environ, **env} if env else None)
+                                env={**os.environ, **env} if env else None,
+                                preexec_fn=stop.preexec)
 
 
-def guarded(command: str, action: Callable[[], object], where: Path | None = None) -> int:
+def guarded(command: str, action: Callable[[], object], where: Path | None = None,
+            resume: str = "") -> int:
     """``action()``'s exit code (what it returns if an int, else 0); an expected
     failure told in one line on stderr (``hopperfoam COMMAND: error: ...``, exit 2)
-    instead of a traceback."""
+    instead of a traceback; a stop signal (hopperfoam.stop) told with how to
+    continue (``resume``, a command line), exit 128 + the signal."""
+    stop.install()
     try:
         code = action()
         return code if isinstance(code, int) else 0
+    except stop.Stopped as stopped:  # what it started has ended (stop.end on the way out)
+        print(f"hopperfoam {command}: {stopped}; nothing it started is still running"
+              f"{f'; `{resume}` continues' if resume else ''}", file=sys.stderr)
+        return stopped.exit_code
     except EXPECTED_ERRORS as err:
         print(f"hopperfoam {command}: error: {err}", file=sys.stderr)
         return 2
@@ -232,7 +240,7 @@ def main(argv: list[str] | None = None) -> int:
         run_case(Job.from_dict(read_json(Path(args[0]), "start the case again from its driver")))
         return 0
 
-    return guarded("all", action, Path(args[0]))
+    return guarded("all", action, Path(args[0]))  # its driver says how to continue
 
 
 if __name__ == "__main__":

@@ -21,7 +21,7 @@ import time
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
-from . import faults, fill, foam, monitor, series
+from . import faults, fill, foam, monitor, series, stop
 from .analysis import steady_window
 from .case import read_scene
 from .layout import (
@@ -54,7 +54,7 @@ class RunError(RuntimeError):
 
 @dataclass
 class RunRecord:
-    status: str  # "steady", "endTime" or "failed"
+    status: str  # "steady", "endTime", "failed" or "interrupted" (a stop signal)
     reason: str
     solver: str
     build: str  # "native" (the project's corrected build) or "stock"
@@ -235,8 +235,18 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
     fault_kind = ""
     while True:
         mon = monitor.Monitor(limits)
-        status, reason, summary = _attempt(case, command, env, rc, to_full, t_wall0, poll_s,
-                                           report_s, out, co, calm_until, mon)
+        try:
+            status, reason, summary = _attempt(case, command, env, rc, to_full, t_wall0, poll_s,
+                                               report_s, out, co, calm_until, mon)
+        except stop.Stopped as stopped:  # the solver has ended: say where the run stands
+            summary = series.log_summary(log.read_text(errors="replace"))
+            RunRecord("interrupted", f"{stopped} at t = {summary.sim_time_s:g} s", exe,
+                      foam.build_name(), time.monotonic() - t_wall0, summary.sim_time_s,
+                      steps_done + summary.time_steps, retries,
+                      cpu_time_s=cpu_done + summary.execution_time_s * rc.n_procs,
+                      allocator=foam.allocator_name()).write(case)
+            set_courant(case, *co)
+            raise
         if status != "failed":
             break
         fault = faults.classify(log.read_text(errors="replace"), reason, case)
@@ -328,8 +338,8 @@ def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co
     ``mon`` watches it; a divergence stops the solver (status "failed")."""
     log = case / SOLVER_LOG
     with open(log, "w") as fh:
-        proc = subprocess.Popen(command, cwd=case, env=env,
-                                stdout=fh, stderr=subprocess.STDOUT)
+        proc = subprocess.Popen(command, cwd=case, env=env, stdout=fh,
+                                stderr=subprocess.STDOUT, preexec_fn=stop.preexec)
     status, reason = "endTime", f"reached endTime = {rc.end_time_s:g} s"
     last_report = last_balance = 0.0
     stop_requested = False
@@ -379,9 +389,8 @@ def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co
                     reason = (f"W steady over {w.t_start_s:.3f}-{w.t_end_s:.3f} s: "
                               f"{1e3 * w.W_kg_s:.2f} +- {1e3 * w.W_err_kg_s:.2f} g/s")
                     print(f"[hopperfoam] {reason}: stopping the solver", file=out, flush=True)
-    except KeyboardInterrupt:
-        proc.terminate()
-        proc.wait()
+    except BaseException:  # a stop signal (stop.Stopped), Ctrl-C, a bug: the solver ends too
+        stop.end(proc)
         raise
     summary = series.log_summary(log.read_text(errors="replace"))
     solver = Path(command[-2] if command[-1] == "-parallel" else command[0]).name
@@ -585,9 +594,11 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
     scene = read_scene(case)
     parallel = scene.run.n_procs > 1
     start = latest_complete_time(case, parallel=parallel)
-    if start is None:
-        raise RunError(f"{case} has no complete time directory after 0 to resume from: "
-                       "run it from the start (`hopperfoam run`)")
+    if start is None:  # stopped before its first write: nothing to go on from
+        print(f"[hopperfoam] {case}: no complete time after 0 to continue from: running it "
+              "again from the fill", file=out, flush=True)
+        clean(case)
+        return run(case, out=out)
     previous = read_json(case / RUN_JSON, "run the case again") if (case / RUN_JSON).exists() else {}
     if (case / RUN_JSON).exists() and any(k not in previous for k in RUN_KEYS):
         missing = ", ".join(k for k in RUN_KEYS if k not in previous)

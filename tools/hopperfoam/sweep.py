@@ -19,7 +19,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import orifice, records, slurm
+from . import orifice, records, slurm, stop
 from .laws import jenike_conical_mass_flow_limit_deg
 from .layout import LOG_SUFFIX, RESULTS_JSON, SLURM_DIR
 from .pipeline import Job, finished, start, write_job
@@ -132,26 +132,34 @@ def run_cases(cases: list[Case], jobs: int = 1, report_s: float = 30.0, out=None
     running: list[Case] = []
     t0 = time.monotonic()
     last_report = -math.inf
-    while queue or running:
-        while queue and len(running) < jobs:
-            c = queue.pop(0)
-            if c.job is None:
-                raise ValueError(f"{c.path}: a case read back from its folder has no job to run")
-            c.proc = start(dataclasses.replace(c.job, resume=resume), c.log, c.env)
-            c.status, c.t_start = "running", time.monotonic()
-            running.append(c)
-        time.sleep(1.0)
-        for c in list(running):
-            if c.proc is None or c.proc.poll() is None:
-                continue
-            running.remove(c)
-            c.wall_s = time.monotonic() - c.t_start
-            _finish(c, c.proc.returncode)
-            _say_finished(c, out)
-        if time.monotonic() - last_report >= report_s and running:
-            last_report = time.monotonic()
-            for c in running:
-                print(f"[sweep] {c.path.name}: {_last_progress(c.log)}", file=out, flush=True)
+    try:
+        while queue or running:
+            while queue and len(running) < jobs:
+                c = queue.pop(0)
+                if c.job is None:
+                    raise ValueError(f"{c.path}: a case read back from its folder has no job to run")
+                c.proc = start(dataclasses.replace(c.job, resume=resume), c.log, c.env)
+                c.status, c.t_start = "running", time.monotonic()
+                running.append(c)
+            time.sleep(1.0)
+            for c in list(running):
+                if c.proc is None or c.proc.poll() is None:
+                    continue
+                running.remove(c)
+                c.wall_s = time.monotonic() - c.t_start
+                _finish(c, c.proc.returncode)
+                _say_finished(c, out)
+            if time.monotonic() - last_report >= report_s and running:
+                last_report = time.monotonic()
+                for c in running:
+                    print(f"[sweep] {c.path.name}: {_last_progress(c.log)}", file=out, flush=True)
+    except (stop.Stopped, KeyboardInterrupt):  # every case process ends with the driver
+        print(f"[sweep] stopping {len(running)} running case(s) and waiting for them",
+              file=out, flush=True)
+        stop.end(*(c.proc for c in running if c.proc is not None), grace_s=2 * stop.GRACE_S)
+        for c in running:
+            c.status, c.reason = "interrupted", "stopped with the sweep"
+        raise
     done = sum(c.status == "done" for c in cases)
     print(f"[sweep] {done}/{len(cases)} cases done in {time.monotonic() - t0:.0f} s", file=out,
           flush=True)
@@ -271,8 +279,21 @@ def _submit_and_watch(cases: list[Case], options: Slurm, report_s: float, out,
         c.status, c.reason, c.t_start = "submitted", f"Slurm job {job_id}", t0
     if not options.wait:
         return
+    try:
+        _watch(dict(enumerate(cases)), jobs, job_id, options, t0, report_s, out)
+    except (stop.Stopped, KeyboardInterrupt):
+        print(f"[sweep] the Slurm job {job_id} goes on without this driver: `scancel "
+              f"{job_id}` stops it, `hopperfoam report {cases[0].path.parent}` gathers it",
+              file=out, flush=True)
+        raise
+    done = sum(c.status == "done" for c in cases)
+    print(f"[sweep] {done}/{len(cases)} cases done in {time.monotonic() - t0:.0f} s (Slurm job "
+          f"{job_id})", file=out, flush=True)
+
+
+def _watch(waiting: dict, jobs: list, job_id: str, options: Slurm, t0: float, report_s: float,
+           out) -> None:
     last_report = -math.inf
-    waiting = dict(enumerate(cases))
     while waiting:
         time.sleep(options.poll_s)
         listed = slurm.pending(job_id)
@@ -294,9 +315,6 @@ def _submit_and_watch(cases: list[Case], options: Slurm, report_s: float, out,
                 print(f"[sweep] {c.path.name}: {state.lower()}"
                       f"{': ' + _last_progress(c.log) if state == 'RUNNING' else ''}",
                       file=out, flush=True)
-    done = sum(c.status == "done" for c in cases)
-    print(f"[sweep] {done}/{len(cases)} cases done in {time.monotonic() - t0:.0f} s (Slurm job "
-          f"{job_id})", file=out, flush=True)
 
 
 def _say_finished(c: Case, out) -> None:
