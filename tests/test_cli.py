@@ -268,3 +268,17 @@ def test_cli_is_parsing_only():
     longest = max((n.end_lineno - n.lineno + 1, n.name) for n in ast.walk(ast.parse(text))
                   if isinstance(n, ast.FunctionDef))
     assert longest[0] <= 60, longest
+
+
+@pytest.mark.parametrize("args, message", [
+    (["-j", "0"], "-j 0: the cases at once must be 1 or more"),
+    (["-j", "-1"], "-j -1: the cases at once must be 1 or more"),
+    (["--np", "0"], "--np 0: the cores per case must be 1 or more"),
+    (["--alpha", "90", "90"], "--alpha 90 90: 90 given twice"),
+    (["--alpha", "90", "--R", "0.01", "0.015", "0.01"], "--R 0.01 0.015 0.01: 0.01 given twice"),
+])
+def test_sweep_refuses_bad_counts_and_repeated_values_at_once(tmp_path, capsys, args, message):
+    # issue 28 item 4: -j -1 hung, --np 0 was a ZeroDivisionError, --alpha 90 90 raced
+    assert main(["sweep", "--level", "smoke", "--work", str(tmp_path / "w"), *args]) == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "w").exists()

@@ -98,3 +98,22 @@ def test_a_developed_start_takes_the_same_levels_case_else_the_finest(tmp_path):
     assert start_case(tmp_path, 90.0, "fine").name == "alpha90_smoke"  # not the R = 15 mm one
     assert start_case(tmp_path, 90.0, "fine", 0.015).name == "alpha90_R15mm_fine"
     assert start_case(tmp_path, 10.0, "fine") is None
+
+
+@pytest.mark.parametrize("radii, name", [(None, "W_alpha.csv"), ([0.01, 0.015], "flat_R.csv")])
+def test_a_sweep_table_goes_to_its_work_folder_not_validation(tmp_path, monkeypatch, radii, name):
+    # issue 28 item 3: run from the project root, a smoke sweep to /tmp overwrote
+    # the committed validation/W_alpha.*
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "validation").mkdir()
+    written = []
+    monkeypatch.setattr(sweep, "run", lambda *a, **k: [])
+    monkeypatch.setattr(sweep, "write_angle_report", lambda rows, csv_path, *a, **k:
+                        written.append(csv_path))
+    monkeypatch.setattr(sweep.orifice, "write_report", lambda cases, csv_path, *a, **k:
+                        written.append(csv_path) or True)
+    work = tmp_path / "elsewhere"
+    sweep.command([90.0], Layers(), work, 1, radii, False, None, False, None, None,
+                  "hopperfoam sweep", out=io.StringIO())
+    assert written == [work / name]
+    assert list((tmp_path / "validation").iterdir()) == []

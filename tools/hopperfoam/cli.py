@@ -13,7 +13,7 @@ from . import box, calibrate, foam, pipeline, stability, stop, sweep
 from . import case as case_mod
 from . import run as run_mod
 from .lock import owned
-from .scene import LEVELS, MESHERS, Layers, Numerics, load_parameter_set, parse_sets
+from .scene import LEVELS, MESHERS, Layers, Numerics, SceneError, load_parameter_set, parse_sets
 from .slurm import Slurm
 
 EPILOG = """examples:
@@ -167,12 +167,13 @@ def _add_sweep(sub) -> None:
     _from_fill_arg(p)
     p.add_argument("--start-from", type=Path, default=None, metavar="DIR",
                    help="a sweep folder of finished cases (any level) each angle starts from")
-    p.add_argument("--csv", type=Path, default=None, help="table (default validation/W_alpha.csv, "
-                   "validation/flat_R.csv with several --R; a .md with the command beside it)")
+    p.add_argument("--csv", type=Path, default=None, help="table (default WORK/W_alpha.csv, "
+                   "WORK/flat_R.csv with several --R; a .md with the command beside it); "
+                   "--csv validation/W_alpha.csv updates the project's own")
     p.add_argument("--png", type=Path, default=None, help="plot (default: the table's, .png)")
     _scheduler_args(p, can_return=True)
     p.set_defaults(func=lambda a: sweep.command(
-        a.alpha, layers_from_args(a), a.work, a.jobs or max(1, CORES // a.np), a.R, a.resume,
+        a.alpha, layers_from_args(a), a.work, _jobs(a, a.np), a.R, a.resume,
         a.start_from, a.from_fill, a.csv, a.png, _command(), slurm=_slurm(a)))
 
 
@@ -193,7 +194,7 @@ def _add_suites(sub) -> None:
     p.add_argument("--work", type=Path, default=Path("runs/stability"), help="where the cases go")
     p.add_argument("--csv", type=Path, default=Path("validation/stability.csv"), help="the table")
     _scheduler_args(p)
-    p.set_defaults(func=lambda a: stability.suite(a.level, a.end_time, a.work, a.jobs or CORES,
+    p.set_defaults(func=lambda a: stability.suite(a.level, a.end_time, a.work, _jobs(a),
                                                   a.cases, a.csv, _command(), slurm=_slurm(a)))
     p = sub.add_parser("box", help="the solver's kinetic-theory closures against their formulas")
     p.add_argument("--work", type=Path, default=Path("runs/box"), help="where the boxes go")
@@ -226,7 +227,7 @@ def _add_calibrate(sub) -> None:
     p.add_argument("--out", type=Path, default=Path("validation/calibrated.toml"), help="the set")
     _scheduler_args(p)
     p.set_defaults(func=lambda a: calibrate.command(
-        a.work, a.level, a.parameters, a.jobs or CORES, a.screen_level, tuple(a.switches),
+        a.work, a.level, a.parameters, _jobs(a), a.screen_level, tuple(a.switches),
         tuple(a.check_R), a.out, _command(), slurm=_slurm(a)))
 
 
@@ -239,6 +240,18 @@ def _scheduler_args(p, can_return: bool = False) -> None:
                        if name == "time" else f"with slurm: sbatch --{name}")
     if can_return:
         g.add_argument("--no-wait", action="store_true", help="with slurm: print the job id, return")
+
+
+def _jobs(args, n_procs: int = 1) -> int:
+    """-j checked (a positive count; default: the cores over --np) and --np with it."""
+    if n_procs < 1:
+        raise SceneError(f"--np {n_procs}: the cores per case must be 1 or more")
+    if args.jobs is None:
+        return max(1, CORES // n_procs)
+    if args.jobs < 1:
+        raise SceneError(f"-j {args.jobs}: the cases at once must be 1 or more (default: the "
+                         f"{CORES} cores over --np)")
+    return args.jobs
 
 
 def _slurm(args) -> Slurm | None:

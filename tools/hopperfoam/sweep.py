@@ -128,6 +128,8 @@ def run_cases(cases: list[Case], jobs: int = 1, report_s: float = 30.0, out=None
     out = out or sys.stdout
     if slurm is not None:
         return _run_on_slurm(cases, slurm, report_s, out, resume)
+    if jobs < 1:  # no case would ever start
+        raise SceneError(f"jobs = {jobs}: the cases at once must be 1 or more")
     queue = list(cases)
     running: list[Case] = []
     t0 = time.monotonic()
@@ -175,11 +177,17 @@ def command(alphas: list[float], layers: Layers, work: Path, jobs: int,
     if a case failed.  An array not waited for leaves the report to ``hopperfoam
     report`` once its tasks have ended."""
     out = out or sys.stdout
+    for name, values in (("--alpha", alphas), ("--R", radii_m or [])):
+        twice = sorted({v for v in values if list(values).count(v) > 1})
+        if twice:
+            raise SceneError(f"{name} {' '.join(f'{v:g}' for v in values)}: "
+                             f"{', '.join(f'{v:g}' for v in twice)} given twice (one case "
+                             "folder each): give each value once")
     if start_from is not None and not Path(start_from).is_dir():
         raise SceneError(f"--start-from {start_from}: no such folder (give a sweep folder of "
                          "finished cases, e.g. runs/sweep)")
     by_size = radii_m is not None and len(radii_m) > 1
-    csv_path = csv_path or default_table(by_size)
+    csv_path = csv_path or default_table(work, by_size)
     png = png or csv_path.with_suffix(".png")
     print(f"[sweep] parameter set: {layers.parameter_set_name or 'none (the defaults)'}",
           file=out, flush=True)
@@ -207,7 +215,7 @@ def report_command(work: Path, by: str, csv_path: Path | None, command_line: str
     """``hopperfoam report``: the tables and figures of a sweep folder's finished cases."""
     out = out or sys.stdout
     cases = collect(work)
-    csv_path = csv_path or Path(work) / ("flat_R.csv" if by == "R" else "W_alpha.csv")
+    csv_path = csv_path or default_table(work, by == "R")
     if by == "R":
         return 0 if orifice.write_report(cases, csv_path, csv_path.with_suffix(".png"),
                                          f"flat silo, {work}", command_line) else 1
@@ -218,9 +226,10 @@ def report_command(work: Path, by: str, csv_path: Path | None, command_line: str
     return 0
 
 
-def default_table(by_size: bool) -> Path:
-    """Where a sweep's table goes unless told: W(alpha), or the flat silo over R."""
-    return Path("validation/flat_R.csv" if by_size else "validation/W_alpha.csv")
+def default_table(work: Path, by_size: bool) -> Path:
+    """Where a sweep's table goes unless told: into its work folder, W(alpha) or
+    the flat silo over R (a result enters validation/ only when --csv says so)."""
+    return Path(work) / ("flat_R.csv" if by_size else "W_alpha.csv")
 
 
 def write_angle_report(rows: list[dict], csv_path: Path, png: Path, title: str, command: str,
