@@ -1,4 +1,6 @@
+import json
 import re
+from pathlib import Path
 
 import pytest
 
@@ -130,3 +132,33 @@ def test_the_layouts_function_objects_are_the_templates():
     text = (CASE_TEMPLATE / "system" / "controlDict").read_text()
     defined = set(re.findall(r"^    (\w+)\s*\n    \{", text, re.M))
     assert set(layout.FUNCTION_OBJECTS) == defined
+
+
+@pytest.mark.parametrize("out, message", [
+    ("", "that is the current folder"),
+    (".", "that is the current folder"),
+    ("/", "that is the filesystem root"),
+    ("~", "that is your home folder"),
+    ("a b/c", "has whitespace, which OpenFOAM cannot take in a case path"),
+])
+def test_a_case_folder_of_its_own_without_spaces(tmp_path, monkeypatch, capsys, out, message):
+    # issue 28 items 5-6: --out "" wrote the case into the current folder, --out /
+    # left lock files in /, a space failed deep in gmshToFoam
+    from hopperfoam.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    assert main(["case", "--level", "smoke", "--out", out]) == 2
+    assert message in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+    assert not list(Path("/").glob(".*.lock"))
+
+
+def test_a_folder_holding_a_case_written_in_part_is_named_so(tmp_path):
+    from hopperfoam import case
+    from hopperfoam.scene import Scene
+
+    scene = Scene().with_overrides(numerics={"level": "smoke"})
+    (tmp_path / "c").mkdir()
+    (tmp_path / "c" / "scene.json").write_text(json.dumps(scene.to_dict()))
+    with pytest.raises(FileExistsError, match="written only in part: it has no mesh"):
+        case.write(scene, tmp_path / "c")

@@ -428,3 +428,38 @@ def test_nonlocal_fluidity_smoke_run(tmp_path, smoke_scene):
     assert "nonlocal fluidity with A = 0.48" in (path / "log.twoPhaseEulerFoam").read_text()
     g = series.read_field(path, "0.1", "fluidity.particles")
     assert (g >= 0).all() and g.max() > 0 and g.max() < 1e6
+
+
+def test_clean_removes_every_output_of_the_run_and_says_so(tmp_path, smoke_run, capsys):
+    # issue 28 item 5: clean kept verdict.json, the profile CSVs and PNGs and
+    # flow_map.png of the deleted run, and printed nothing
+    import shutil
+
+    from hopperfoam.cli import main
+    from hopperfoam.layout import KEPT_LOGS, RUN_OUTPUT_DIRS, RUN_OUTPUTS, VTK_DIR
+
+    path = tmp_path / "copy"
+    shutil.copytree(smoke_run[0], path)
+    assert main(["vtk", str(path)]) == 0
+    left = [f for f in RUN_OUTPUTS if (path / f).exists()]
+    assert {"verdict.json", "results.json", "flow_map.png", "outlet_profile.csv"} <= set(left)
+    assert (path / VTK_DIR).is_dir()
+    capsys.readouterr()
+    assert main(["clean", str(path)]) == 0
+    said = capsys.readouterr().out
+    assert f"cleaned {path}: 4 time directories, " in said and "the mesh, 0.orig and the scene kept" in said
+    assert [f for f in RUN_OUTPUTS if (path / f).exists()] == []
+    assert [d for d in RUN_OUTPUT_DIRS if (path / d).exists()] == []
+    assert run.time_dirs(path) == []
+    assert sorted(f.name for f in path.glob("log.*")) == sorted(KEPT_LOGS)
+    assert (path / "constant" / "polyMesh" / "owner").exists() and (path / "0.orig").is_dir()
+    assert main(["clean", str(path)]) == 0
+    assert "nothing of a run to clean" in capsys.readouterr().out
+    # and vtk of a case with no time past 0 is refused, not "wrote VTK" of the bare mesh
+    assert main(["vtk", str(path)]) == 2
+    assert "has no time past 0 to show" in capsys.readouterr().err
+    assert not (path / VTK_DIR).exists()
+    # a case whose mesh is missing (its writing cut short) is refused by run at once
+    shutil.rmtree(path / "constant" / "polyMesh")
+    assert main(["run", str(path)]) == 2
+    assert "has no mesh (constant/polyMesh): its writing was cut short" in capsys.readouterr().err

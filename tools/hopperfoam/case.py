@@ -17,7 +17,7 @@ from . import CASE_TEMPLATE, closures, mesh
 from .foam import run_step
 from .layout import CONSTANT_DIR, ORIG_DIR, SCENE_DICT, SCENE_JSON, SYSTEM_DIR
 from .records import CorruptRecord, read_json
-from .scene import CONVECTION_SCHEMES, Granular, Scene
+from .scene import CONVECTION_SCHEMES, Granular, Scene, SceneError
 
 
 def scene_entries(scene: Scene) -> list[tuple[str, str, str]]:
@@ -147,15 +147,45 @@ def scene_dict_text(scene: Scene) -> str:
     return "\n".join(lines) + "\n"
 
 
+def check_folder(out: Path, option: str = "--out", own: bool = True) -> Path:
+    """``out`` as a case folder OpenFOAM can run in, or a SceneError naming the
+    option: not empty, not (``own``: a case is a folder of its own) a filesystem
+    root, the home or the current folder, no whitespace (OpenFOAM splits a case path
+    at it: gmshToFoam fails deep in stripInvalid)."""
+    text = str(out)
+    if not text.strip():
+        raise SceneError(f"{option} {text!r}: empty; give the case a folder of its own, "
+                         "e.g. runs/NAME")
+    path = Path(out).expanduser().resolve()
+    places = (("the filesystem root", Path(path.anchor)), ("your home folder", Path.home()),
+              ("the current folder", Path.cwd()))
+    for what, place in places if own else ():
+        if path == place.resolve():
+            raise SceneError(f"{option} {text}: that is {what}, not a case folder of its own: "
+                             "give a new folder, e.g. runs/NAME")
+    if any(ch.isspace() for ch in str(path)):
+        raise SceneError(f"{option} {text}: the path {path} has whitespace, which OpenFOAM "
+                         "cannot take in a case path: choose a path without spaces")
+    return Path(out)
+
+
+def has_mesh(case: Path) -> bool:
+    """The case's polyMesh was written (gmshToFoam's last file, owner, is there)."""
+    return (Path(case) / CONSTANT_DIR / "polyMesh" / "owner").exists()
+
+
 def write(scene: Scene, out: Path) -> mesh.MeshReport:
     """Create the case ``out`` for ``scene``: template, sceneDict, mesh."""
-    out = Path(out)
+    out = check_folder(out)
     if out.exists() and any(out.iterdir()):
         other = ""
         if (out / SCENE_JSON).exists():
             try:
-                read_scene(out)
-                other = " (a hopperfoam case of another scene)"
+                same = read_scene(out) == scene
+                other = (" (written only in part: it has no mesh, its writing was cut short)"
+                         if not has_mesh(out) else " (a hopperfoam case of this scene: "
+                         "`hopperfoam run` runs it, `all --resume` keeps or continues its run)"
+                         if same else " (a hopperfoam case of another scene)")
             except CorruptRecord as err:
                 other = f" ({err})"
         raise FileExistsError(f"{out} exists and is not empty{other}: choose a new --out, or "
@@ -191,6 +221,11 @@ def read_scene(case: Path) -> Scene:
 
 def vtk(case: Path) -> None:
     """VTK of the latest time of a case (foamToVTK), for a quick look in ParaView."""
+    from .series import time_dirs  # (series reads scenes through this module)
+
     read_scene(case)  # a hopperfoam case
+    if not any(float(d.name) > 0 for d in time_dirs(case)):
+        raise FileNotFoundError(f"{case} has no time past 0 to show (only the mesh and the "
+                                "initial fields): run it first (`hopperfoam run`)")
     log = run_step(case, ["foamToVTK", "-latestTime"], overwrite=True)
     print(f"wrote {Path(case) / 'VTK'} (log: {log})")

@@ -135,7 +135,7 @@ def layers_from_args(args: argparse.Namespace) -> Layers:
 
 def _case(args) -> None:
     scene, parameters = layers_from_args(args).compose()
-    args.out = args.out or Path("runs") / scene.name
+    args.out = Path("runs") / scene.name if args.out is None else case_mod.check_folder(args.out)
     job = pipeline.Job(scene, args.out, parameters, args.force, getattr(args, "resume", False),
                        getattr(args, "from_fill", False))
     if args.command == "all":

@@ -28,6 +28,9 @@ OUTLET_PNG, CENTRELINE_PNG, BED_PNG = "outlet_profiles.png", "centreline.png", "
 FLOW_MAP_PNG = "flow_map.png"
 """The steady-window speed over the (r, z) plane, stagnant cells marked."""
 
+VTK_DIR = "VTK"
+"""foamToVTK's output (hopperfoam vtk)."""
+
 # --- OpenFOAM's case structure, as the template (cases/silo) has it ---------------
 ORIG_DIR = "0.orig"
 """The initial fields, restored to 0/ before each run."""
@@ -74,4 +77,14 @@ INTERVAL_MEANS = "intervalMeans"
 """alpha.particlesMean and U.particlesMean over each write interval."""
 ALPHA_RANGE = "alphaRange"
 """fieldMinMax of alpha.particles, watched by the monitor."""
+RUN_OUTPUTS = (RUN_JSON, VERDICT_JSON, RESULTS_JSON, W_CSV, W_PNG, OUTLET_CSV, CENTRELINE_CSV,
+               BED_CSV, OUTLET_PNG, CENTRELINE_PNG, BED_PNG, FLOW_MAP_PNG)
+"""The files a run and its analysis write into a case folder (beside its time
+directories, logs and the folders of RUN_OUTPUT_DIRS): what `hopperfoam clean`
+removes, so nothing of a deleted run is left looking like a result."""
+RUN_OUTPUT_DIRS = (POST_PROCESSING_DIR, "postProcessing.discarded", CORRUPT_DIR, VTK_DIR)
+"""... and the folders."""
+KEPT_LOGS = ("log.gmshToFoam", "log.checkMesh")
+"""The mesh's logs, which clean keeps with the mesh."""
+
 FUNCTION_OBJECTS = (SOLIDS_OUTLET, SOLIDS_TOP, SOLIDS_INVENTORY, INTERVAL_MEANS, ALPHA_RANGE)

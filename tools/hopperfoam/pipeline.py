@@ -127,7 +127,7 @@ def run_case(job: Job, out=None) -> dict:
     under ``resume``, one cut short continues."""
     out = out or sys.stdout
     t0 = time.monotonic()
-    folder = Path(job.out)
+    folder = case_mod.check_folder(job.out)
     with owned(folder, "all"):
         if job.resume and finished(folder, job.scene):
             print(f"case {folder} ({job.scene.name}): a finished run of this scene: kept",

@@ -23,21 +23,22 @@ from pathlib import Path
 
 from . import faults, fill, foam, monitor, series, stop
 from .analysis import steady_window
-from .case import read_scene
+from .case import has_mesh, read_scene
 from .layout import (
     ALPHA_RANGE,
     CORRUPT_DIR,
     FIELD_MIN_MAX_DAT,
+    KEPT_LOGS,
     ORIG_DIR,
     POST_PROCESSING_DIR,
     PREVIOUS_DIR,
     RESULTS_JSON,
     RUN_JSON,
+    RUN_OUTPUT_DIRS,
+    RUN_OUTPUTS,
     SOLIDS_OUTLET,
     SOLVER_LOG,
     SYSTEM_DIR,
-    W_CSV,
-    W_PNG,
 )
 from .mesh import PROFILE_PATCH_TYPES
 from .records import CorruptRecord, read_json, write_json
@@ -109,6 +110,9 @@ def prepare(case: Path) -> None:
     """Fresh 0/ from 0.orig and the initial fill (hopperfoam.fill)."""
     case = Path(case)
     scene = read_scene(case)  # refuses a directory that is not a hopperfoam case
+    if not has_mesh(case):
+        raise RunError(f"{case} has no mesh (constant/polyMesh): its writing was cut short; "
+                       "`hopperfoam case --force` (or `all --force`) writes it again")
     if (case / SOLVER_LOG).exists() or any(float(d.name) > 0 for d in time_dirs(case)):
         raise RunError(
             f"{case} has already been run (log or time directories present): "
@@ -635,17 +639,24 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
     return record
 
 
-def clean(case: Path) -> None:
-    """Remove everything a run wrote; keep the mesh, 0.orig and the scene."""
-    case = Path(case)
+def clean(case: Path, out=None) -> None:
+    """Remove everything a run and its analysis wrote (layout.RUN_OUTPUTS,
+    RUN_OUTPUT_DIRS, time directories, processor folders, logs); keep the mesh,
+    0.orig and the scene.  Says what it removed."""
+    case, out = Path(case), out or sys.stdout
     read_scene(case)  # refuse to clean a directory that is not a hopperfoam case
-    for d in time_dirs(case) + list(case.glob("processor*")):
+    dirs = time_dirs(case) + list(case.glob("processor*"))
+    dirs += [case / d for d in RUN_OUTPUT_DIRS if (case / d).is_dir()]
+    files = [case / f for f in RUN_OUTPUTS if (case / f).exists()]
+    files += [f for f in case.glob("log.*") if f.name not in KEPT_LOGS]
+    for d in dirs:
         shutil.rmtree(d)
-    for name in (POST_PROCESSING_DIR, "postProcessing.discarded"):
-        shutil.rmtree(case / name, ignore_errors=True)
-    for f in list(case.glob("log.*")) + [case / RUN_JSON, case / RESULTS_JSON,
-                                          case / W_CSV, case / W_PNG]:
-        if f.name in ("log.gmshToFoam", "log.checkMesh"):
-            continue
-        f.unlink(missing_ok=True)
+    for f in files:
+        f.unlink()
     set_stop_at(case, "endTime")
+    n_times = sum(1 for d in dirs if d.parent == case and d.name not in RUN_OUTPUT_DIRS
+                  and not d.name.startswith("processor"))
+    print(f"[hopperfoam] cleaned {case}: {n_times} time director{'y' if n_times == 1 else 'ies'}"
+          f", {len(files)} file(s) and {len(dirs) - n_times} folder(s) of the run removed; "
+          "the mesh, 0.orig and the scene kept" if dirs or files else
+          f"[hopperfoam] {case}: nothing of a run to clean", file=out, flush=True)

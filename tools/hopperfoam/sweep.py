@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import orifice, records, slurm, stop
+from .case import check_folder
 from .laws import jenike_conical_mass_flow_limit_deg
 from .layout import LOG_SUFFIX, RESULTS_JSON, SLURM_DIR
 from .pipeline import Job, finished, start, write_job
@@ -177,6 +178,7 @@ def command(alphas: list[float], layers: Layers, work: Path, jobs: int,
     if a case failed.  An array not waited for leaves the report to ``hopperfoam
     report`` once its tasks have ended."""
     out = out or sys.stdout
+    check_folder(work, "--work", own=False)  # its cases are folders in it
     for name, values in (("--alpha", alphas), ("--R", radii_m or [])):
         twice = sorted({v for v in values if list(values).count(v) > 1})
         if twice:
