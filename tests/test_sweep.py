@@ -117,3 +117,42 @@ def test_a_sweep_table_goes_to_its_work_folder_not_validation(tmp_path, monkeypa
                   "hopperfoam sweep", out=io.StringIO())
     assert written == [work / name]
     assert list((tmp_path / "validation").iterdir()) == []
+
+
+def _finished(work, name, alpha, R=0.01):
+    import json
+
+    (work / name).mkdir(parents=True)
+    (work / name / "results.json").write_text(json.dumps(
+        {"alpha_deg": alpha, "R_m": R, "W_g_s": 136.0, "W_err_g_s": 0.1, "steady": True}))
+
+
+@pytest.mark.parametrize("cases, by, message", [
+    ([("alpha90_R10mm_fine", 90, 0.01), ("alpha60_fine", 60, 0.01)], "R",
+     "alpha60_fine not a flat silo"),
+    ([("alpha90_R10mm_fine", 90, 0.01), ("alpha90_R10mm_coarse", 90, 0.01)], "R",
+     "R = 0.01 m has 2 cases"),
+    ([("alpha90_fine", 90, 0.01), ("alpha90_coarse", 90, 0.01)], "alpha",
+     "alpha = 90 deg has 2 cases (alpha90_coarse, alpha90_fine"),
+    ([("alpha90_fine", 90, 0.01), ("alpha90_R15mm_fine", 90, 0.015)], "alpha",
+     "cases of 2 orifice radii"),
+])
+def test_report_refuses_a_folder_of_mixed_series(tmp_path, capsys, cases, by, message):
+    # issue 28 item 5: `report --by R` of an angle sweep counted the 60 deg hopper
+    # as a flat-silo radius and exited 0
+    from hopperfoam.cli import main
+
+    for name, alpha, R in cases:
+        _finished(tmp_path / "w", name, alpha, R)
+    assert main(["report", str(tmp_path / "w"), "--by", by]) == 2
+    assert message in capsys.readouterr().err
+    assert not list((tmp_path / "w").glob("*.csv"))
+
+
+def test_a_table_with_a_case_without_w_is_not_complete():
+    out = io.StringIO()
+    rows = [{"alpha_deg": 90.0, "status": "done", "W_g_s": 136.0, "reason": ""},
+            {"alpha_deg": 10.0, "status": "done", "W_g_s": math.nan, "reason": "not steady (x)"}]
+    assert not sweep.complete(rows, out)
+    assert "alpha = 10 deg: no W (not steady (x))" in out.getvalue()
+    assert sweep.complete(rows[:1], out)

@@ -28,15 +28,20 @@ def table(cases) -> list[dict]:
     rows = []
     for c in sorted(cases, key=lambda c: c.R_m or 0.0):
         r = c.results
+        W, W_err, reason = r.get("W_g_s", math.nan), r.get("W_err_g_s", math.nan), c.reason
+        if r and r.get("steady") is False:  # a window that is not steady is no W
+            reason = (f"not steady ({r.get('steady_reason') or 'see results.json'}): W over "
+                      f"the window {W:.1f} +- {W_err:.1f} g/s kept out of the table and fits")
+            W = W_err = math.nan
         rows.append({
             "R_mm": 1e3 * (c.R_m if c.R_m is not None else r.get("R_m", math.nan)),
-            "status": c.status, "W_g_s": r.get("W_g_s", math.nan),
-            "W_err_g_s": r.get("W_err_g_s", math.nan), "W_beverloo_fit_g_s": math.nan,
+            "status": c.status, "W_g_s": W,
+            "W_err_g_s": W_err, "W_beverloo_fit_g_s": math.nan,
             **{k: r.get(k, math.nan) for k in ("phi_c", "phi_c_err", "gamma_integral", "gamma_vc",
                                                 "a", "b", "W_eq7_over_measured")},
             "cells": r.get("cells", ""), "time_steps": r.get("time_steps", ""),
             "wall_time_s": r.get("wall_time_s", math.nan), "commit": r.get("commit", ""),
-            "reason": c.reason,
+            "reason": reason,
         })
     return rows
 
@@ -173,4 +178,4 @@ def write_report(cases, csv_path: Path, png: Path, title: str, command: str) -> 
     write_markdown(rows, fit, csv_path.with_suffix(".md"), command)
     plot(rows, fit, png, mat.d_p_m, mat.rho_p_kg_m3, title)
     print(csv_path.with_suffix(".md").read_text())
-    return all(r["status"] == "done" for r in rows)
+    return all(r["status"] == "done" and math.isfinite(r["W_g_s"]) for r in rows)

@@ -209,7 +209,7 @@ def command(alphas: list[float], layers: Layers, work: Path, jobs: int,
     rows = table(cases)
     write_angle_report(rows, csv_path, png, title, command_line, time.monotonic() - t0, out)
     print_rows(rows, out)
-    return 0 if all(r["status"] == "done" for r in rows) else 1
+    return 0 if complete(rows, out) else 1
 
 
 def report_command(work: Path, by: str, csv_path: Path | None, command_line: str,
@@ -217,6 +217,7 @@ def report_command(work: Path, by: str, csv_path: Path | None, command_line: str
     """``hopperfoam report``: the tables and figures of a sweep folder's finished cases."""
     out = out or sys.stdout
     cases = collect(work)
+    check_one_series(cases, by, work)
     csv_path = csv_path or default_table(work, by == "R")
     if by == "R":
         return 0 if orifice.write_report(cases, csv_path, csv_path.with_suffix(".png"),
@@ -225,7 +226,47 @@ def report_command(work: Path, by: str, csv_path: Path | None, command_line: str
     print_rows(rows, out)
     write_angle_report(rows, csv_path, csv_path.with_suffix(".png"), str(work), command_line,
                        sum(r["case_wall_time_s"] for r in rows), out)
-    return 0
+    return 0 if complete(rows, out) else 1
+
+
+def complete(rows: list[dict], out=None) -> bool:
+    """Every row finished with a W (a window that is not steady is none); the
+    ones that did not are named (the table is written either way)."""
+    bad = [r for r in rows if r["status"] != "done" or not math.isfinite(r["W_g_s"])]
+    for r in bad:
+        where = f"alpha = {r['alpha_deg']:g} deg" if "alpha_deg" in r else f"R = {r['R_mm']:g} mm"
+        print(f"[report] {where}: no W ({r['reason'] or r['status']})", file=out or sys.stdout)
+    return not bad
+
+
+def check_one_series(cases: list[Case], by: str, work: Path) -> None:
+    """A report's cases are one series: by R the flat silo alone, one case per
+    radius; by alpha one case per angle of one orifice.  Anything else is refused
+    with the folders named (a 60 deg hopper counted as a flat-silo radius, two
+    levels or meshes of one angle)."""
+    if by == "R":
+        cones = [c.path.name for c in cases if c.alpha_deg != 90]
+        if cones:
+            raise SceneError(f"report --by R of {work}: {', '.join(cones)} not a flat silo "
+                             "(alpha != 90): --by R is the flat silo over the orifice radius; "
+                             "give a folder of flat-silo cases (`sweep --R ...`), or --by alpha")
+        key, name = (lambda c: c.R_m), "R = {:g} m"
+    else:
+        radii = sorted({c.R_m for c in cases})
+        if len(radii) > 1:
+            raise SceneError(f"report of {work}: cases of {len(radii)} orifice radii "
+                             f"({', '.join(f'{R:g}' for R in radii)} m): W(alpha)/W90 needs one; "
+                             "--by R for the flat silo over R")
+        key, name = (lambda c: c.alpha_deg), "alpha = {:g} deg"
+    seen: dict = {}
+    for c in cases:
+        seen.setdefault(key(c), []).append(c.path.name)
+    twice = {k: v for k, v in seen.items() if len(v) > 1}
+    if twice:
+        k, v = next(iter(twice.items()))
+        raise SceneError(f"report of {work}: {name.format(k)} has {len(v)} cases ({', '.join(v)}: "
+                         "other levels, meshes or models): one per value; move the others "
+                         "to a folder of their own")
 
 
 def default_table(work: Path, by_size: bool) -> Path:
