@@ -463,3 +463,50 @@ def test_clean_removes_every_output_of_the_run_and_says_so(tmp_path, smoke_run, 
     shutil.rmtree(path / "constant" / "polyMesh")
     assert main(["run", str(path)]) == 2
     assert "has no mesh (constant/polyMesh): its writing was cut short" in capsys.readouterr().err
+
+
+def test_an_edited_scene_is_applied_before_the_run_and_refused_after(tmp_path, smoke_scene, capsys):
+    # issue 28 item 2: alpha_deg edited 90 -> 30 gave a results.json of 30 deg with the
+    # flat silo's W; an edited rho_p broke the mass balance
+    import json as json_
+    import shutil
+
+    from hopperfoam import case
+    from hopperfoam.cli import main
+
+    scene = smoke_scene.with_overrides(run={"end_time_s": 0.02, "write_interval_s": 0.01,
+                                            "stop_when_steady": False,
+                                            "steady_min_window_s": 0.01})
+    path = tmp_path / "edited"
+    case.write(scene, path)
+    flat_cells = json_.loads((path / "mesh.json").read_text())["cells"]
+    data = json_.loads((path / "scene.json").read_text())
+    data["geometry"]["alpha_deg"] = 30.0
+    data["material"]["rho_p_kg_m3"] = 2000.0
+    (path / "scene.json").write_text(json_.dumps(data))
+    assert main(["run", str(path)]) == 0
+    said = capsys.readouterr().out
+    assert "scene.json edited (geometry.alpha_deg: 90.0 -> 30.0; material.rho_p_kg_m3: " \
+        "2500.0 -> 2000.0): applying it (mesh and constant/sceneDict written again)" in said
+    assert json_.loads((path / "mesh.json").read_text())["cells"] != flat_cells
+    assert re.search(r"^rho_p\s+2000;", (path / "constant" / "sceneDict").read_text(), re.M)
+    from hopperfoam import report
+
+    res = report.analyze(path)
+    assert res["alpha_deg"] == 30.0
+    assert abs(res["mass_balance_error"]) < 1e-3  # the edited density is the run's
+    # after the run: an edit is refused by the analysis and by --resume, with the field
+    data["granular"]["mu_s"] = 0.5
+    (path / "scene.json").write_text(json_.dumps(data))
+    assert main(["analyze", str(path)]) == 2
+    assert "granular.mu_s: 0.365 -> 0.5" in capsys.readouterr().err
+    shutil.rmtree(path / "0.02", ignore_errors=True)
+    assert main(["run", "--resume", str(path)]) == 2
+    assert "was edited after its run started (granular.mu_s" in capsys.readouterr().err
+    # a bad value is refused with its field before anything is run
+    data["granular"]["mu_s"] = 0.365
+    data["geometry"]["alpha_deg"] = 95.0
+    (path / "scene.json").write_text(json_.dumps(data))
+    main(["clean", str(path)])
+    assert main(["run", str(path)]) == 2
+    assert "alpha_deg" in capsys.readouterr().err

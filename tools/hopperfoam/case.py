@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import json
 import shutil
+import sys
 from pathlib import Path
 
 from . import CASE_TEMPLATE, closures, mesh
-from .foam import run_step
-from .layout import CONSTANT_DIR, ORIG_DIR, SCENE_DICT, SCENE_JSON, SYSTEM_DIR
-from .records import CorruptRecord, read_json
+from .layout import CONSTANT_DIR, ORIG_DIR, SCENE_DICT, SCENE_JSON, SYSTEM_DIR, WRITTEN_SCENE_JSON
+from .records import CorruptRecord, read_json, write_json
 from .scene import CONVECTION_SCHEMES, Granular, Scene, SceneError
 
 
@@ -198,7 +198,9 @@ def write(scene: Scene, out: Path) -> mesh.MeshReport:
         (out / CONSTANT_DIR / SCENE_DICT).write_text(scene_dict_text(scene))
         (out / SCENE_JSON).write_text(json.dumps(scene.to_dict(), indent=2) + "\n")
         (out / f"{out.name}.foam").touch()  # ParaView opens the case through this file
-        return mesh.build(scene, out)
+        report = mesh.build(scene, out)
+        write_json(out / WRITTEN_SCENE_JSON, scene.to_dict())
+        return report
     except BaseException:
         shutil.rmtree(out, ignore_errors=True)  # nothing half-written left behind
         raise
@@ -218,14 +220,56 @@ def read_scene(case: Path) -> Scene:
     return Scene.from_dict(data)
 
 
+SOLVER_ONLY = frozenset({"numerics." + n for n in (
+    "max_co", "max_alpha_co", "max_dt_s", "initial_dt_s", "face_momentum", "n_outer", "n_corr",
+    "n_alpha_subcycles", "convection")})
+"""Numerics fields the mesh does not depend on; every other geometry and numerics
+field, and the grain size (a level is cells per grain), re-meshes when edited."""
 
-def vtk(case: Path) -> None:
-    """VTK of the latest time of a case (foamToVTK), for a quick look in ParaView."""
-    from .series import time_dirs  # (series reads scenes through this module)
 
-    read_scene(case)  # a hopperfoam case
-    if not any(float(d.name) > 0 for d in time_dirs(case)):
-        raise FileNotFoundError(f"{case} has no time past 0 to show (only the mesh and the "
-                                "initial fields): run it first (`hopperfoam run`)")
-    log = run_step(case, ["foamToVTK", "-latestTime"], overwrite=True)
-    print(f"wrote {Path(case) / 'VTK'} (log: {log})")
+def scene_edits(case: Path) -> list[str]:
+    """The fields of scene.json edited since the case's dictionaries and mesh were
+    written (``GROUP.FIELD: old -> new``); none for a case from before that record."""
+    case = Path(case)
+    if not (case / WRITTEN_SCENE_JSON).exists():
+        return []
+    now = read_scene(case).to_dict()
+    then = read_json(case / WRITTEN_SCENE_JSON, "write the case again (`hopperfoam case --force`)")
+    return [f"{g}.{k}: {then.get(g, {}).get(k)!r} -> {v!r}" for g, group in now.items()
+            for k, v in group.items() if then.get(g, {}).get(k) != v]
+
+
+def needs_mesh(edits: list[str]) -> bool:
+    names = [e.split(":")[0] for e in edits]
+    return any(n.startswith("geometry.") or n == "material.d_p_m" or
+               (n.startswith("numerics.") and n not in SOLVER_ONLY) for n in names)
+
+
+def apply_edits(case: Path, out=None) -> list[str]:
+    """Bring a case that has not run yet in line with its edited scene.json:
+    sceneDict written again, the mesh too where the geometry, the grain size or a
+    mesh setting changed.  The edits applied."""
+    case, out = Path(case), out or sys.stdout
+    edits = scene_edits(case)
+    if not edits:
+        return []
+    scene = read_scene(case)  # a bad value is refused here, with its field named
+    print(f"[hopperfoam] {case}: scene.json edited ({'; '.join(edits)}): applying it "
+          f"({'mesh and ' if needs_mesh(edits) else ''}constant/{SCENE_DICT} written again)",
+          file=out, flush=True)
+    (case / CONSTANT_DIR / SCENE_DICT).write_text(scene_dict_text(scene))
+    if needs_mesh(edits):
+        shutil.rmtree(case / CONSTANT_DIR / "polyMesh", ignore_errors=True)
+        mesh.build(scene, case)
+    write_json(case / WRITTEN_SCENE_JSON, scene.to_dict())
+    return edits
+
+
+def refuse_edits(case: Path, what: str) -> None:
+    """A SceneError naming the fields of scene.json edited after the run started."""
+    edits = scene_edits(case)
+    if edits:
+        raise SceneError(f"{case}: scene.json was edited after its run started ({'; '.join(edits)}): "
+                       f"{what} keeps the scene the run was made with: undo the edit, or "
+                       "`hopperfoam clean` and `run` to start over with it")
+

@@ -5,7 +5,6 @@ stability.suite, ...); a scene's options become scene.Layers."""
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
@@ -13,7 +12,7 @@ from . import box, calibrate, foam, pipeline, stability, stop, sweep
 from . import case as case_mod
 from . import run as run_mod
 from .lock import owned
-from .scene import LEVELS, MESHERS, Layers, Numerics, SceneError, load_parameter_set, parse_sets
+from .scene import LEVELS, MESHERS, Layers, Numerics, load_parameter_set, parse_sets
 from .slurm import Slurm
 
 EPILOG = """examples:
@@ -26,21 +25,17 @@ EPILOG = """examples:
 LEVEL_HELP = ("mesh resolution: cell size at the orifice in particle diameters d = "
               + ", ".join(f"{k} {v:.3g} d" for k, v in LEVELS.items())
               + f" (default {Numerics().level}; the ladder steps by sqrt 2)")
-CORES = os.cpu_count() or 1
 MESHER_HELP = ("profile mesh: structured (quad blocks, every cell scaled by the level; the "
                "default) or quads (unstructured quad-dominant; the 3D mesh's)")
-
-
-RESUMABLE = ("run", "all", "sweep")
-"""Commands with --resume: a stopped one is continued by the same line with it."""
+RESUMABLE = ("run", "all", "sweep")  # a stopped one is continued by the same line with --resume
 
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     args = build_parser().parse_args(argv)
     where = getattr(args, "out", None) or getattr(args, "case", None)
-    resume = stop.hint_resume(argv) if args.command in RESUMABLE else ""
-    return pipeline.guarded(args.command, lambda: args.func(args), where, resume)
+    return pipeline.guarded(args.command, lambda: args.func(args), where,
+                            stop.hint_resume(argv) if args.command in RESUMABLE else "")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -82,7 +77,7 @@ def _add_one_case_commands(sub) -> None:
              lambda a: _owned(a, pipeline.analyze)),
             ("clean", "remove run output, keep mesh and scene", lambda a: _owned(a, run_mod.clean)),
             ("vtk", "write VTK of the last time for a quick look (foamToVTK)",
-             lambda a: case_mod.vtk(a.case))):
+             lambda a: run_mod.vtk(a.case))):
         p = sub.add_parser(name, help=what)
         p.add_argument("case", type=Path, help="a hopperfoam case directory")
         p.set_defaults(func=func)
@@ -167,13 +162,12 @@ def _add_sweep(sub) -> None:
     _from_fill_arg(p)
     p.add_argument("--start-from", type=Path, default=None, metavar="DIR",
                    help="a sweep folder of finished cases (any level) each angle starts from")
-    p.add_argument("--csv", type=Path, default=None, help="table (default WORK/W_alpha.csv, "
-                   "WORK/flat_R.csv with several --R; a .md with the command beside it); "
-                   "--csv validation/W_alpha.csv updates the project's own")
+    p.add_argument("--csv", type=Path, default=None, help="table (default WORK/W_alpha.csv, WORK/"
+                   "flat_R.csv with several --R, a .md beside it; validation/W_alpha.csv: ours)")
     p.add_argument("--png", type=Path, default=None, help="plot (default: the table's, .png)")
     _scheduler_args(p, can_return=True)
     p.set_defaults(func=lambda a: sweep.command(
-        a.alpha, layers_from_args(a), a.work, _jobs(a, a.np), a.R, a.resume,
+        a.alpha, layers_from_args(a), a.work, sweep.jobs_of(a.jobs, a.np), a.R, a.resume,
         a.start_from, a.from_fill, a.csv, a.png, _command(), slurm=_slurm(a)))
 
 
@@ -194,8 +188,8 @@ def _add_suites(sub) -> None:
     p.add_argument("--work", type=Path, default=Path("runs/stability"), help="where the cases go")
     p.add_argument("--csv", type=Path, default=Path("validation/stability.csv"), help="the table")
     _scheduler_args(p)
-    p.set_defaults(func=lambda a: stability.suite(a.level, a.end_time, a.work, _jobs(a),
-                                                  a.cases, a.csv, _command(), slurm=_slurm(a)))
+    p.set_defaults(func=lambda a: stability.suite(a.level, a.end_time, a.work, sweep.jobs_of(
+        a.jobs), a.cases, a.csv, _command(), slurm=_slurm(a)))
     p = sub.add_parser("box", help="the solver's kinetic-theory closures against their formulas")
     p.add_argument("--work", type=Path, default=Path("runs/box"), help="where the boxes go")
     p.add_argument("--md", type=Path, default=Path("validation/models_box.md"), help="the report")
@@ -227,7 +221,7 @@ def _add_calibrate(sub) -> None:
     p.add_argument("--out", type=Path, default=Path("validation/calibrated.toml"), help="the set")
     _scheduler_args(p)
     p.set_defaults(func=lambda a: calibrate.command(
-        a.work, a.level, a.parameters, _jobs(a), a.screen_level, tuple(a.switches),
+        a.work, a.level, a.parameters, sweep.jobs_of(a.jobs), a.screen_level, tuple(a.switches),
         tuple(a.check_R), a.out, _command(), slurm=_slurm(a)))
 
 
@@ -240,18 +234,6 @@ def _scheduler_args(p, can_return: bool = False) -> None:
                        if name == "time" else f"with slurm: sbatch --{name}")
     if can_return:
         g.add_argument("--no-wait", action="store_true", help="with slurm: print the job id, return")
-
-
-def _jobs(args, n_procs: int = 1) -> int:
-    """-j checked (a positive count; default: the cores over --np) and --np with it."""
-    if n_procs < 1:
-        raise SceneError(f"--np {n_procs}: the cores per case must be 1 or more")
-    if args.jobs is None:
-        return max(1, CORES // n_procs)
-    if args.jobs < 1:
-        raise SceneError(f"-j {args.jobs}: the cases at once must be 1 or more (default: the "
-                         f"{CORES} cores over --np)")
-    return args.jobs
 
 
 def _slurm(args) -> Slurm | None:

@@ -7,6 +7,9 @@ from __future__ import annotations
 # --- records hopperfoam writes ------------------------------------------------
 SCENE_JSON = "scene.json"
 """The scene the case was made from (hopperfoam case)."""
+WRITTEN_SCENE_JSON = "written_scene.json"
+"""The scene the case's sceneDict and mesh were last written from: `run` applies
+an edit of scene.json before the run and refuses one after it started."""
 PARAMETERS_JSON = "parameters.json"
 """Every scene field's value and where it came from (scene.compose)."""
 MESH_JSON = "mesh.json"
@@ -48,6 +51,8 @@ ALPHA_MEAN, U_MEAN = "alpha.particlesMean", "U.particlesMean"
 SOLVER_LOG = "log.twoPhaseEulerFoam"
 POST_PROCESSING_DIR = "postProcessing"
 """postProcessing/<function object>/<start time>/: the function objects' series."""
+DISCARDED_DIR = "postProcessing.discarded"
+"""Function-object output from past a restart time, set aside (run.discard_output_from)."""
 FIELD_MIN_MAX_DAT = "fieldMinMax.dat"
 """The alphaRange function object's file."""
 
@@ -82,7 +87,7 @@ RUN_OUTPUTS = (RUN_JSON, VERDICT_JSON, RESULTS_JSON, W_CSV, W_PNG, OUTLET_CSV, C
 """The files a run and its analysis write into a case folder (beside its time
 directories, logs and the folders of RUN_OUTPUT_DIRS): what `hopperfoam clean`
 removes, so nothing of a deleted run is left looking like a result."""
-RUN_OUTPUT_DIRS = (POST_PROCESSING_DIR, "postProcessing.discarded", CORRUPT_DIR, VTK_DIR)
+RUN_OUTPUT_DIRS = (POST_PROCESSING_DIR, DISCARDED_DIR, CORRUPT_DIR, VTK_DIR)
 """... and the folders."""
 KEPT_LOGS = ("log.gmshToFoam", "log.checkMesh")
 """The mesh's logs, which clean keeps with the mesh."""

@@ -21,7 +21,7 @@ import numpy as np
 from . import REPO, fill, outlet, series, uncertainty
 from .analysis import batch_means, cumulative, solids_balance, steady_window
 from .cap import case_cap_stats
-from .case import read_scene
+from .case import read_scene, refuse_edits
 from .layout import (
     ALPHA_FIELD,
     MESH_JSON,
@@ -54,6 +54,10 @@ def analyze(case: Path) -> dict:
                             "case again (`hopperfoam clean`, then `hopperfoam run`)")
     if run["status"] == "failed":
         raise RunError(f"the run in {case} failed ({run['reason']}): no result to analyze")
+    if run["status"] == "interrupted":
+        raise RunError(f"the run in {case} was {run['reason']}: `hopperfoam run --resume "
+                       f"{case}` finishes it, then analyze")
+    refuse_edits(case, "the analysis")
 
     shape = shape_of(scene.geometry, scene.numerics.mesh_3d)
     to_full = shape.to_full

@@ -23,10 +23,11 @@ from pathlib import Path
 
 from . import faults, fill, foam, monitor, series, stop
 from .analysis import steady_window
-from .case import has_mesh, read_scene
+from .case import apply_edits, has_mesh, read_scene, refuse_edits
 from .layout import (
     ALPHA_RANGE,
     CORRUPT_DIR,
+    DISCARDED_DIR,
     FIELD_MIN_MAX_DAT,
     KEPT_LOGS,
     ORIG_DIR,
@@ -39,6 +40,7 @@ from .layout import (
     SOLIDS_OUTLET,
     SOLVER_LOG,
     SYSTEM_DIR,
+    VTK_DIR,
 )
 from .mesh import PROFILE_PATCH_TYPES
 from .records import CorruptRecord, read_json, write_json
@@ -109,7 +111,10 @@ def _edit_entries(path: Path, edits) -> None:
 def prepare(case: Path) -> None:
     """Fresh 0/ from 0.orig and the initial fill (hopperfoam.fill)."""
     case = Path(case)
-    scene = read_scene(case)  # refuses a directory that is not a hopperfoam case
+    read_scene(case)  # refuses a directory that is not a hopperfoam case
+    if not ((case / SOLVER_LOG).exists() or any(float(d.name) > 0 for d in time_dirs(case))):
+        apply_edits(case)  # an edited scene.json: sceneDict (and the mesh) follow it
+    scene = read_scene(case)
     if not has_mesh(case):
         raise RunError(f"{case} has no mesh (constant/polyMesh): its writing was cut short; "
                        "`hopperfoam case --force` (or `all --force`) writes it again")
@@ -476,7 +481,7 @@ def discard_output_from(case: Path, t_s: float, tag: str) -> None:
             except ValueError:
                 continue
             if late:
-                dest = Path(case) / "postProcessing.discarded" / tag / fo.name / start.name
+                dest = Path(case) / DISCARDED_DIR / tag / fo.name / start.name
                 dest.parent.mkdir(parents=True, exist_ok=True)
                 shutil.move(str(start), str(dest))
 
@@ -596,6 +601,7 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
     and the run record adds up steps, wall time and restarts."""
     case = Path(case)
     scene = read_scene(case)
+    refuse_edits(case, "`run --resume`")
     parallel = scene.run.n_procs > 1
     start = latest_complete_time(case, parallel=parallel)
     if start is None:  # stopped before its first write: nothing to go on from
@@ -637,6 +643,16 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
         record.resumed_from_s = [*previous.get("resumed_from_s", []), float(start.name)]
         record.write(case)
     return record
+
+
+def vtk(case: Path) -> None:
+    """VTK of the latest time of a case (foamToVTK), for a quick look in ParaView."""
+    read_scene(case)  # a hopperfoam case
+    if not any(float(d.name) > 0 for d in time_dirs(case)):
+        raise FileNotFoundError(f"{case} has no time past 0 to show (only the mesh and the "
+                                "initial fields): run it first (`hopperfoam run`)")
+    log = foam.run_step(case, ["foamToVTK", "-latestTime"], overwrite=True)
+    print(f"wrote {Path(case) / VTK_DIR} (log: {log})")
 
 
 def clean(case: Path, out=None) -> None:

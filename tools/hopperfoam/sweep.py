@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import subprocess
 import sys
 import time
@@ -117,6 +118,19 @@ def run(alphas: list[float], layers: Layers, work: Path, jobs: int = 1,
                 scene, parameters = layers.compose(**options)
             cases.append(case_of(work, case_name(a, level, R), scene, parameters, from_fill))
     return run_cases(cases, jobs, report_s, out, resume=resume, slurm=slurm)
+
+
+def jobs_of(jobs: int | None, n_procs: int = 1) -> int:
+    """-j checked (a positive count; default: the machine's cores over --np), and
+    --np with it."""
+    if n_procs < 1:
+        raise SceneError(f"--np {n_procs}: the cores per case must be 1 or more")
+    if jobs is None:
+        return max(1, (os.cpu_count() or 1) // n_procs)
+    if jobs < 1:
+        raise SceneError(f"-j {jobs}: the cases at once must be 1 or more (default: the "
+                         f"{os.cpu_count() or 1} cores over --np)")
+    return jobs
 
 
 def run_cases(cases: list[Case], jobs: int = 1, report_s: float = 30.0, out=None,
