@@ -63,3 +63,13 @@ def test_the_allocator_changes_the_cost_not_the_fields(tmp_path, smoke_scene, mo
     match, mismatch, errors = filecmp.cmpfiles(last["glibc"], last["tcmalloc"], fields,
                                                shallow=False)
     assert not mismatch and not errors, f"fields differ: {mismatch + errors}"
+
+
+def test_an_executable_off_path_is_named_where_it_is(tmp_path):
+    # issue 28 item 6: a PATH without /usr/bin was reported as "openfoam not installed"
+    from hopperfoam.foam import FoamError, require
+
+    with pytest.raises(FoamError, match=r"'sh' is installed in /(usr/)?bin, which is not on PATH"):
+        require("sh", {"PATH": str(tmp_path)})
+    with pytest.raises(FoamError, match="not found on PATH"):
+        require("no-such-program-anywhere", {"PATH": str(tmp_path)})

@@ -248,3 +248,11 @@ def test_dense_material_leaves_through_the_outlet_without_a_blow_up(tmp_path, sm
     nut = read_field(path, "0.2", "nut.particles", ("outlet",))
     cells = _outlet_face_cells(path)
     assert np.allclose(nut[-len(cells):], nut[cells], rtol=1e-9, atol=0)
+
+
+def test_build_native_names_a_path_without_usr_bin():
+    # issue 28 item 6: a PATH without /usr/bin was reported as "openfoam not installed"
+    out = subprocess.run(["/bin/bash", str(REPO / "tools" / "build-native")],
+                         capture_output=True, text=True, env={"PATH": "/nonexistent"})
+    assert out.returncode == 1
+    assert "dirname is not on PATH (/nonexistent): put /usr/bin and /bin on PATH" in out.stderr

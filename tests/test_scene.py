@@ -229,3 +229,15 @@ def test_grains_far_smaller_than_the_orifice_are_refused_before_meshing():
 def test_a_write_interval_longer_than_the_run_is_refused():
     with pytest.raises(SceneError, match=r"write_interval_s = 0.1 s is longer than end_time_s"):
         Scene().with_overrides(run={"end_time_s": 0.05})
+
+
+def test_item_six_messages_name_the_real_fault():
+    # issue 28 item 6: a misspelt model was told as three errors about other fields,
+    # spaces around '=' as a missing field, initial_dt_s = 1 ran no step at all
+    from hopperfoam.scene import Scene, SceneError, compose, parse_sets
+
+    with pytest.raises(SceneError, match=r"kinetic_theory = 'Bogus': choose one of"):
+        compose(sets=parse_sets(["granular.kinetic_theory=Bogus"]))
+    assert parse_sets(["run.end_time_s = 0.3"]) == {"run": {"end_time_s": 0.3}}
+    with pytest.raises(SceneError, match=r"initial_dt_s = 1 s: must not exceed max_dt_s"):
+        Scene().with_overrides(numerics={"initial_dt_s": 1.0})

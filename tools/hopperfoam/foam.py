@@ -56,8 +56,8 @@ def native_prefix() -> Path:
     proc = subprocess.run([str(script)], stdout=subprocess.PIPE, text=True)
     if proc.returncode != 0:
         raise FoamError(
-            "the project's corrected OpenFOAM build is missing and could not be built "
-            "(messages above); run tools/bootstrap, which builds it once (~10 min)"
+            "the project's corrected OpenFOAM build could not be found or built "
+            "(tools/build-native's message above says why)"
         )
     return Path(proc.stdout.strip().splitlines()[-1])
 
@@ -128,9 +128,19 @@ def shell_exports(build: str | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
+SYSTEM_BIN = ("/usr/bin", "/bin")
+"""Where Debian installs openfoam's, gmsh's and the shell's programs."""
+
+
 def require(executable: str, env: dict[str, str] | None = None) -> str:
-    path = shutil.which(executable, path=(env or foam_env()).get("PATH"))
+    search = (env or foam_env()).get("PATH", "")
+    path = shutil.which(executable, path=search)
     if path is None:
+        elsewhere = [d for d in SYSTEM_BIN if (Path(d) / executable).exists()
+                     and d not in search.split(os.pathsep)]
+        if elsewhere:  # installed, but the user's PATH leaves its folder out
+            raise FoamError(f"'{executable}' is installed in {elsewhere[0]}, which is not on "
+                            f"PATH ({search or 'empty'}): put {', '.join(SYSTEM_BIN)} on PATH")
         raise FoamError(
             f"'{executable}' not found on PATH: install OpenFOAM with ./Allrun "
             "(it bootstraps Debian's 'openfoam' package) or `apt-get install openfoam`"

@@ -321,6 +321,17 @@ class Granular:
             raise SceneError(
                 f"mean_free_path_max_d = {self.mean_free_path_max_d}: must be >= 0 particle "
                 "diameters (0 = unlimited)")
+        # the names first: a misspelt model is told as such, not as what it lacks
+        for name, table in (("kinetic_theory", KINETIC_THEORIES), ("radial_model", RADIAL_MODELS),
+                            ("frictional_model", FRICTIONAL_MODELS),
+                            ("frictional_viscosity", FRICTIONAL_VISCOSITIES)):
+            v = getattr(self, name)
+            if v not in table:
+                raise SceneError(f"{name} = {v!r}: choose one of {', '.join(table)}")
+        if self.wall_model not in WALL_MODELS:
+            raise SceneError(
+                f"wall_model = {self.wall_model!r}: choose one of {', '.join(WALL_MODELS)}"
+            )
         # what only the project's kinetic theory provides: (in use, what it is, how to turn it off)
         project_only = (
             (self.wall_friction_angle_deg > 0 and self.wall_model.startswith("JohnsonJackson"),
@@ -353,21 +364,11 @@ class Granular:
                 raise SceneError(f"{name} = {v}: must be in [0, 1]")
         if not 0.0 < self.e_wall <= 1.0:
             raise SceneError(f"e_wall = {self.e_wall}: must be in (0, 1]")
-        if self.wall_model not in WALL_MODELS:
-            raise SceneError(
-                f"wall_model = {self.wall_model!r}: choose one of {', '.join(WALL_MODELS)}"
-            )
         if self.wall_model == "JohnsonJacksonBalance" and self.e_wall >= 1.0:
             raise SceneError(
                 f"e_wall = {self.e_wall}: the Johnson-Jackson wall with the algebraic "
                 "granular temperature needs e_wall < 1 (no wall dissipation, no balance)"
             )
-        for name, table in (("kinetic_theory", KINETIC_THEORIES), ("radial_model", RADIAL_MODELS),
-                            ("frictional_model", FRICTIONAL_MODELS),
-                            ("frictional_viscosity", FRICTIONAL_VISCOSITIES)):
-            v = getattr(self, name)
-            if v not in table:
-                raise SceneError(f"{name} = {v!r}: choose one of {', '.join(table)}")
         if self.frictional_viscosity != "Schaeffer" and self.frictional_model != "JohnsonJacksonFrPhi":
             raise SceneError(
                 f"frictional_viscosity = {self.frictional_viscosity!r} needs frictional_model = "
@@ -612,6 +613,10 @@ class Numerics:
         for name in ("max_cell_over_Rs", "tube_cell_aspect", "max_co", "max_alpha_co", "max_dt_s",
                      "initial_dt_s"):
             _positive(name, getattr(self, name))
+        if self.initial_dt_s > self.max_dt_s:  # the solver would take no step it can keep
+            raise SceneError(f"initial_dt_s = {self.initial_dt_s:g} s: must not exceed max_dt_s = "
+                             f"{self.max_dt_s:g} s (the Courant limits shrink it from there; "
+                             "the default 1e-5 s)")
         if not isinstance(self.face_momentum, bool):
             raise SceneError(f"face_momentum = {self.face_momentum!r}: must be true or false")
         for name in ("n_outer", "n_corr", "n_alpha_subcycles"):
@@ -921,6 +926,7 @@ def parse_sets(items: list[str]) -> dict[str, dict]:
     sets: dict[str, dict] = {}
     for item in items:
         key, sep, text = item.partition("=")
+        key, text = key.strip(), text.strip()  # "run.end_time_s = 0.3" as a user may type it
         group, _, name = key.partition(".")
         if not sep or not name or group not in groups:
             raise SceneError(f"--set {item!r}: expected GROUP.FIELD=VALUE, GROUP one of "
