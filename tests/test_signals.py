@@ -95,7 +95,8 @@ def test_a_stopped_run_ends_its_solver_and_resumes_to_the_same_W(tmp_path, smoke
     assert abs(res["W_g_s"] - uninterrupted["W_g_s"]) <= max(2 * err_W, 1e-3 * res["W_g_s"])
 
 
-def test_a_stopped_sweep_ends_its_cases_and_their_solvers(tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_a_stopped_sweep_ends_its_cases_and_their_solvers(tmp_path, sig):
     work = tmp_path / "sweep"
     args = ["sweep", "--alpha", "90", "60", "--level", "smoke", "-j", "2", "--work", str(work),
             "--csv", str(tmp_path / "W_alpha.csv"), "--set", "run.end_time_s=0.3",
@@ -105,7 +106,7 @@ def test_a_stopped_sweep_ends_its_cases_and_their_solvers(tmp_path):
                             stderr=subprocess.PIPE, text=True)
     cases = [work / "alpha90_smoke", work / "alpha60_smoke"]
     wait_for(lambda: all((c / "0.1" / "U.particles").exists() for c in cases), proc)
-    err = stopped_cleanly(proc, signal.SIGTERM, work)
+    err = stopped_cleanly(proc, sig, work)
     assert "`hopperfoam sweep --resume --alpha 90 60" in err
     for c in cases:
         assert not lock_is_held(c)
