@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """A real one-node Slurm on this machine, for the tests: munged, slurmctld and slurmd
 of Debian's slurm-wlm and munge, each with its own key, socket, ports, spool and
 logs in a private folder, started and stopped by the test (nothing of the

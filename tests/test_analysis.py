@@ -1,10 +1,18 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 import math
 
 import numpy as np
 import pytest
 
-from hopperfoam.analysis import (batch_means, cumulative, mass_balance, mser_truncation,
-                                 steady_window, t95)
+from hopperfoam.analysis import (
+    batch_means,
+    cumulative,
+    mass_balance,
+    mser_truncation,
+    steady_window,
+    t95,
+)
 
 
 def irregular_times(t_end, dt_mean=1e-3, seed=0):
@@ -154,7 +162,7 @@ def test_correlation_time_of_an_ar1_rate_and_the_window_it_asks_for():
     """An AR(1) rate with coefficient phi per 5 ms bin has tau = bin (1/2 + phi/(1 - phi))
     (summed up to the first zero crossing, so a little less); a window shorter than
     window_taus x tau is not steady, a long enough one is."""
-    from hopperfoam.analysis import TAU_BIN_S, cumulative, correlation_time_s
+    from hopperfoam.analysis import TAU_BIN_S, correlation_time_s, cumulative
 
     rng = np.random.default_rng(3)
     phi, n = 0.9, 4000  # tau = 0.005 (0.5 + 9) = 47.5 ms

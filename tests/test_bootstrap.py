@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """tools/bootstrap's Python environment: made with Debian's /usr/bin/python3, so
 any user of the machine can run it (issue 28 item 7: one made with a python3
 under /root, mode 700, gave another user "Permission denied")."""

@@ -1,12 +1,13 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The project's kinetic-theory library inside the solver (tools/native/kineticTheory):
 a sheared box (tools/hopperfoam/box.py) against the formulas."""
 
-import dataclasses
 
 import numpy as np
 import pytest
-
 from conftest import needs_openfoam
+
 from hopperfoam import box, closures
 from hopperfoam.scene import Scene
 

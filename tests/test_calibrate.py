@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The calibration design (tools/hopperfoam/calibrate.py) on a stand-in for the
 solver: a smooth synthetic response W(params), phi_b(params)."""
 
@@ -56,7 +58,8 @@ def fake_runner(cases, jobs, out=None, resume=False):
         level = c.job.scene.numerics.level
         W, phi_b = response(_values(c), level)
         if c.R_m is not None:  # Beverloo with C = 0.6, k = 1.5 d, scaled to W(10 mm)
-            bev = lambda R: (2 * R - 1.5e-3) ** 2.5
+            def bev(R):
+                return (2 * R - 1.5e-3) ** 2.5
             W *= bev(c.R_m) / bev(0.010)
         c.path.mkdir(parents=True, exist_ok=True)
         (c.path / RESULTS_JSON).write_text(json.dumps(
@@ -69,7 +72,8 @@ def fake_runner(cases, jobs, out=None, resume=False):
 def test_the_surrogate_passes_through_the_screening_and_is_linear_between():
     params = [calibrate.PARAMETERS["phi_min"], calibrate.PARAMETERS["specularity"]]
     centre = {"phi_min": 0.52, "specularity": 0.1}
-    row = lambda stage, W, phi: {"stage": stage, "status": "done", "W_g_s": W, "phi_bulk": phi}
+    def row(stage, W, phi):
+        return {"stage": stage, "status": "done", "W_g_s": W, "phi_bulk": phi}
     screen = [row("screen centre", 134.0, 0.585), row("screen phi_min lo", 135.0, 0.58),
               row("screen phi_min hi", 130.0, 0.60), row("screen specularity lo", 133.0, 0.585),
               {"stage": "screen specularity hi", "status": "failed"},

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 import json
 import re
 from pathlib import Path
@@ -18,9 +20,9 @@ WALL_MODELS_DIR = CASE_TEMPLATE / "constant" / "wallModels"
 
 
 def template_files():
-    """The dictionaries of the template (not Allrun, not the wall and top fragments)."""
+    """The dictionaries of the template (not its scripts, not the wall and top fragments)."""
     return [p for p in CASE_TEMPLATE.rglob("*")
-            if p.is_file() and p.name != "Allrun" and p.parent not in FRAGMENT_DIRS]
+            if p.is_file() and p.name not in ("Allrun", "Allclean") and p.parent not in FRAGMENT_DIRS]
 
 
 FRAGMENT_DIRS = (WALL_MODELS_DIR, WALL_MODELS_DIR.parent / "particleTop")
@@ -89,7 +91,8 @@ def test_drag_none_is_an_empty_table():
 def test_fill_height_follows_geometry():
     s = Scene().with_overrides(geometry={"alpha_deg": 60})
     entries = {n: v for n, v, _ in scene_entries(s)}
-    assert float(entries["fillHeight"]) == pytest.approx(s.geometry.hopper_height_m + s.geometry.fill_head_m, rel=1e-5)
+    assert float(entries["fillHeight"]) == pytest.approx(
+        s.geometry.hopper_height_m + s.geometry.fill_head_m, rel=1e-5)
 
 
 def test_each_wall_model_defines_both_conditions():

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The Python closures (tools/hopperfoam/closures.py): derivatives against
 finite differences, continuity at the cut-offs, limits and published values."""
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Failures told apart from the end of the solver's log."""
 
 import pytest
@@ -78,7 +80,8 @@ def test_run_control_edits_seconds_apart_are_all_read_by_the_solver(tmp_path, sm
     with open(log, "w") as fh:
         proc = subprocess.Popen([foam.require("twoPhaseEulerFoam", env)], cwd=path, env=env,
                                 stdout=fh, stderr=subprocess.STDOUT)
-    rereads = lambda: log.read_text(errors="replace").count("Re-reading object controlDict")
+    def rereads():
+        return log.read_text(errors="replace").count("Re-reading object controlDict")
     try:
         _wait_for(lambda: log.read_text(errors="replace").count("\nTime = ") > 30, 60, "steps")
         run.set_courant(path, 0.05, 0.05)

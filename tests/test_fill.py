@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The initial fill in balance (no OpenFOAM needed for the profile)."""
 
 import numpy as np

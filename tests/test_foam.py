@@ -1,10 +1,12 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The OpenFOAM environment: which build and which allocator the commands run with."""
 
 import filecmp
 
 import pytest
-
 from conftest import needs_openfoam
+
 from hopperfoam import case, foam, run
 
 

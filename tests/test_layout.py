@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """layout owns the case folder's names: no other module writes one of them out."""
 
 import ast

@@ -1,8 +1,10 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 import json
 
 import pytest
-
 from conftest import needs_openfoam
+
 from hopperfoam import mesh
 from hopperfoam.mesh import PATCH_TYPES, parse_check_mesh
 

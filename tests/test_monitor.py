@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The run monitor on synthetic solver logs and fieldMinMax rows."""
 
 import math
@@ -8,7 +10,7 @@ LIMITS = Limits(phi_max=0.63)
 
 
 def step(t, dt, amin=0.0, amax=0.6, residual="1e-5"):
-    return [f"Courant Number mean: 0.01 max: 0.3", f"deltaT = {dt:g}", f"Time = {t:.8g}", "",
+    return ["Courant Number mean: 0.01 max: 0.3", f"deltaT = {dt:g}", f"Time = {t:.8g}", "",
             "PIMPLE: iteration 1",
             f"smoothSolver:  Solving for alpha.particles, Initial residual = {residual}, "
             "Final residual = 1e-10, No Iterations 2",

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The project's corrected OpenFOAM build (tools/build-native, tools/native/).
 
 Two regression tests for the __restrict__ aliasing defect, each run on the
@@ -12,8 +14,8 @@ import time
 
 import numpy as np
 import pytest
-
 from conftest import needs_openfoam
+
 from hopperfoam import REPO, case, foam, run
 from hopperfoam.checks import rotated_copy, rotation_about_y
 from hopperfoam.series import read_field

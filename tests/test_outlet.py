@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The outlet / centreline / bed analysis on synthetic fields with known answers."""
 
 import math
@@ -48,7 +50,8 @@ def self_similar_fields(scene, r, z):
     u = np.clip(1.0 - (r / width) ** 2, 0.0, None)
     v_axis = -math.sqrt(2 * G * R * GAMMA) * np.exp(-z / (4 * R))
     v_z = v_axis * u**A
-    phi = np.where(z < g.fill_m, PHI_C * u**B_EXP + (0.6 - PHI_C) * (1 - np.exp(-np.clip(z, 0, None) / R)), 0.0)
+    bed = PHI_C * u**B_EXP + (0.6 - PHI_C) * (1 - np.exp(-np.clip(z, 0, None) / R))
+    phi = np.where(z < g.fill_m, bed, 0.0)
     phi = np.where(r < width, phi, np.where(z < g.fill_m, 0.6, 0.0))
     v_r = S_R * r * np.exp(-(z / R) ** 2) * (r < width)
     return phi, v_z, v_r

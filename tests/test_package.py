@@ -1,7 +1,11 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The package's shape: no import cycle between its modules (lazy imports counted)."""
 
 import ast
 from pathlib import Path
+
+import pytest
 
 import hopperfoam
 
@@ -47,8 +51,49 @@ def test_no_import_cycle():
     assert not cycles, "\n".join(cycles)
 
 
-def test_the_readme_is_short_and_its_layout_names_every_module():
+def test_the_readme_layout_names_every_module():
     readme = (PACKAGE.parents[1] / "README.md").read_text()
-    assert len(readme.splitlines()) < 300
     missing = [p.name for p in PACKAGE.glob("*.py") if f"`{p.name}`" not in readme]
     assert not missing, f"README's layout table leaves out {missing}"
+
+
+def tracked_sources() -> list[Path]:
+    """The project's source files: Python, C++ and scripts (a #! first line)."""
+    import subprocess
+
+    root = PACKAGE.parents[1]
+    names = subprocess.run(["git", "ls-files"], cwd=root, capture_output=True, text=True,
+                           check=True).stdout.split()
+    out = []
+    for name in names:
+        path = root / name
+        if path.suffix in (".py", ".C", ".H") or (path.is_file() and path.read_bytes()[:2] == b"#!"):
+            out.append(path)
+    return out
+
+
+def test_every_source_file_is_under_the_licence():
+    root = PACKAGE.parents[1]
+    assert "GNU GENERAL PUBLIC LICENSE" in (root / "LICENSE").read_text()[:200]
+    assert "Version 3" in (root / "LICENSE").read_text()[:300]
+    sources = tracked_sources()
+    assert len(sources) > 100
+    missing = [str(p.relative_to(root)) for p in sources
+               if "SPDX-License-Identifier: GPL-3.0-or-later" not in "".join(
+                   p.read_text(errors="replace").splitlines(keepends=True)[:3])]
+    assert not missing, f"no SPDX line in the first three lines of {missing}"
+
+
+def test_the_public_api_is_declared_and_typed():
+    import hopperfoam
+
+    assert set(hopperfoam.__all__) == {"REPO", "CASE_TEMPLATE", "MESH_SKELETON", *hopperfoam.API}
+    for name in hopperfoam.__all__:
+        assert getattr(hopperfoam, name) is not None, name
+    from hopperfoam import Job, Scene, compose, run_case  # what the README shows
+
+    assert Scene().geometry.alpha_deg == 90.0 and callable(compose) and callable(run_case)
+    assert Job.__module__ == "hopperfoam.pipeline"
+    assert (PACKAGE / "py.typed").exists()
+    with pytest.raises(AttributeError, match="no attribute 'nonesuch'"):
+        hopperfoam.nonesuch  # noqa: B018

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """pipeline: one case from its scene to its results, in-process or in a process of its own."""
 
 from pathlib import Path
@@ -5,6 +7,9 @@ from pathlib import Path
 import pytest
 
 from hopperfoam.cli import main
+
+TRAILER = "x\n// " + "*" * 73 + " //\n"
+"""A field file's closing line (what run._written_whole looks for)."""
 
 
 def test_all_resumes_only_an_unfinished_run_of_the_same_scene(tmp_path):
@@ -18,11 +23,11 @@ def test_all_resumes_only_an_unfinished_run_of_the_same_scene(tmp_path):
     case = tmp_path / "c"
     assert not _resumable(case, scene)  # nothing there
     (case / "0").mkdir(parents=True)
-    (case / "0" / "U.particles").write_text("x\n// ************************************************************************* //\n")
+    (case / "0" / "U.particles").write_text(TRAILER)
     (case / SCENE_JSON).write_text(json.dumps(scene.to_dict()))
     assert not _resumable(case, scene)  # no time after 0 yet
     (case / "0.1").mkdir()
-    (case / "0.1" / "U.particles").write_text("x\n// ************************************************************************* //\n")
+    (case / "0.1" / "U.particles").write_text(TRAILER)
     assert _resumable(case, scene)
     other = scene.with_overrides(granular={"specularity": 0.2})
     assert not _resumable(case, other)  # another scene: start again

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Outlet/profile analysis (hopperfoam.profiles) on synthetic data with known answers."""
 
 import math
@@ -6,6 +8,7 @@ import numpy as np
 import pytest
 
 from hopperfoam.profiles import (
+    W_from_profiles_kg_s,
     centreline_gamma,
     classify_flow,
     eq7_W_kg_s,
@@ -15,7 +18,6 @@ from hopperfoam.profiles import (
     fit_mankoc,
     fit_self_similar,
     stagnant_mask,
-    W_from_profiles_kg_s,
 )
 
 G = 9.81

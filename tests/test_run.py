@@ -1,12 +1,14 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Smoke run of the real solver: flat silo, smoke mesh, short physical time."""
 
 import json
-import re
 import math
+import re
 
 import pytest
-
 from conftest import needs_openfoam
+
 from hopperfoam import run
 from hopperfoam.run import RunError, set_stop_at
 
@@ -447,7 +449,8 @@ def test_clean_removes_every_output_of_the_run_and_says_so(tmp_path, smoke_run, 
     capsys.readouterr()
     assert main(["clean", str(path)]) == 0
     said = capsys.readouterr().out
-    assert f"cleaned {path}: 4 time directories, " in said and "the mesh, 0.orig and the scene kept" in said
+    assert f"cleaned {path}: 4 time directories, " in said
+    assert "the mesh, 0.orig and the scene kept" in said
     assert [f for f in RUN_OUTPUTS if (path / f).exists()] == []
     assert [d for d in RUN_OUTPUT_DIRS if (path / d).exists()] == []
     assert run.time_dirs(path) == []

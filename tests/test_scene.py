@@ -1,10 +1,21 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 import math
 
 import numpy as np
 import pytest
 
-from hopperfoam.scene import (LEVELS, Geometry, Granular, Material, Numerics, RunControl, Scene,
-                              SceneError, chialvo_sundaresan_e_eff)
+from hopperfoam.scene import (
+    LEVELS,
+    Geometry,
+    Granular,
+    Material,
+    Numerics,
+    RunControl,
+    Scene,
+    SceneError,
+    chialvo_sundaresan_e_eff,
+)
 
 
 @pytest.mark.parametrize("alpha", [9.99, 90.01, -5, float("nan")])

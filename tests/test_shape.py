@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The hopper shape (issue 19): the conical hopper's profile, volumes, mesh, orifice
 integrals and laws, and how records name their shape."""
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """A stop signal through real processes (issue 28, item 1): SIGTERM and SIGINT to
 `hopperfoam run` and to a sweep driver leave no solver or case process alive,
 keep the case's lock until they are gone, record the run as interrupted, say how
@@ -14,8 +16,8 @@ import time
 from pathlib import Path
 
 import pytest
-
 from conftest import needs_openfoam
+
 from hopperfoam import case, lock, report
 
 pytestmark = [needs_openfoam, pytest.mark.solver]

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Sweeps as Slurm job arrays: the batch script, and a two-angle smoke sweep through
 a real Slurm (Debian's slurm-wlm and munge, started on this machine by the test;
 no mock of sbatch).  CI installs Slurm and sets HOPPERFOAM_REQUIRE_SLURM=1, so
@@ -10,11 +12,11 @@ import subprocess
 import time
 
 import pytest
-
 from conftest import needs_openfoam
+from local_slurm import LocalSlurm, missing
+
 from hopperfoam import slurm
 from hopperfoam.cli import main
-from local_slurm import LocalSlurm, missing
 
 SHORT = ["--set", "run.end_time_s=0.3", "--set", "run.write_interval_s=0.1",
          "--set", "run.stop_when_steady=false", "--set", "run.steady_min_window_s=0.1"]

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """hopperfoam.stop: the stop signal's exception, the resume line, and the two ways
 a child never outlives what started it (stop.end, PR_SET_PDEATHSIG)."""
 

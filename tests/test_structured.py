@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The structured profile mesh (no OpenFOAM needed): sizes, nesting, topology."""
 
 import math

@@ -1,10 +1,12 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 import csv
 import io
 import math
 
 import pytest
-
 from conftest import needs_openfoam
+
 from hopperfoam import sweep
 from hopperfoam.scene import Layers
 

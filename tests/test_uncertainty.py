@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The error columns (tools/hopperfoam/uncertainty.py): which ladder rows belong to
 a scene's model, the GCI of its level, the neighbours' GCI between ladder angles,
 and the wall-friction band."""

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """validation/air.py: the air's force fraction, the owner list it reads patch
 cells from, and Wen-Yu's minimum fluidisation velocity."""
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """validation/performance.py: its levers are valid scenes, the stop-rule replay
 and the table (fake runs)."""
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The validation scripts' cases: the scene each builds through scene.compose
 (issue 19: no CLI strings), with the 6 significant digits their scenes always had."""
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """validation/sensitivity.py: the sets it runs and the table it makes (fake results)."""
 
 import importlib.util

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """validation/spread.py: the level change, the wall's spread and the band (fake tables)."""
 
 import csv

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """validation/wall_band.py: the band from a fake work folder, and that
 hopperfoam.uncertainty finds it for the scene at either end of the band."""
 

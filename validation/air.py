@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The interstitial air at and above the orifice (issue 27, item 4).
 
 For each finished case given: the air's pressure field, the gas-solid slip and

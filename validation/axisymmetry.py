@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Full 3D against the wedge (issues 4 and 20): the same scene as a 5 deg wedge
 (1 core) and in full 3D (2 cores), at 30, 60 and 90 deg, smoke level, 0.6 s of
 discharge without the steady stop; plus the wedge at other wedge angles (2.5 and

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """What a cell-step costs against the number of cells (issue 17).
 
 The flat silo (90 deg) from the fill, the same short stretch of simulated time at

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The mesh ladder of every closure tried for issue 27, side by side.
 
 Reads the ladders validation/grid_convergence.py wrote (one CSV per closure,
@@ -12,7 +14,6 @@ its coarsest rung in the plot.  Nothing is run.
 from __future__ import annotations
 
 import csv
-import math
 import sys
 from pathlib import Path
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Error against run time: a ladder of mesh levels and Courant limits per angle.
 
 For each angle: coarse, medium and fine meshes (the cell size at the orifice

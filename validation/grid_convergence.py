@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The mesh study (issue 26): W on a ladder of structured meshes per angle.
 
 Each level refines every cell by sqrt 2 (hopperfoam.structured: the cell size is

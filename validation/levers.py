@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The lever of a setting on W: named variants of a case against the case itself.
 
 Issue 26's checks are levers of this kind: a mesh parameter that leaves the

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Mesh quality at every angle and level, wedge and full 3D (issue 4).
 
 For each (alpha, level, wedge | 3D): cells, checkMesh verdict and failed

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The model form (issue 16): each root-cause change alone and all together.
 
 The pre-issue-16 model ("before": the wall-balance Theta in the Johnson-Jackson

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Built-in (v1912) against the project's kinetic-theory models (issue 7), side by side.
 
 The flat silo (90 deg) and a steep hopper (30 deg), each with

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """MPI scaling: a case on 1 and on 2 ranks (issue 20).
 
 The flat silo from the fill, the same stretch of simulated time, no steady stop,

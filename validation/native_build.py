@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Benchmark for the corrected build (issue 3): the flat silo at coarse level,
 
 1. partialSlip walls, Debian's stock binary   (the vertical slice's baseline)
@@ -40,7 +42,8 @@ RUNS = [
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--level", default="coarse")
     ap.add_argument("--work", type=Path, default=Path("runs/native_build"))
     args = ap.parse_args()
@@ -91,7 +94,8 @@ def write_markdown(rows: list[dict], args) -> None:
         f"Made by `.venv/bin/python validation/native_build.py --level {args.level}` "
         f"(commit {rows[0]['commit']}); one core per run.",
         "",
-        "| run | build | walls | rotation | W (g/s) | steady window (s) | mass balance | cells | steps | wall time (s) |",
+        "| run | build | walls | rotation | W (g/s) | steady window (s) | mass balance | cells | "
+        "steps | wall time (s) |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
@@ -110,9 +114,12 @@ def write_markdown(rows: list[dict], args) -> None:
 
     lines += [
         "",
-        f"- project vs stock build, axis-aligned mesh: {diff('flat_partialSlip_native', 'flat_partialSlip_stock')}",
-        f"- rotated by 30 deg vs unrotated (project build): {diff('rotated30_JohnsonJackson_native', 'flat_JohnsonJackson_native')}",
-        f"- Johnson-Jackson vs partialSlip walls (project build): {diff('flat_JohnsonJackson_native', 'flat_partialSlip_native')}",
+        "- project vs stock build, axis-aligned mesh: "
+        f"{diff('flat_partialSlip_native', 'flat_partialSlip_stock')}",
+        "- rotated by 30 deg vs unrotated (project build): "
+        f"{diff('rotated30_JohnsonJackson_native', 'flat_JohnsonJackson_native')}",
+        "- Johnson-Jackson vs partialSlip walls (project build): "
+        f"{diff('flat_JohnsonJackson_native', 'flat_partialSlip_native')}",
         "",
         "W(t) of all four: `native_build.png`.",
     ]

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """What a case costs, and each lever on it, against the same baseline (issue 17).
 
 Every lever is a scene variant run at the default level at 10, 30, 60 and 90 deg

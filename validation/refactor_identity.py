@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Are the numbers of a tree the same as another tree's?  (issue 19: physics and
 numbers must not change under a refactor.)
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Which knob the angle dependence hangs on (issue 8): W(alpha)/W90 at 30 and 60 deg
 with each calibrated parameter moved to either end of its range.
 

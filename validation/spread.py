@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """What the blind prediction is worth (issue 8): W(alpha)/W90 at every angle, the
 calibrated set at fine (the prediction), the same set at medium (its level change)
 and, at medium, the wall at the other end of its specularity range (the spread the

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Does the start erupt?  The first 0.3 s of the fill, open top, per fill.
 
 For the homogeneous fill (phi_0 = 0.60 everywhere, the start before issue 26)

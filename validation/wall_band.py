@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The input band of W over the measured wall friction (issue 27, item 7).
 
 Seed 000 Table I measures glass beads on Lucite at 15.3 deg and on aluminium at

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Mass flow rate, its steady window and uncertainty, and the solids mass balance.
 
 Plain functions over numpy arrays (the time series the function objects of

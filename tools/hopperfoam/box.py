@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Box checks of the kinetic-theory closures against their formulas.
 
 A column of cells along y, periodic in x and y, with one solid fraction per

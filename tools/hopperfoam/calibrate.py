@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Calibration on the flat silo, then every hopper angle blind (seed 002's protocol).
 
 Only parameters the literature leaves open for this material and model are

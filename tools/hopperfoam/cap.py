@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Where the particle viscosity sits at its cap maxNut, and how fast that material moves.
 
 The frictional (Schaeffer) viscosity sin(phi_f) p_f/(rho gammaDot) grows without

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """A twoPhaseEulerFoam case directory from the one template in cases/silo.
 
 The template dictionaries are plain OpenFOAM files that ``#include``
@@ -194,7 +196,8 @@ def write(scene: Scene, out: Path) -> mesh.MeshReport:
     try:
         for part in (ORIG_DIR, CONSTANT_DIR, SYSTEM_DIR):
             shutil.copytree(CASE_TEMPLATE / part, out / part)
-        shutil.copy(CASE_TEMPLATE / "Allrun", out / "Allrun")
+        for script in ("Allrun", "Allclean"):  # the case's own recipe, as a tutorial has
+            shutil.copy(CASE_TEMPLATE / script, out / script)
         (out / CONSTANT_DIR / SCENE_DICT).write_text(scene_dict_text(scene))
         (out / SCENE_JSON).write_text(json.dumps(scene.to_dict(), indent=2) + "\n")
         (out / f"{out.name}.foam").touch()  # ParaView opens the case through this file

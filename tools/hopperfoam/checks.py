@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Verification cases that test the numerics, not the physics.
 
 ``rotated_copy``: the same case with mesh and gravity rotated by an angle

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The ``hopperfoam`` command line: parsing only.  Each subcommand's options become
 the arguments of one module function (pipeline.run_case, sweep.run, calibrate.command,
 stability.suite, ...); a scene's options become scene.Layers."""

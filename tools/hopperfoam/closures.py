@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The kinetic-theory closures as plain functions over arrays, in SI units.
 
 Python counterparts of the models the solver runs (v1912's and the project's

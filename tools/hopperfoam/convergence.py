@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Grid convergence of a scalar answer over systematically refined meshes.
 
 Celik, Ghia, Roache, Freitas, Coleman & Raad (2008), "Procedure for estimation

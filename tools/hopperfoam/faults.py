@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """What made a solver run fail, from the end of its log: which failures a smaller
 time step can cure and which it cannot.
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The initial fill: at rest and in balance (issue 26), or homogeneous.
 
 "balanced" (the default): the solid fraction phi(z) of the fill is the one at

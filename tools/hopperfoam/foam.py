@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Running OpenFOAM commands: the project's corrected build, the environment, logs.
 
 Debian's OpenFOAM v1912 ships binaries in /usr/bin and its etc/ tree in

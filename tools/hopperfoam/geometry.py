@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The silo profile in the (r, z) half-plane: corner points, blocks, grading.
 
 Plain functions over a :class:`~hopperfoam.scene.Geometry`; no gmsh here, so

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Classical discharge laws (seed 002; shared/reference/README.md), plain functions.
 
 Angles in degrees from the vertical (90 = flat bottom).  Each law holds for one

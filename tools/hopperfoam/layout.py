@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """What a case folder holds, by name: the one place the file names of a case and
 the names of its function objects are written (the function objects themselves
 are in cases/silo/system/controlDict).  Every module reads them here."""

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """One process owns a case folder at a time: an advisory lock beside the folder.
 
 `hopperfoam case`, `all`, `run`, `analyze` and `clean` take it (the CLI, once per

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The mesh of the silo with the gmsh Python API, made from the hopper shape's
 profile the way the shape says (:attr:`hopperfoam.shape.HopperShape.mesh_recipe`).
 

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Watch a running solver; stop it early when it diverges, and say why.
 
 Every run (``hopperfoam run``) feeds the solver log and the fieldMinMax rows

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The flat silo against the orifice size (seed 002, section 3): Beverloo, Mankoc, gamma(R).
 
 Rows over the cases of a sweep with several outlet radii (``hopperfoam sweep

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The flow near and above the orifice of a finished run (seed 002, sections 1.1 and 4).
 
 From the steady-window means of phi and U (:mod:`hopperfoam.sampling`):

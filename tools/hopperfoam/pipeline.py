@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """One case from its scene to its results: write the case, run it, analyse it.
 
 :func:`run_case` is what ``hopperfoam all`` does in-process, and what sweep,

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Outlet and profile analysis of seed 002 ("The role of the hopper angle in silos").
 
 Plain functions over numpy arrays (no OpenFOAM, no file I/O).  z is measured up

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Reading the JSON and TOML records a case folder or the project keeps
 (scene.json, run.json, results.json, verdict.json, mesh.json, calibration
 TOML): a damaged file is named with the fix, never a traceback."""

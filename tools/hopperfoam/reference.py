@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The measurements the model is judged against, in one place (seed 002 and
 shared/reference): each value with its error and where it comes from."""
 

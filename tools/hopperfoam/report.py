@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Results of a finished run: results.json, W(t) as CSV and PNG, a printed summary.
 
 Reads the case's time series (:mod:`hopperfoam.series`), applies the rules of

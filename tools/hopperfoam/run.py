@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Run a case: restore 0/, set the fill, run the solver with progress and a steady stop.
 
 The solver runs in the background with its output in log.twoPhaseEulerFoam.
@@ -247,9 +249,9 @@ def solve(case: Path, solver: str = "twoPhaseEulerFoam", poll_s: float = 2.0,
         try:
             status, reason, summary = _attempt(case, command, env, rc, to_full, t_wall0, poll_s,
                                                report_s, out, co, calm_until, mon)
-        except stop.Stopped as stopped:  # the solver has ended: say where the run stands
+        except stop.Stopped as signalled:  # the solver has ended: say where the run stands
             summary = series.log_summary(log.read_text(errors="replace"))
-            RunRecord("interrupted", f"{stopped} at t = {summary.sim_time_s:g} s", exe,
+            RunRecord("interrupted", f"{signalled} at t = {summary.sim_time_s:g} s", exe,
                       foam.build_name(), time.monotonic() - t_wall0, summary.sim_time_s,
                       steps_done + summary.time_steps, retries,
                       cpu_time_s=cpu_done + summary.execution_time_s * rc.n_procs,

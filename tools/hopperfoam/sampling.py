@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Time-averaged fields of a finished run, sampled anywhere in the (r, z) plane.
 
 Averages are OpenFOAM's: the ``intervalMeans`` fieldAverage function object

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """One typed description of a silo-discharge scene.
 
 Every physical quantity carries its unit in its name (``R_m``, ``rho_p_kg_m3``).

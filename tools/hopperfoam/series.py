@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Reading what a run leaves behind: function-object time series and the solver log.
 
 The function objects of cases/silo/system/controlDict write one ``.dat`` file

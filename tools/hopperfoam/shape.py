@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The hopper's shape, one concept (issue 19).
 
 Whatever depends on the form of the hopper asks its :class:`HopperShape`:

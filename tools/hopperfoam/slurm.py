@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """Cases as one Slurm job array: a sweep, calibration or stability suite on a cluster.
 
 Each case is one task of an ``sbatch --array`` job: the task runs the case's job

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The stability suite: stiff and extreme cases, their verdicts, and what makes them run.
 
 Each case is the default scene with a few fields changed.  It runs at the

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """A stop signal ends a hopperfoam command cleanly, with everything it started.
 
 SIGTERM (``kill``, a batch system cancelling a job or at its time limit), SIGINT

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The structured profile mesh (issue 26): quad blocks of the silo's (r, z)
 profile whose every cell is the level's orifice cell size h times a function of
 position that does not depend on the level.

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """A sweep over hopper angles: one case per angle, each in its own process
 (pipeline.start: a crash of one angle cannot take the others down), at most
 ``jobs`` at once, with a status line per case; then W(alpha)/W90 against
@@ -266,7 +268,7 @@ def check_one_series(cases: list[Case], by: str, work: Path) -> None:
                              "give a folder of flat-silo cases (`sweep --R ...`), or --by alpha")
         key, name = (lambda c: c.R_m), "R = {:g} m"
     else:
-        radii = sorted({c.R_m for c in cases})
+        radii = sorted({c.R_m for c in cases if c.R_m is not None})
         if len(radii) > 1:
             raise SceneError(f"report of {work}: cases of {len(radii)} orifice radii "
                              f"({', '.join(f'{R:g}' for R in radii)} m): W(alpha)/W90 needs one; "

@@ -1,3 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
 """The uncertainty a user sees beside W (issue 27, item 7), split as ASME V&V 20
 (2009) splits a validation uncertainty:
 

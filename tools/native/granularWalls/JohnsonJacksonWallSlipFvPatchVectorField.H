@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Copyright (C) 2026 the hopperfoam authors; links OpenFOAM (GPL-3.0), written from the equations.
 /*---------------------------------------------------------------------------*\
   hopperfoam: Johnson-Jackson (1987) particle slip at a wall.
 

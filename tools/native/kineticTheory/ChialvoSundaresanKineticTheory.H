@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Copyright (C) 2026 the hopperfoam authors; links OpenFOAM (GPL-3.0), written from the equations.
 /*---------------------------------------------------------------------------*\
   hopperfoam: kinetic theory of granular flow with Chialvo and Sundaresan's
   effective restitution in the collisional dissipation only (Phys. Fluids 25,

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Copyright (C) 2026 the hopperfoam authors; links OpenFOAM (GPL-3.0), written from the equations.
 /*---------------------------------------------------------------------------*\
   hopperfoam: Chialvo and Sundaresan's radial distribution function near
   jamming (Phys. Fluids 25, 070603, 2013):

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Copyright (C) 2026 the hopperfoam authors; links OpenFOAM (GPL-3.0), written from the equations.
 /*---------------------------------------------------------------------------*\
   hopperfoam: Johnson-Jackson frictional pressure with Fr proportional to the
   solid fraction (seed 002, Eq. 9), and a frictional viscosity that divides by

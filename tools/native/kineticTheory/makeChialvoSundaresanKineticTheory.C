@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Copyright (C) 2026 the hopperfoam authors; links OpenFOAM (GPL-3.0), written from the equations.
 /*---------------------------------------------------------------------------*\
   hopperfoam: adds ChialvoSundaresanKineticTheory to twoPhaseEulerFoam's
   table of phase RAS models (libphaseCompressibleTurbulenceModels); the type

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Copyright (C) 2026 the hopperfoam authors; links OpenFOAM (GPL-3.0), written from the equations.
 /*---------------------------------------------------------------------------*\
   hopperfoam: evaluate the Johnson-Jackson wall conditions on a case and dump
   their inputs and outputs, face by face, for a test to check against the
