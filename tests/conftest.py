@@ -36,3 +36,14 @@ def smoke_run(tmp_path_factory, smoke_scene):
     case.write(scene, path)
     record = run.run(path)
     return path, record, report.analyze(path)
+
+
+def steady_exit(work) -> int:
+    """The exit code a sweep or report of ``work`` must give: 0 if every case's W
+    is steady, else 1 (a short smoke run often is not: no W, issue 28)."""
+    import json
+    from pathlib import Path
+
+    results = [json.loads(p.read_text()) for p in Path(work).glob("*/results.json")]
+    assert results, f"no results.json under {work}"
+    return 0 if all(r.get("steady") for r in results) else 1

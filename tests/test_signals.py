@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import needs_openfoam
+from conftest import needs_openfoam, steady_exit
 
 from hopperfoam import case, lock, report
 
@@ -115,7 +115,7 @@ def test_a_stopped_sweep_ends_its_cases_and_their_solvers(tmp_path, sig):
         assert json.loads((c / "run.json").read_text())["status"] == "interrupted"
     done = subprocess.run([HOPPERFOAM, "sweep", "--resume", *args[1:]], capture_output=True,
                           text=True, timeout=900)
-    assert done.returncode == 0, done.stdout[-2000:] + done.stderr
+    assert done.returncode == steady_exit(work), done.stdout[-2000:] + done.stderr
     for c in cases:
         assert json.loads((c / "run.json").read_text())["status"] == "endTime"
         assert json.loads((c / "run.json").read_text())["resumed_from_s"]

@@ -12,7 +12,7 @@ import subprocess
 import time
 
 import pytest
-from conftest import needs_openfoam
+from conftest import needs_openfoam, steady_exit
 from local_slurm import LocalSlurm, missing
 
 from hopperfoam import slurm
@@ -65,8 +65,9 @@ def cluster(tmp_path_factory):
 def test_a_two_angle_sweep_through_a_real_slurm(cluster, tmp_path, monkeypatch, capsys):
     monkeypatch.setenv("SLURM_CONF", str(cluster.conf))
     work, table = tmp_path / "work", tmp_path / "W_alpha.csv"
-    assert main(["sweep", "--scheduler", "slurm", "--alpha", "30", "90", "--level", "smoke",
-                 "--work", str(work), "--csv", str(table), *SHORT]) == 0
+    code = main(["sweep", "--scheduler", "slurm", "--alpha", "30", "90", "--level", "smoke",
+                 "--work", str(work), "--csv", str(table), *SHORT])
+    assert code == steady_exit(work)
     out = capsys.readouterr().out
     assert "Slurm job " in out and "2 task(s) of 1 CPU(s)" in out and "2/2 cases done" in out
     rows = {float(r["alpha_deg"]): r for r in csv.DictReader(open(table))}
@@ -78,10 +79,10 @@ def test_a_two_angle_sweep_through_a_real_slurm(cluster, tmp_path, monkeypatch, 
         assert "Slurm job" in (work / f"{name}.log").read_text().splitlines()[0]
     assert list((work / "slurm").glob("*_0.out")) and list((work / "slurm").glob("array-*.sh"))
     # the report reads what the tasks wrote, as it does for a local sweep
-    assert main(["report", str(work), "--csv", str(tmp_path / "again.csv")]) == 0
+    assert main(["report", str(work), "--csv", str(tmp_path / "again.csv")]) == steady_exit(work)
     # --resume keeps the finished cases without submitting anything
     assert main(["sweep", "--scheduler", "slurm", "--resume", "--alpha", "30", "90", "--level",
-                 "smoke", "--work", str(work), "--csv", str(table), *SHORT]) == 0
+                 "smoke", "--work", str(work), "--csv", str(table), *SHORT]) == steady_exit(work)
     again = capsys.readouterr().out
     assert again.count("a finished run of this scene: kept") == 2 and "Slurm job" not in again
 
@@ -107,7 +108,7 @@ def test_an_array_not_waited_for_is_gathered_by_report(cluster, tmp_path, monkey
         (work / "alpha90_smoke.log").read_text()[-3000:]
     assert json.loads((work / "alpha90_smoke" / "run.json").read_text())["status"] == "endTime"
     assert list((work / "alpha90_smoke").glob("processor1"))  # it ran on two ranks
-    assert main(["report", str(work), "--csv", str(tmp_path / "W_alpha.csv")]) == 0
+    assert main(["report", str(work), "--csv", str(tmp_path / "W_alpha.csv")]) == steady_exit(work)
     squeue = subprocess.run(["squeue", "-h"], capture_output=True, text=True,
                             env=cluster.env())
     assert squeue.returncode == 0 and not squeue.stdout.strip()
