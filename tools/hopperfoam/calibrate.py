@@ -30,8 +30,9 @@ and deliberate, not a grid:
 4. a check, not a fit: the chosen set at R = 6, 8, 12 and 15 mm, against
    Beverloo (k of order 1-2 d) and gamma(R) (seed 002: ~1.2);
 5. the chosen set, the objective and every run behind them go to
-   ``validation/calibrated.toml``, a named parameter set: ``hopperfoam sweep``
-   (and case/all) apply it when given ``--calibration validation/calibrated.toml``;
+   ``<work>/calibrated.toml`` (``--out validation/calibrated.toml``: the project's), a
+   named parameter set: ``hopperfoam sweep`` (and case/all) apply it when given
+   ``--calibration FILE``;
    without it they run the defaults of scene.py (scene.compose: one layering).
 
 Each run is a flat-silo
@@ -619,7 +620,7 @@ def write_toml(record: dict, path: Path, command: str, commit: str) -> None:
         "# fixed on the flat silo (alpha 90 deg, R 10 mm) against seed 002's W90 (the bulk",
         "# solid fraction as weighted in J), then used unchanged at every angle "
         "(`hopperfoam sweep",
-        "# --calibration validation/calibrated.toml` applies [granular]; without it, the defaults).",
+        f"# --calibration {path}` applies [granular]; without it, the defaults).",
         "",
         "[calibration]",
         f"calibrated = {_toml_value(record.get('calibrated', True))}",

@@ -188,15 +188,15 @@ def _add_suites(sub) -> None:
                    choices=stability.NAMES, help="some of the cases (default: all)")
     p.add_argument("-j", "--jobs", type=int, default=None, help="cases at once (default: cores)")
     p.add_argument("--work", type=Path, default=Path("runs/stability"), help="where the cases go")
-    p.add_argument("--csv", type=Path, default=Path("validation/stability.csv"), help="the table")
+    p.add_argument("--csv", type=Path, default=None, help="the table (WORK/stability.csv)")
     _scheduler_args(p)
     p.set_defaults(func=lambda a: stability.suite(a.level, a.end_time, a.work, sweep.jobs_of(
-        a.jobs), a.cases, a.csv, _command(), slurm=_slurm(a)))
+        a.jobs), a.cases, a.csv or a.work / "stability.csv", _command(), slurm=_slurm(a)))
     p = sub.add_parser("box", help="the solver's kinetic-theory closures against their formulas")
     p.add_argument("--work", type=Path, default=Path("runs/box"), help="where the boxes go")
-    p.add_argument("--md", type=Path, default=Path("validation/models_box.md"), help="the report")
+    p.add_argument("--md", type=Path, default=None, help="the report (WORK/models_box.md)")
     p.add_argument("--gamma-dot", type=float, default=10.0, metavar="1/S", help="shear rate (10)")
-    p.set_defaults(func=lambda a: box.command(a.work, a.md, a.gamma_dot))
+    p.set_defaults(func=lambda a: box.command(a.work, a.md or a.work / "models_box.md", a.gamma_dot))
     p = sub.add_parser("env", help="print the shell exports under which twoPhaseEulerFoam is "
                        "the project's corrected build: eval \"$(hopperfoam env)\"")
     p.add_argument("--build", choices=foam.BUILDS, default="native", help="native (default): "
@@ -220,11 +220,11 @@ def _add_calibrate(sub) -> None:
                    choices=list(calibrate.SWITCHES), help="two-valued choices to screen as well")
     p.add_argument("-j", "--jobs", type=int, default=None, help="runs at once (default: cores)")
     p.add_argument("--work", type=Path, default=Path("runs/calibrate"), help="where the runs go")
-    p.add_argument("--out", type=Path, default=Path("validation/calibrated.toml"), help="the set")
+    p.add_argument("--out", type=Path, default=None, help="the set (WORK/calibrated.toml)")
     _scheduler_args(p)
     p.set_defaults(func=lambda a: calibrate.command(
         a.work, a.level, a.parameters, sweep.jobs_of(a.jobs), a.screen_level, tuple(a.switches),
-        tuple(a.check_R), a.out, _command(), slurm=_slurm(a)))
+        tuple(a.check_R), a.out or a.work / "calibrated.toml", _command(), slurm=_slurm(a)))
 
 
 def _scheduler_args(p, can_return: bool = False) -> None:
