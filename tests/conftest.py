@@ -47,3 +47,12 @@ def steady_exit(work) -> int:
     results = [json.loads(p.read_text()) for p in Path(work).glob("*/results.json")]
     assert results, f"no results.json under {work}"
     return 0 if all(r.get("steady") for r in results) else 1
+
+
+def pytest_collection_modifyitems(items):
+    """A test that needs OpenFOAM is a solver test: `pytest -m "not solver"` is the
+    fast tier that runs without it (issue 30)."""
+    for item in items:
+        if any(m.name == "skipif" and str(m.kwargs.get("reason", "")).startswith("OpenFOAM")
+               for m in item.iter_markers()):
+            item.add_marker(pytest.mark.solver)

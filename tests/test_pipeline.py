@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+from hopperfoam import batch
 from hopperfoam.cli import main
 
 TRAILER = "x\n// " + "*" * 73 + " //\n"
@@ -112,16 +113,15 @@ def test_a_job_round_trips_through_its_json(tmp_path):
 def test_a_case_process_that_fails_says_why_in_one_line(tmp_path):
     """A case's own process (python -m hopperfoam.pipeline JOB) ends a failure in one
     line the sweep shows: here a folder that is not a case, without force."""
-    from hopperfoam import sweep
     from hopperfoam.pipeline import Job, job_path
     from hopperfoam.scene import compose
 
     scene, parameters = compose(options={"numerics": {"level": "smoke"}})
-    c = sweep.case_of(tmp_path, "c", scene, parameters)
+    c = batch.case_of(tmp_path, "c", scene, parameters)
     c.path.mkdir()
     (c.path / "something").write_text("not a case")
     c.job = Job(scene, c.path, parameters, force=False)
-    sweep.run_cases([c], out=open("/dev/null", "w"))
+    batch.run_cases([c], out=open("/dev/null", "w"))
     assert c.status == "failed" and c.proc.returncode == 2
     assert c.reason.startswith("hopperfoam all: error: ") and "exists" in c.reason
     assert Job.from_dict(__import__("json").loads(job_path(c.path).read_text())).scene == scene

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from hopperfoam import laws, profiles, shape
+from hopperfoam import batch, laws, profiles, shape
 from hopperfoam.scene import Geometry
 from hopperfoam.shape import ConicalHopper, MeshRecipe, shape_class, shape_of
 
@@ -114,7 +114,7 @@ def test_a_sweep_table_asks_the_shape_of_its_records(tmp_path):
     def case(alpha, W, **extra):
         results = {"alpha_deg": alpha, "W_g_s": W, "W_err_g_s": 1.0, "steady": True,
                    "commit": "x", **extra}
-        return sweep.Case(alpha, tmp_path / f"a{alpha:g}", tmp_path / f"a{alpha:g}.log",
+        return batch.Case(alpha, tmp_path / f"a{alpha:g}", tmp_path / f"a{alpha:g}.log",
                           status="done", results=results)
 
     old = sweep.table([case(90.0, 150.0), case(30.0, 160.0)])  # records before issue 19

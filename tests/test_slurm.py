@@ -15,7 +15,7 @@ import pytest
 from conftest import needs_openfoam, steady_exit
 from local_slurm import LocalSlurm, missing
 
-from hopperfoam import slurm
+from hopperfoam import batch, slurm
 from hopperfoam.cli import main
 
 SHORT = ["--set", "run.end_time_s=0.3", "--set", "run.write_interval_s=0.1",
@@ -130,7 +130,7 @@ def test_the_stability_suite_through_a_real_slurm(cluster, tmp_path, monkeypatch
 
 def test_calibrate_sends_every_stage_to_slurm_and_waits(monkeypatch, tmp_path):
     """calibrate's stages need each other: its runner is run_cases on Slurm, waited for."""
-    from hopperfoam import calibrate, sweep
+    from hopperfoam import calibrate
 
     seen = {}
 
@@ -143,23 +143,22 @@ def test_calibrate_sends_every_stage_to_slurm_and_waits(monkeypatch, tmp_path):
                              "test", out=open(os.devnull, "w"),
                              slurm=slurm.Slurm(wait=False, partition="p")) == 1
     runner = seen["runner"]
-    assert runner.func is sweep.run_cases
+    assert runner.func is batch.run_cases
     assert runner.keywords["slurm"] == slurm.Slurm(wait=True, partition="p")
 
 
 def test_a_failing_task_is_told_apart_in_one_line(cluster, tmp_path, monkeypatch):
     """A case that fails inside its task (a folder that is not a case, no --force)
     shows its one-line error, as the local runner does; its exit code is kept."""
-    from hopperfoam import sweep
     from hopperfoam.pipeline import Job
     from hopperfoam.scene import compose
 
     monkeypatch.setenv("SLURM_CONF", str(cluster.conf))
     scene, parameters = compose(options={"numerics": {"level": "smoke"}})
-    c = sweep.case_of(tmp_path, "c", scene, parameters)
+    c = batch.case_of(tmp_path, "c", scene, parameters)
     c.path.mkdir()
     (c.path / "something").write_text("not a case")
     c.job = Job(scene, c.path, parameters, force=False)
-    sweep.run_cases([c], out=open(os.devnull, "w"), slurm=slurm.Slurm(poll_s=0.5))
+    batch.run_cases([c], out=open(os.devnull, "w"), slurm=slurm.Slurm(poll_s=0.5))
     assert c.status == "failed" and c.reason.startswith("hopperfoam all: error: "), c.reason
     assert (tmp_path / "c.exit").read_text().strip() == "2"

@@ -7,7 +7,7 @@ import math
 import pytest
 from conftest import needs_openfoam
 
-from hopperfoam import sweep
+from hopperfoam import batch, sweep
 from hopperfoam.scene import Layers
 
 SHORT = {"run": {"end_time_s": 0.2, "write_interval_s": 0.1, "stop_when_steady": False,
@@ -24,9 +24,9 @@ def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
     for a in (30, 90):
         scene, parameters = layers.compose(geometry={"alpha_deg": a})
         env = {"HOPPERFOAM_BUILD": "broken"} if a == 30 else {}
-        cases.append(sweep.case_of(tmp_path / "work", sweep.case_name(a, "smoke"), scene,
+        cases.append(batch.case_of(tmp_path / "work", sweep.case_name(a, "smoke"), scene,
                                    parameters, env=env))
-    cases = sweep.run_cases(cases, jobs=2, report_s=1e9, out=out)
+    cases = batch.run_cases(cases, jobs=2, report_s=1e9, out=out)
     by = {c.alpha_deg: c for c in cases}
     assert by[90].status == "done" and by[90].results["W_kg_s"] > 0
     assert by[30].status == "failed"
@@ -62,13 +62,13 @@ def test_a_case_of_a_scene_and_unfinished(tmp_path):
     from hopperfoam.scene import compose
 
     scene, parameters = compose(options={"geometry": {"alpha_deg": 30.0}})
-    c = sweep.case_of(tmp_path / "w", "alpha30_x0.3", scene, parameters, from_fill=True)
+    c = batch.case_of(tmp_path / "w", "alpha30_x0.3", scene, parameters, from_fill=True)
     assert (c.path, c.log) == (tmp_path / "w" / "alpha30_x0.3", tmp_path / "w" / "alpha30_x0.3.log")
     assert c.job.scene == scene and c.job.from_fill and c.job.force and c.alpha_deg == 30.0
-    done, todo = (sweep.Case(90.0, tmp_path / n, tmp_path / f"{n}.log") for n in ("a", "b"))
+    done, todo = (batch.Case(90.0, tmp_path / n, tmp_path / f"{n}.log") for n in ("a", "b"))
     done.path.mkdir()
     (done.path / RESULTS_JSON).write_text("{}")
-    assert sweep.unfinished([done, todo]) == [todo]
+    assert batch.unfinished([done, todo]) == [todo]
 
 
 def test_eq7_factors_multiply_to_the_eq7_ratio_and_name_the_carrier():

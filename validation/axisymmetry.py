@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import outlet, sampling, sweep
+from hopperfoam import batch, outlet, sampling, sweep
 from hopperfoam.layout import ALPHA_MEAN, RESULTS_JSON, U_MEAN, W_CSV
 from hopperfoam.scene import Scene, compose
 
@@ -64,7 +64,7 @@ def name_of(alpha: float, level: str, mesh: str, wedge_angle: float | None = Non
     return f"alpha{alpha:g}_{level}_{mesh}{tail}"
 
 
-def cases_of(work: Path, alphas, level: str, wedge_angles) -> list[tuple[dict, sweep.Case]]:
+def cases_of(work: Path, alphas, level: str, wedge_angles) -> list[tuple[dict, batch.Case]]:
     """(row key, case) of every run: wedge and 3D per angle, then the other wedges."""
     out = []
     for a in alphas:
@@ -73,7 +73,7 @@ def cases_of(work: Path, alphas, level: str, wedge_angles) -> list[tuple[dict, s
                 scene, parameters = scene_of(a, level, mesh, w)
                 key = {"alpha_deg": a, "mesh": mesh,
                        "wedge_angle_deg": "" if mesh == "3d" else scene.geometry.wedge_angle_deg}
-                out.append((key, sweep.case_of(work, name_of(a, level, mesh, w), scene,
+                out.append((key, batch.case_of(work, name_of(a, level, mesh, w), scene,
                                                parameters)))
     return out
 
@@ -135,7 +135,7 @@ def window_profiles(case: Path, scene: Scene, t0: float, t1: float, W_kg_s: floa
     return flow.keys
 
 
-def rows_of(cases: list[tuple[dict, sweep.Case]]) -> list[dict]:
+def rows_of(cases: list[tuple[dict, batch.Case]]) -> list[dict]:
     rows = []
     for key, c in cases:
         row = {**key, "status": "missing"}
@@ -252,7 +252,7 @@ def main() -> int:
     args = ap.parse_args()
     cases = cases_of(args.work, args.alphas, args.level, args.wedge_angles)
     if not args.report_only:
-        sweep.run_cases(sweep.unfinished([c for _, c in cases]), jobs=1, resume=True)
+        batch.run_cases(batch.unfinished([c for _, c in cases]), jobs=1, resume=True)
     rows = rows_of(cases)
     sweep.write_csv(rows, args.out, FIELDS)
     lines = table_lines(rows, ".venv/bin/python validation/axisymmetry.py "

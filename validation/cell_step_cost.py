@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import stability, sweep
+from hopperfoam import batch, stability, sweep
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import compose
 
@@ -56,7 +56,7 @@ def case_dir(work: Path, name: str) -> Path:
     return work / f"alpha90_{name}"
 
 
-def case_of(work: Path, name: str, end_time_s: float) -> sweep.Case:
+def case_of(work: Path, name: str, end_time_s: float) -> batch.Case:
     """The flat silo from the fill on mesh ``name``: a short run, no steady stop
     (stability.common_sets), the literature defaults."""
     numerics = dict(MESHES[name])
@@ -66,12 +66,12 @@ def case_of(work: Path, name: str, end_time_s: float) -> sweep.Case:
         sets["numerics"] = numerics
     scene, parameters = compose(options={"geometry": {"alpha_deg": 90.0},
                                          "numerics": {"level": level}}, sets=sets)
-    return sweep.case_of(work, case_dir(work, name).name, scene, parameters, from_fill=True)
+    return batch.case_of(work, case_dir(work, name).name, scene, parameters, from_fill=True)
 
 
 def run(work: Path, end_time_s: float, jobs: int) -> None:
     cases = [case_of(work, n, end_time_s) for n in MESHES]
-    sweep.run_cases(sweep.unfinished(cases), jobs, resume=True)
+    batch.run_cases(batch.unfinished(cases), jobs, resume=True)
 
 
 def rows_of(work: Path) -> list[dict]:

@@ -25,7 +25,7 @@ import os
 import sys
 from pathlib import Path
 
-from hopperfoam import sweep
+from hopperfoam import batch, sweep
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import compose, parse_sets, six_digits
 
@@ -51,7 +51,7 @@ def name(alpha: float, level: str, co: float) -> str:
 
 
 def case_of(work: Path, alpha: float, level: str, co: float,
-            sets: dict[str, dict] | None = None) -> sweep.Case:
+            sets: dict[str, dict] | None = None) -> batch.Case:
     """The rung (level, maxCo) at ``alpha``; ``sets``: overrides of every rung, over
     the rung's own."""
     num: dict = {"max_co": co, "max_alpha_co": co}
@@ -60,15 +60,15 @@ def case_of(work: Path, alpha: float, level: str, co: float,
         layer.setdefault(group, {}).update(values)
     scene, parameters = compose(options={"geometry": {"alpha_deg": alpha},
                                          "numerics": {"level": level}}, sets=layer)
-    return sweep.case_of(work, name(alpha, level, co), scene, parameters)
+    return batch.case_of(work, name(alpha, level, co), scene, parameters)
 
 
 def run(alphas, work: Path, jobs: int, subgrain: bool = False,
-        sets: dict[str, dict] | None = None, skip_dt: bool = False) -> list[sweep.Case]:
+        sets: dict[str, dict] | None = None, skip_dt: bool = False) -> list[batch.Case]:
     rungs = [r for r in LADDER if not (skip_dt and r == DT_RUNG)] + (SUBGRAIN if subgrain else [])
     cases = [case_of(work, a, level, co, sets) for a in alphas for level, co in rungs]
     # resumable: finished rungs are kept
-    sweep.run_cases(sweep.unfinished(cases), jobs, resume=True)
+    batch.run_cases(batch.unfinished(cases), jobs, resume=True)
     return cases
 
 

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import convergence, structured, sweep, uncertainty
+from hopperfoam import batch, convergence, structured, sweep, uncertainty
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import LEVELS, compose, parse_sets
 from hopperfoam.shape import shape_of
@@ -55,9 +55,9 @@ def run(alphas, levels, work: Path, jobs: int, sets: dict[str, dict] | None = No
     """Every (angle, level), the cheap levels first so a stopped study has its
     coarse rungs; finished cases are kept, cut-short ones continue."""
     order = sorted(levels, key=lambda lv: -LEVELS[lv])
-    cases = [sweep.case_of(work, name(a, lv), *scene_of(a, lv, sets))
+    cases = [batch.case_of(work, name(a, lv), *scene_of(a, lv, sets))
              for lv in order for a in alphas]
-    sweep.run_cases(sweep.unfinished(cases), jobs, resume=True)
+    batch.run_cases(batch.unfinished(cases), jobs, resume=True)
 
 
 def mesh_sizes_d(alpha: float, level: str, sets: dict[str, dict] | None = None

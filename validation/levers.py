@@ -29,7 +29,7 @@ import os
 import sys
 from pathlib import Path
 
-from hopperfoam import sweep
+from hopperfoam import batch, sweep
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import compose, parse_sets
 
@@ -62,18 +62,18 @@ def _resolve(items: list[str], work: Path, alpha: float) -> list[str]:
 
 
 def cases(alphas, level: str, levers: dict[str, list[str]], work: Path, baseline_work: Path,
-          base_sets: list[str]) -> tuple[list[sweep.Case], list[sweep.Case]]:
+          base_sets: list[str]) -> tuple[list[batch.Case], list[batch.Case]]:
     """(first stage: the baselines and the independent levers, second: the levers that
     name another lever's case)."""
     first, second = [], []
     for a in alphas:
         options = {"geometry": {"alpha_deg": a}, "numerics": {"level": level}}
         scene, params = compose(options=options, sets=parse_sets(base_sets))
-        first.append(sweep.case_of(baseline_work, f"alpha{a:g}_{level}", scene, params))
+        first.append(batch.case_of(baseline_work, f"alpha{a:g}_{level}", scene, params))
         for lever, items in levers.items():
             scene, params = compose(options=options,
                                     sets=parse_sets(base_sets + _resolve(items, work, a)))
-            c = sweep.case_of(work, case_path(work, a, lever).name, scene, params)
+            c = batch.case_of(work, case_path(work, a, lever).name, scene, params)
             (second if any("{case:" in i for i in items) else first).append(c)
     return first, second
 
@@ -154,7 +154,7 @@ def main() -> int:
     if not args.report_only:
         first, second = cases(args.alphas, args.level, levers, work, args.baseline_work, args.set)
         for stage in (first, second):
-            sweep.run_cases(sweep.unfinished(stage), args.jobs, resume=True)
+            batch.run_cases(batch.unfinished(stage), args.jobs, resume=True)
     rows = rows_of(args.alphas, args.level, levers, work, args.baseline_work)
     out = HERE / f"{args.study}.csv"
     write(rows, out, args.study, ".venv/bin/python validation/levers.py " + " ".join(

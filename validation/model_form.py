@@ -22,7 +22,7 @@ import shlex
 import sys
 from pathlib import Path
 
-from hopperfoam import laws, sweep
+from hopperfoam import batch, laws, sweep
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import compose, six_digits
 
@@ -70,14 +70,14 @@ def values_of(variant: str) -> dict:
     return {**BEFORE, **VARIANTS[variant][1]}
 
 
-def case_of(work: Path, variant: str, alpha: float, level: str) -> sweep.Case:
+def case_of(work: Path, variant: str, alpha: float, level: str) -> batch.Case:
     """The variant at ``alpha``: the literature defaults (no parameter set), the
     variant's granular fields over them."""
     scene, parameters = compose(options={"geometry": {"alpha_deg": alpha},
                                          "numerics": {"level": level}},
                                 sets={"granular": six_digits(values_of(variant))})
     folder = "".join(ch if ch.isalnum() else "_" for ch in variant).strip("_")
-    return sweep.case_of(work / folder, f"alpha{alpha:g}_{level}", scene, parameters)
+    return batch.case_of(work / folder, f"alpha{alpha:g}_{level}", scene, parameters)
 
 
 def rows_of(work: Path, level: str, variants) -> list[dict]:
@@ -189,7 +189,7 @@ def main() -> int:
     args = ap.parse_args()
     if not args.report_only:
         cases = [case_of(args.work, v, a, args.level) for v in args.variants for a in ANGLES]
-        sweep.run_cases(sweep.unfinished(cases), args.jobs, resume=True)
+        batch.run_cases(batch.unfinished(cases), args.jobs, resume=True)
     rows = rows_of(args.work, args.level, args.variants)
     write(rows, args.out, ".venv/bin/python validation/model_form.py " + shlex.join(sys.argv[1:]),
           args.level, args.work)

@@ -24,7 +24,7 @@ import os
 import sys
 from pathlib import Path
 
-from hopperfoam import box, sweep
+from hopperfoam import batch, box, sweep
 from hopperfoam.layout import RESULTS_JSON, VERDICT_JSON
 from hopperfoam.scene import compose, six_digits
 
@@ -43,17 +43,17 @@ def name(alpha: float, models: str, level: str) -> str:
     return f"alpha{alpha:g}_{models}_{level}"
 
 
-def case_of(work: Path, alpha: float, models: str, level: str) -> sweep.Case:
+def case_of(work: Path, alpha: float, models: str, level: str) -> batch.Case:
     """The model set ``models`` (its granular fields over the defaults) at ``alpha``."""
     scene, parameters = compose(options={"geometry": {"alpha_deg": alpha},
                                          "numerics": {"level": level}},
                                 sets={"granular": six_digits(SETS[models])})
-    return sweep.case_of(work, name(alpha, models, level), scene, parameters)
+    return batch.case_of(work, name(alpha, models, level), scene, parameters)
 
 
 def run(alphas, level: str, work: Path, jobs: int) -> None:
     cases = [case_of(work, a, models, level) for a in alphas for models in SETS]
-    sweep.run_cases(sweep.unfinished(cases), jobs, resume=True)
+    batch.run_cases(batch.unfinished(cases), jobs, resume=True)
 
 
 def rows_of(alphas, level: str, work: Path) -> list[dict]:

@@ -24,7 +24,7 @@ import os
 import sys
 from pathlib import Path
 
-from hopperfoam import series, stability, sweep
+from hopperfoam import batch, series, stability, sweep
 from hopperfoam.layout import RESULTS_JSON, SOLVER_LOG
 from hopperfoam.records import read_json
 from hopperfoam.scene import compose
@@ -44,13 +44,13 @@ def name(mesh: str, ranks: int) -> str:
     return f"alpha90_{mesh}_np{ranks}"
 
 
-def case_of(work: Path, mesh: str, ranks: int) -> sweep.Case:
+def case_of(work: Path, mesh: str, ranks: int) -> batch.Case:
     numerics, end_time_s = MESHES[mesh]
     scene, parameters = compose(
         options={"geometry": {"alpha_deg": 90.0}, "numerics": dict(numerics),
                  "run": {"n_procs": ranks}},
         sets=stability.common_sets(end_time_s))
-    return sweep.case_of(work, name(mesh, ranks), scene, parameters, from_fill=True)
+    return batch.case_of(work, name(mesh, ranks), scene, parameters, from_fill=True)
 
 
 def rows_of(work: Path) -> list[dict]:
@@ -114,7 +114,7 @@ def main() -> int:
     args = ap.parse_args()
     if not args.report_only:
         cases = [case_of(args.work, m, n) for m in args.meshes for n in RANKS]
-        sweep.run_cases(sweep.unfinished(cases), 1, resume=True)  # one at a time: a clean clock
+        batch.run_cases(batch.unfinished(cases), 1, resume=True)  # one at a time: a clean clock
     rows = rows_of(args.work)
     runs = [a for a in sys.argv[1:] if a != "--report-only"]  # the command that ran them
     write(rows, args.out, ".venv/bin/python validation/mpi_scaling.py " + " ".join(runs))

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import sweep
+from hopperfoam import batch, sweep
 from hopperfoam.analysis import steady_window
 from hopperfoam.case import read_scene
 from hopperfoam.layout import RESULTS_JSON, W_CSV
@@ -124,7 +124,7 @@ def case_dir(work: Path, lever: str, alpha: float) -> Path:
     return work / lever / f"alpha{alpha:g}_{LEVEL}"
 
 
-def case_of(work: Path, lever: Lever, alpha: float) -> sweep.Case:
+def case_of(work: Path, lever: Lever, alpha: float) -> batch.Case:
     """The lever's scene at ``alpha`` (the defaults, its overrides, its developed
     start) in its folder, with its environment."""
     sets = parse_sets(list(lever.sets))
@@ -134,12 +134,12 @@ def case_of(work: Path, lever: Lever, alpha: float) -> sweep.Case:
     scene, parameters = compose(options={"geometry": {"alpha_deg": alpha},
                                          "numerics": {"level": LEVEL}}, sets=sets)
     d = case_dir(work, lever.name, alpha)
-    return sweep.case_of(d.parent, d.name, scene, parameters, env=dict(lever.env))
+    return batch.case_of(d.parent, d.name, scene, parameters, env=dict(lever.env))
 
 
 def run(work: Path, levers: list[Lever], jobs: int) -> None:
     cases = [case_of(work, lever, a) for lever in levers for a in lever.alphas]
-    sweep.run_cases(sweep.unfinished(cases), jobs, resume=True)
+    batch.run_cases(batch.unfinished(cases), jobs, resume=True)
 
 
 def _source_cpu(case: Path | None) -> float:

@@ -22,7 +22,7 @@ import os
 import sys
 from pathlib import Path
 
-from hopperfoam import calibrate, sweep
+from hopperfoam import batch, calibrate, sweep
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import Numerics, compose, six_digits
 
@@ -47,7 +47,7 @@ def sets_of(chosen: dict) -> dict[str, dict]:
 
 
 def case_of(work: Path, label: str, values: dict, alpha: float, level: str,
-            sweep_work: Path) -> sweep.Case:
+            sweep_work: Path) -> batch.Case:
     """The case of a set at an angle: the defaults with ``values`` over them (no
     parameter set: the set's values are the case's own); the calibrated set's are
     the sweep's own (`hopperfoam sweep --resume` runs them once for both)."""
@@ -59,7 +59,7 @@ def case_of(work: Path, label: str, values: dict, alpha: float, level: str,
     scene, parameters = compose(options={"geometry": {"alpha_deg": alpha},
                                          "numerics": {"level": level}},
                                 sets={"granular": six_digits(values)})
-    return sweep.case_of(work, name, scene, parameters)
+    return batch.case_of(work, name, scene, parameters)
 
 
 def rows_of(sets: dict[str, dict], work: Path, level: str, sweep_work: Path) -> list[dict]:
@@ -148,7 +148,7 @@ def main() -> int:
     if not args.report_only:
         cases = [case_of(args.work, label, values, a, args.level, args.sweep_work)
                  for label, values in sets.items() for a in ANGLES]
-        sweep.run_cases(sweep.unfinished(cases), args.jobs, resume=True)
+        batch.run_cases(batch.unfinished(cases), args.jobs, resume=True)
     rows = rows_of(sets, args.work, args.level, args.sweep_work)
     write(rows, args.out, ".venv/bin/python validation/sensitivity.py " + " ".join(sys.argv[1:]),
           args.level)

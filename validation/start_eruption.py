@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import sweep
+from hopperfoam import batch, sweep
 from hopperfoam.layout import ALPHA_FIELD, RESULTS_JSON, U_FIELD
 from hopperfoam.sampling import cell_centres
 from hopperfoam.scene import compose
@@ -42,13 +42,13 @@ def name(alpha: float, level: str, fill: str) -> str:
     return f"alpha{alpha:g}_{level}_{fill}"
 
 
-def case_of(work: Path, alpha: float, level: str, fill: str) -> sweep.Case:
+def case_of(work: Path, alpha: float, level: str, fill: str) -> batch.Case:
     scene, params = compose(
         options={"geometry": {"alpha_deg": alpha}, "numerics": {"level": level}},
         sets={"run": {"fill": fill, "end_time_s": 0.3, "write_interval_s": 0.01,
                       "stop_when_steady": False, "steady_min_window_s": 0.1},
               "numerics": {"particle_top": "open"}})
-    return sweep.case_of(work, name(alpha, level, fill), scene, params)
+    return batch.case_of(work, name(alpha, level, fill), scene, params)
 
 
 def row_of(work: Path, alpha: float, level: str, fill: str) -> dict:
@@ -113,7 +113,7 @@ def main() -> int:
     args = ap.parse_args()
     keys = [(a, lv, f) for a in args.alphas for lv in args.levels for f in FILLS]
     cases = [case_of(args.work, *k) for k in keys]
-    sweep.run_cases(sweep.unfinished(cases), args.jobs, resume=True)
+    batch.run_cases(batch.unfinished(cases), args.jobs, resume=True)
     rows = [row_of(args.work, *k) for k in keys]
     write(rows, args.out, ".venv/bin/python validation/start_eruption.py " + " ".join(sys.argv[1:]))
     print(args.out.with_suffix(".md").read_text())

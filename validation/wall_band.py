@@ -24,7 +24,7 @@ import os
 import sys
 from pathlib import Path
 
-from hopperfoam import sweep, uncertainty
+from hopperfoam import batch, sweep, uncertainty
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import compose, merged, parse_sets
 
@@ -93,9 +93,9 @@ def main() -> int:
     args = ap.parse_args()
     sets = parse_sets(args.set)
     if not args.report_only:
-        cases = [sweep.case_of(args.work, name(a, key), *scene_of(a, args.level, deg, sets))
+        cases = [batch.case_of(args.work, name(a, key), *scene_of(a, args.level, deg, sets))
                  for a in args.alphas for key, deg in ENDS.items()]
-        sweep.run_cases(sweep.unfinished(cases), args.jobs, resume=True)
+        batch.run_cases(batch.unfinished(cases), args.jobs, resume=True)
     rows = rows_of(args.alphas, args.level, args.work, sets)
     write(rows, args.out, "  ".join([".venv/bin/python validation/wall_band.py", *sys.argv[1:]])
           .replace("  ", " "))

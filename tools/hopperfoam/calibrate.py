@@ -54,7 +54,7 @@ from typing import Any, Callable, TextIO, TypeVar
 
 import numpy as np
 
-from . import REPO, sweep
+from . import REPO, batch
 from .layout import LOG_SUFFIX, RESULTS_JSON, VERDICT_JSON
 from .reference import PHI_BULK, PHI_BULK_ERR, W90_ERR_G_S, W90_G_S
 from .scene import Scene, SceneError, compose, load_parameter_set, six_digits
@@ -205,8 +205,8 @@ class Evaluator:
     work: Path
     level: str
     jobs: int = 1
-    runner: Callable = sweep.run_cases
-    """runs a list of sweep.Case (tests pass a stand-in)."""
+    runner: Callable = batch.run_cases
+    """runs a list of batch.Case (tests pass a stand-in)."""
     out: TextIO = sys.stdout
     log: list[dict] = dataclasses.field(default_factory=list)
 
@@ -225,7 +225,7 @@ class Evaluator:
             rows.append(row)
         return rows
 
-    def radii(self, values: dict, radii_m: tuple[float, ...]) -> list[sweep.Case]:
+    def radii(self, values: dict, radii_m: tuple[float, ...]) -> list[batch.Case]:
         """The flat silo with ``values`` at other orifice radii (finished ones reused)."""
         cases = [self._case(values, R) for R in radii_m]
         self._run(cases, "check over R")
@@ -234,17 +234,17 @@ class Evaluator:
             c.status = "done" if c.results else "failed"
         return cases
 
-    def _run(self, cases: list[sweep.Case], stage: str) -> None:
+    def _run(self, cases: list[batch.Case], stage: str) -> None:
         """Run the cases not yet finished; one that failed for a physical reason
         (the monitor's verdict) is not run again, one cut short (a session's end,
         a kill) goes on from its last complete time."""
-        todo = [c for c in sweep.unfinished(cases) if not _failed(c.path) and c.job]
+        todo = [c for c in batch.unfinished(cases) if not _failed(c.path) and c.job]
         if todo:
             print(f"[calibrate] {stage}: {len(todo)} run(s) at {self.level}: "
                   + ", ".join(c.path.name for c in todo), file=self.out, flush=True)
             self.runner(todo, self.jobs, out=self.out, resume=True)
 
-    def _case(self, values: dict[str, float], R_m: float | None = None) -> sweep.Case:
+    def _case(self, values: dict[str, float], R_m: float | None = None) -> batch.Case:
         """The flat silo with the literature defaults and ``values`` (6 significant
         digits: a run's name holds them, and a rerun must find its scene again)."""
         name = run_name(values) if R_m is None else f"R{R_m * 1e3:g}mm_{run_name(values)}"
@@ -254,9 +254,9 @@ class Evaluator:
                 "geometry": geometry, "numerics": {"level": self.level},
                 "granular": six_digits(values)})
         except SceneError as err:  # e.g. a small orifice at a coarse level: no case
-            return sweep.Case(90.0, self.work / name, self.work / f"{name}{LOG_SUFFIX}", R_m=R_m,
+            return batch.Case(90.0, self.work / name, self.work / f"{name}{LOG_SUFFIX}", R_m=R_m,
                               status="failed", reason=str(err))
-        return sweep.case_of(self.work, name, scene, parameters, from_fill=True)
+        return batch.case_of(self.work, name, scene, parameters, from_fill=True)
 
 
 def _read(case: Path) -> dict:
@@ -393,7 +393,7 @@ def _values(params: list[Parameter], u: dict[str, float], switched: tuple[str, .
 
 
 def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
-              out=None, runner: Callable = sweep.run_cases,
+              out=None, runner: Callable = batch.run_cases,
               switches: tuple[str, ...] = (),
               radii_m: tuple[float, ...] = CHECK_RADII_M,
               screen_level: str | None = None,
@@ -566,7 +566,7 @@ def check_radii(ev: Evaluator, chosen: dict, final: dict, radii_m: tuple[float, 
     from .scene import Material
 
     cases = ev.radii(chosen, radii_m)
-    at_10mm = sweep.Case(90.0, ev.work / final["name"], ev.work / f"{final['name']}{LOG_SUFFIX}",
+    at_10mm = batch.Case(90.0, ev.work / final["name"], ev.work / f"{final['name']}{LOG_SUFFIX}",
                          R_m=Scene().geometry.R_m, status="done",
                          results=_read(ev.work / final["name"]))
     rows = orifice.table([*cases, at_10mm])
@@ -761,8 +761,8 @@ def command(work: Path, level: str, names: list[str], jobs: int, screen_level: s
               file=out, flush=True)
 
     try:
-        runner = sweep.run_cases if slurm is None else functools.partial(
-            sweep.run_cases, slurm=dataclasses.replace(slurm, wait=True))
+        runner = batch.run_cases if slurm is None else functools.partial(
+            batch.run_cases, slurm=dataclasses.replace(slurm, wait=True))
         record = calibrate(work, level, names, jobs, out=out, runner=runner,
                            screen_level=screen_level, switches=switches, on_chosen=write,
                            radii_m=radii_m)

@@ -10,7 +10,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from . import box, calibrate, foam, pipeline, stability, stop, sweep
+from . import batch, box, calibrate, foam, pipeline, stability, stop, sweep
 from . import case as case_mod
 from . import run as run_mod
 from .lock import owned
@@ -169,7 +169,7 @@ def _add_sweep(sub) -> None:
     p.add_argument("--png", type=Path, default=None, help="plot (default: the table's, .png)")
     _scheduler_args(p, can_return=True)
     p.set_defaults(func=lambda a: sweep.command(
-        a.alpha, layers_from_args(a), a.work, sweep.jobs_of(a.jobs, a.np), a.R, a.resume,
+        a.alpha, layers_from_args(a), a.work, batch.jobs_of(a.jobs, a.np), a.R, a.resume,
         a.start_from, a.from_fill, a.csv, a.png, _command(), slurm=_slurm(a)))
 
 
@@ -190,7 +190,7 @@ def _add_suites(sub) -> None:
     p.add_argument("--work", type=Path, default=Path("runs/stability"), help="where the cases go")
     p.add_argument("--csv", type=Path, default=None, help="the table (WORK/stability.csv)")
     _scheduler_args(p)
-    p.set_defaults(func=lambda a: stability.suite(a.level, a.end_time, a.work, sweep.jobs_of(
+    p.set_defaults(func=lambda a: stability.suite(a.level, a.end_time, a.work, batch.jobs_of(
         a.jobs), a.cases, a.csv or a.work / "stability.csv", _command(), slurm=_slurm(a)))
     p = sub.add_parser("box", help="the solver's kinetic-theory closures against their formulas")
     p.add_argument("--work", type=Path, default=Path("runs/box"), help="where the boxes go")
@@ -223,7 +223,7 @@ def _add_calibrate(sub) -> None:
     p.add_argument("--out", type=Path, default=None, help="the set (WORK/calibrated.toml)")
     _scheduler_args(p)
     p.set_defaults(func=lambda a: calibrate.command(
-        a.work, a.level, a.parameters, sweep.jobs_of(a.jobs), a.screen_level, tuple(a.switches),
+        a.work, a.level, a.parameters, batch.jobs_of(a.jobs), a.screen_level, tuple(a.switches),
         tuple(a.check_R), a.out or a.work / "calibrated.toml", _command(), slurm=_slurm(a)))
 
 

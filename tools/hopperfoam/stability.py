@@ -21,7 +21,7 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import records, sweep
+from . import batch, records
 from .layout import RESULTS_JSON
 from .monitor import VERDICT_JSON
 from .scene import compose, merged
@@ -137,12 +137,12 @@ def _pass(cases, level, end_time_s, work, jobs, extra, out, slurm=None) -> dict[
     runs = []
     for c in cases:
         scene, parameters = scene_of(c, level, end_time_s, extra)
-        runs.append(sweep.case_of(work, c.name, scene, parameters, from_fill=True))
-    sweep.run_cases(runs, jobs, out=out, slurm=slurm)
+        runs.append(batch.case_of(work, c.name, scene, parameters, from_fill=True))
+    batch.run_cases(runs, jobs, out=out, slurm=slurm)
     return {c.name: _outcome(r) for c, r in zip(cases, runs)}
 
 
-def _outcome(c: sweep.Case) -> dict:
+def _outcome(c: batch.Case) -> dict:
     """The verdict of one run (verdict.json), its W and cost where it finished."""
     v = {"verdict": "failed", "reason": c.reason, "field_name": "", "time_s": math.nan,
          "location": "", "last_good_time_s": None}
