@@ -360,7 +360,8 @@ def plot(rows: list[dict], path: Path, title: str) -> None:
                     capsize=3, label="two-fluid model ± stat. error")
         missing = [f"{a:g}" for a, n in zip(al, num) if not np.isfinite(n)]
         if missing:
-            ax.text(0.01, 0.02, f"no GCI at {', '.join(missing)} deg (see W_alpha.md)",
+            ax.text(0.01, 0.02, f"no GCI at {', '.join(missing)} deg "
+                    f"(see {path.with_suffix('.md').name})",
                     transform=ax.transAxes, fontsize=7, color="0.3")
     for r in rows:
         if r["status"] != "done":
