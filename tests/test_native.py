@@ -258,3 +258,16 @@ def test_build_native_names_a_path_without_usr_bin():
                          capture_output=True, text=True, env={"PATH": "/nonexistent"})
     assert out.returncode == 1
     assert "dirname is not on PATH (/nonexistent): put /usr/bin and /bin on PATH" in out.stderr
+
+
+def test_build_native_refuses_a_cache_it_cannot_write(tmp_path):
+    # issue 28 item 6: an unusable HOPPERFOAM_CACHE is said in one line, not found out
+    # ten minutes into a build (a regular file where the folder should be: root too
+    # cannot make a folder there)
+    cache = tmp_path / "not-a-folder"
+    cache.write_text("")
+    out = subprocess.run([str(REPO / "tools" / "build-native")], capture_output=True, text=True,
+                         env={"PATH": "/usr/bin:/bin", "HOPPERFOAM_CACHE": str(cache)})
+    assert out.returncode == 1
+    assert f"the corrected build for this tree is not in {cache}, and {cache} is not " \
+        "writable" in out.stderr
