@@ -53,6 +53,11 @@ def pytest_collection_modifyitems(items):
     """A test that needs OpenFOAM is a solver test: `pytest -m "not solver"` is the
     fast tier that runs without it (issue 30)."""
     for item in items:
-        if any(m.name == "skipif" and str(m.kwargs.get("reason", "")).startswith("OpenFOAM")
-               for m in item.iter_markers()):
+        if SOLVER_FIXTURES & set(getattr(item, "fixturenames", ())) or any(
+                m.name == "skipif" and str(m.kwargs.get("reason", "")).startswith("OpenFOAM")
+                for m in item.iter_markers()):
             item.add_marker(pytest.mark.solver)
+
+
+SOLVER_FIXTURES = {"smoke_run"}
+"""Fixtures that run the solver: a test that takes one is a solver test."""

@@ -8,8 +8,6 @@ from conftest import needs_openfoam
 from hopperfoam import mesh
 from hopperfoam.mesh import PATCH_TYPES, parse_check_mesh
 
-pytestmark = needs_openfoam
-
 
 @pytest.fixture(scope="module")
 def smoke_mesh(tmp_path_factory, smoke_scene):
@@ -17,6 +15,7 @@ def smoke_mesh(tmp_path_factory, smoke_scene):
     return case, mesh.build(smoke_scene, case)
 
 
+@needs_openfoam
 def test_check_mesh_passes(smoke_mesh):
     case, rep = smoke_mesh
     assert rep.mesh_ok and rep.failed_checks == 0
@@ -24,11 +23,13 @@ def test_check_mesh_passes(smoke_mesh):
     assert "Mesh OK." in (case / "log.checkMesh").read_text()
 
 
+@needs_openfoam
 def test_structured_mesher_is_orthogonal_on_the_flat_silo(smoke_mesh):
     _, rep = smoke_mesh  # the default mesher: rectangular blocks at 90 deg
     assert rep.max_non_orthogonality_deg < 1.0
 
 
+@needs_openfoam
 @pytest.mark.parametrize("alpha", [10, 20, 30, 40, 45, 50, 60, 70, 80, 90])
 def test_structured_mesher_passes_check_mesh_at_every_angle(tmp_path, smoke_scene, alpha):
     """Issue 26: checkMesh clean from 10 to 90 deg; the corner angles of the two
@@ -42,6 +43,7 @@ def test_structured_mesher_passes_check_mesh_at_every_angle(tmp_path, smoke_scen
     assert rep.max_skewness < 2.5
 
 
+@needs_openfoam
 def test_volume_matches_analytic_wedge(smoke_mesh):
     _, rep = smoke_mesh
     assert abs(rep.volume_error) < 0.01
@@ -49,6 +51,7 @@ def test_volume_matches_analytic_wedge(smoke_mesh):
     assert abs(rep.volume_error) < 1e-4
 
 
+@needs_openfoam
 def test_patch_names_and_types(smoke_mesh):
     from PyFoam.RunDictionary.ParsedParameterFile import ParsedBoundaryDict
 
@@ -58,6 +61,7 @@ def test_patch_names_and_types(smoke_mesh):
     assert types == PATCH_TYPES
 
 
+@needs_openfoam
 def test_the_mesh_picture_is_read_from_the_gmsh_file_by_meshio(smoke_mesh, tmp_path):
     """meshio reads the .msh gmsh wrote: as many volume cells as OpenFOAM counts."""
     case, rep = smoke_mesh
@@ -65,18 +69,21 @@ def test_the_mesh_picture_is_read_from_the_gmsh_file_by_meshio(smoke_mesh, tmp_p
     assert mesh.plot_profile(case / "silo.msh", tmp_path / "m.png", "smoke") == rep.cells
 
 
+@needs_openfoam
 def test_mesh_json_written(smoke_mesh):
     case, rep = smoke_mesh
     data = json.loads((case / "mesh.json").read_text())
     assert data["cells"] == rep.cells > 0
 
 
+@needs_openfoam
 def test_msh_is_version_2_ascii(smoke_mesh):
     case, _ = smoke_mesh
     head = (case / "silo.msh").read_text().splitlines()[:2]
     assert head[0] == "$MeshFormat" and head[1].startswith("2.2 0 ")
 
 
+@needs_openfoam
 def test_level_sets_orifice_cells_in_grain_diameters(tmp_path, smoke_scene):
     coarse = smoke_scene.with_overrides(numerics={"level": "coarse"})
     rep = mesh.build(coarse, tmp_path / "coarse")
@@ -100,6 +107,7 @@ def test_parse_check_mesh_failed_checks():
     assert rep.cells == 10
 
 
+@needs_openfoam
 @pytest.mark.parametrize("alpha", [10, 20, 30, 40, 50, 60, 70, 80, 90])
 def test_quad_mesher_passes_check_mesh_at_every_angle(tmp_path, smoke_scene, alpha):
     scene = smoke_scene.with_overrides(geometry={"alpha_deg": alpha},
@@ -112,6 +120,7 @@ def test_quad_mesher_passes_check_mesh_at_every_angle(tmp_path, smoke_scene, alp
     assert rep.max_skewness < 2
 
 
+@needs_openfoam
 @pytest.mark.parametrize("alpha", [90, 10])
 def test_full_3d_mesh(tmp_path, smoke_scene, alpha):
     """The 3D mesh: same patches without the wedges, volume within 1 % of the
@@ -135,13 +144,7 @@ def test_full_3d_mesh(tmp_path, smoke_scene, alpha):
     assert "Number of regions: 1 (OK)" in log
 
 
-def test_3d_needs_the_quad_mesher():
-    from hopperfoam.scene import Numerics, SceneError
-
-    with pytest.raises(SceneError, match="mesh_3d"):
-        Numerics(mesh_3d=True, mesher="structured")
-
-
+@needs_openfoam
 def test_full_3d_cone_has_no_cells_below_a_grain(tmp_path, smoke_scene):
     """Issue 20: the 3D core is meshed at the level's cell size.  The former O-grid
     core (a square with as many cells a side as a quarter of the revolution) had

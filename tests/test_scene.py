@@ -252,3 +252,10 @@ def test_item_six_messages_name_the_real_fault():
     assert parse_sets(["run.end_time_s = 0.3"]) == {"run": {"end_time_s": 0.3}}
     with pytest.raises(SceneError, match=r"initial_dt_s = 1 s: must not exceed max_dt_s"):
         Scene().with_overrides(numerics={"initial_dt_s": 1.0})
+
+
+def test_3d_needs_the_quad_mesher():
+    from hopperfoam.scene import Numerics, SceneError
+
+    with pytest.raises(SceneError, match="mesh_3d"):
+        Numerics(mesh_3d=True, mesher="structured")
