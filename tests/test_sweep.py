@@ -24,7 +24,7 @@ def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
     for a in (30, 90):
         scene, parameters = layers.compose(geometry={"alpha_deg": a})
         env = {"HOPPERFOAM_BUILD": "broken"} if a == 30 else {}
-        cases.append(batch.case_of(tmp_path / "work", sweep.case_name(a, "smoke"), scene,
+        cases.append(batch.case_of(tmp_path / "work", scene.case_name(), scene,
                                    parameters, env=env))
     cases = batch.run_cases(cases, jobs=2, report_s=1e9, out=out)
     by = {c.alpha_deg: c for c in cases}
@@ -85,21 +85,52 @@ def test_eq7_factors_multiply_to_the_eq7_ratio_and_name_the_carrier():
     assert all(math.isnan(v) for v in sweep.eq7_factors(cone, {}).values())
 
 
-def test_a_developed_start_takes_the_same_levels_case_else_the_finest(tmp_path):
-    from hopperfoam.report import RESULTS_JSON
+def test_a_developed_start_is_found_by_its_scene_not_its_name(tmp_path):
+    # issue 30: the sweep parsed folder names back; now scene.json says what a case is
+    import json
+
+    from hopperfoam.layout import RESULTS_JSON, SCENE_JSON
+    from hopperfoam.scene import Scene
     from hopperfoam.sweep import start_case
 
-    for name in ("alpha30_coarse", "alpha30_medium", "alpha60_fine", "alpha90_R15mm_fine",
-                 "alpha90_smoke"):
+    def finished(name, finished=True, **over):
+        scene = Scene().with_overrides(**over)
         (tmp_path / name).mkdir()
-        (tmp_path / name / RESULTS_JSON).write_text("{}")
-    (tmp_path / "alpha60_medium").mkdir()  # never finished: not a source
-    assert start_case(tmp_path, 30.0, "coarse").name == "alpha30_coarse"
-    assert start_case(tmp_path, 30.0, "fine").name == "alpha30_medium"  # the finest there
-    assert start_case(tmp_path, 60.0, "medium").name == "alpha60_fine"
-    assert start_case(tmp_path, 90.0, "fine").name == "alpha90_smoke"  # not the R = 15 mm one
-    assert start_case(tmp_path, 90.0, "fine", 0.015).name == "alpha90_R15mm_fine"
-    assert start_case(tmp_path, 10.0, "fine") is None
+        (tmp_path / name / SCENE_JSON).write_text(json.dumps(scene.to_dict()))
+        if finished:
+            (tmp_path / name / RESULTS_JSON).write_text("{}")
+
+    finished("a", geometry={"alpha_deg": 30.0}, numerics={"level": "coarse"})
+    finished("b", geometry={"alpha_deg": 30.0}, numerics={"level": "medium"})
+    finished("c", geometry={"alpha_deg": 60.0}, numerics={"level": "fine"})
+    finished("d", geometry={"alpha_deg": 60.0}, numerics={"level": "medium"}, finished=False)
+    finished("e", geometry={"alpha_deg": 90.0, "R_m": 0.015})
+    finished("f", geometry={"alpha_deg": 90.0}, numerics={"level": "smoke"})
+    finished("g", geometry={"alpha_deg": 90.0}, numerics={"mesher": "quads", "mesh_3d": True})
+    finished("h", geometry={"alpha_deg": 10.0}, granular={"specularity": 0.2})
+
+    def of(**over):
+        found = start_case(tmp_path, Scene().with_overrides(**over))
+        return found.name if found else None
+
+    assert of(geometry={"alpha_deg": 30.0}, numerics={"level": "coarse"}) == "a"
+    assert of(geometry={"alpha_deg": 30.0}) == "b"  # no fine case: the finest there
+    assert of(geometry={"alpha_deg": 60.0}, numerics={"level": "medium"}) == "c"
+    assert of(geometry={"alpha_deg": 90.0}) == "f"  # not the R = 15 mm one, not the 3D one
+    assert of(geometry={"alpha_deg": 90.0, "R_m": 0.015}) == "e"
+    assert of(geometry={"alpha_deg": 90.0}, numerics={"mesher": "quads", "mesh_3d": True}) == "g"
+    assert of(geometry={"alpha_deg": 10.0}) is None  # another model's flow is no start
+
+
+def test_a_3d_and_a_wedge_case_have_names_of_their_own():
+    from hopperfoam.scene import Scene
+
+    wedge = Scene().with_overrides(geometry={"alpha_deg": 30.0})
+    names = {wedge.case_name(),
+             wedge.with_overrides(numerics={"mesher": "quads", "mesh_3d": True}).case_name(),
+             wedge.with_overrides(numerics={"mesher": "quads"}).case_name()}
+    assert names == {"alpha30_fine", "alpha30_fine_3d", "alpha30_fine_quads"}
+    assert wedge.name == "alpha30_R10mm_fine"
 
 
 @pytest.mark.parametrize("radii, name", [(None, "W_alpha.csv"), ([0.01, 0.015], "flat_R.csv")])

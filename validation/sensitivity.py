@@ -51,14 +51,14 @@ def case_of(work: Path, label: str, values: dict, alpha: float, level: str,
     """The case of a set at an angle: the defaults with ``values`` over them (no
     parameter set: the set's values are the case's own); the calibrated set's are
     the sweep's own (`hopperfoam sweep --resume` runs them once for both)."""
-    if label == "calibrated":
-        name, work = sweep.case_name(alpha, level), sweep_work
-    else:
-        # the level in the name: a run at another level is another case
-        name = f"alpha{alpha:g}_{level}_" + calibrate.run_name(values).removeprefix("flat_")
     scene, parameters = compose(options={"geometry": {"alpha_deg": alpha},
                                          "numerics": {"level": level}},
                                 sets={"granular": six_digits(values)})
+    if label == "calibrated":
+        name, work = scene.case_name(), sweep_work
+    else:
+        # the level in the name: a run at another level is another case
+        name = f"{scene.case_name()}_" + calibrate.run_name(values).removeprefix("flat_")
     return batch.case_of(work, name, scene, parameters)
 
 

@@ -770,9 +770,17 @@ class Scene:
 
     @property
     def name(self) -> str:
-        g = self.geometry
-        suffix = "_3d" if self.numerics.mesh_3d else ""
-        return f"alpha{g.alpha_deg:g}_R{g.R_m * 1e3:g}mm_{self.numerics.level}{suffix}"
+        return self.case_name(with_radius=True)
+
+    def case_name(self, with_radius: bool = False) -> str:
+        """The one format of a case folder's name: ``alpha<deg>[_R<mm>mm]_<level>``,
+        then what else changes the mesh: ``_3d`` (the revolved mesh) or ``_quads``
+        (the quad mesher on a wedge), so a 3D and a wedge sweep in one folder do
+        not share folders.  Identity is scene.json's; the name is for people."""
+        g, n = self.geometry, self.numerics
+        radius = f"_R{g.R_m * 1e3:g}mm" if with_radius else ""
+        mesh = "_3d" if n.mesh_3d else ("_quads" if n.mesher != Numerics().mesher else "")
+        return f"alpha{g.alpha_deg:g}{radius}_{n.level}{mesh}"
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)

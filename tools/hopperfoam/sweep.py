@@ -20,37 +20,37 @@ from pathlib import Path
 
 from . import orifice, records
 from .batch import Case, case_of, run_cases
-from .case import check_folder
+from .case import check_folder, read_scene
 from .laws import jenike_conical_mass_flow_limit_deg
 from .layout import LOG_SUFFIX, RESULTS_JSON
 from .records import read_json
 from .reference import W90_ERR_G_S
-from .scene import LEVELS, WALL_FRICTION_BAND_DEG, Layers, SceneError
+from .run import model_changes
+from .scene import LEVELS, WALL_FRICTION_BAND_DEG, Layers, Scene, SceneError
 from .shape import shape_class
 from .slurm import Slurm
 
 ANGLES_DEG = (90, 80, 70, 60, 50, 40, 30, 20, 10)
 
 
-def case_name(alpha_deg: float, level: str, R_m: float | None = None) -> str:
-    if R_m is None:
-        return f"alpha{alpha_deg:g}_{level}"
-    return f"alpha{alpha_deg:g}_R{R_m * 1e3:g}mm_{level}"
-
-
-def start_case(start: Path, alpha_deg: float, level: str,
-               R_m: float | None = None) -> Path | None:
-    """The finished case of ``alpha_deg`` (and ``R_m``) in the sweep folder ``start``
-    a developed start maps from: the same level's if it finished, else any level's
-    (the finest first); None if there is none."""
-    prefix = case_name(alpha_deg, "", R_m)  # 'alpha30_' or 'alpha90_R15mm_'
-    found = [d for d in Path(start).glob(f"{prefix}*")
-             if d.is_dir() and (d / RESULTS_JSON).exists()
-             and d.name[len(prefix):] in LEVELS]
+def start_case(start: Path, scene: Scene) -> Path | None:
+    """The finished case in the sweep folder ``start`` a developed start of
+    ``scene`` maps from, found by its scene.json, not its name: the same geometry,
+    mesh kind and model; the same level's if it finished, else the finest level's;
+    None if there is none."""
+    found = []
+    for d in sorted(p for p in Path(start).iterdir() if (p / RESULTS_JSON).exists()):
+        try:
+            other = read_scene(d)
+        except (FileNotFoundError, ValueError, KeyError):
+            continue
+        if (other.geometry == scene.geometry and other.numerics.mesh_3d == scene.numerics.mesh_3d
+                and not model_changes(other, scene)):
+            found.append((other.numerics.level, d))
     if not found:
         return None
-    return min(found, key=lambda d: (d.name[len(prefix):] != level,
-                                     LEVELS[d.name[len(prefix):]]))
+    level = scene.numerics.level
+    return min(found, key=lambda f: (f[0] != level, LEVELS[f[0]]))[1]
 
 
 def run(alphas: list[float], layers: Layers, work: Path, jobs: int = 1,
@@ -72,15 +72,15 @@ def run(alphas: list[float], layers: Layers, work: Path, jobs: int = 1,
             if R is not None:
                 options["geometry"]["R_m"] = R
             scene, parameters = layers.compose(**options)
-            level = scene.numerics.level
-            source = start_case(start_from, a, level, R) if start_from is not None else None
+            name = scene.case_name(with_radius=R is not None)
+            source = start_case(start_from, scene) if start_from is not None else None
             if start_from is not None and source is None:
-                print(f"[sweep] {case_name(a, level, R)}: no finished case in {start_from}: "
-                      "starts from the fill", file=out, flush=True)
+                print(f"[sweep] {name}: no finished case of this geometry and model in "
+                      f"{start_from}: starts from the fill", file=out, flush=True)
             if source is not None:  # the developed start is an option of this case
                 options["run"] = {"start_from": str(source.resolve())}
                 scene, parameters = layers.compose(**options)
-            cases.append(case_of(work, case_name(a, level, R), scene, parameters, from_fill))
+            cases.append(case_of(work, name, scene, parameters, from_fill))
     return run_cases(cases, jobs, report_s, out, resume=resume, slurm=slurm)
 
 
