@@ -43,7 +43,7 @@ from .layout import (
     U_MEAN,
 )
 from .scene import Scene
-from .shape import HopperShape, shape_of
+from .shape import HopperShape, axisymmetric_plane, shape_of
 
 N_OUTLET = 40
 """Outlet samples, r/R = 0, 1/40, ..., 39/40 (the rim itself is the wall)."""
@@ -320,23 +320,84 @@ def plot(flow: FlowAnalysis, case: Path, title: str) -> list[Path]:
         written.append(_save(fig, case / BED_PNG))
 
     if flow.plane is not None and flow.stagnant is not None:
-        p = flow.plane
-        dense = p.values["phi"] > 0.05  # the solids, not the air above the bed
-        fig, ax = plt.subplots(figsize=(4.5, 7))
-        sc = ax.scatter(1e3 * p.r_m[dense], 1e3 * p.z_m[dense],
-                        c=np.log10(p.values["speed"][dense] + 1e-6), s=4,
-                        cmap="viridis", vmin=-4, vmax=0.5)
-        st = flow.stagnant & dense
-        ax.scatter(1e3 * p.r_m[st], 1e3 * p.z_m[st], s=4, color="r", label="stagnant")
-        fig.colorbar(sc, ax=ax, label="log10 |U.particles| [m/s]")
-        ax.set_xlabel("r [mm]")
-        ax.set_ylabel("z [mm]")
-        ax.set_aspect("equal")
-        ax.set_title(f"{k['flow_regime']}", fontsize=9)
-        ax.legend(fontsize=7, loc="upper right")
-        fig.tight_layout()
-        written.append(_save(fig, case / FLOW_MAP_PNG))
+        written.append(_flow_map(flow, case, k["flow_regime"]))
     return written
+
+
+def _flow_map(flow: FlowAnalysis, case: Path, regime: str) -> Path:
+    """The steady-window flow over the (r, z) plane, as ParaView would show it: the
+    cells themselves coloured by speed and by solid fraction (their outlines from
+    constant/polyMesh: sampling.cell_outlines_rz), the stagnant zone's edge, and
+    streamlines of the grains.  A mesh whose outlines cannot be drawn so (3D)
+    shows its cell centres as dots."""
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import PolyCollection
+    from matplotlib.colors import Normalize
+
+    p = flow.plane
+    assert p is not None and flow.stagnant is not None
+    outlines = sampling.cell_outlines_rz(case)
+    centres = sampling.cell_centres(case)[:len(outlines)] if outlines else None
+    fig, axes = plt.subplots(1, 2, figsize=(9, 7), sharey=True)
+    panels = (("speed", "log10 |U.particles| [m/s] (grains only)", "viridis", Normalize(-4, 0.5)),
+              ("phi", "solid fraction phi", "cividis", Normalize(0, 0.65)))
+
+    def shown(name: str, phi: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """log10 speed where there are grains (the freeboard's dust masked), or phi."""
+        if name == "phi":
+            return v
+        return np.ma.masked_where(phi < 0.05, np.log10(np.maximum(v, 1e-6)))
+
+    for ax, (name, label, cmap, norm) in zip(axes, panels):
+        if outlines is not None and centres is not None:
+            r_c, z_c, _ = axisymmetric_plane(centres, np.zeros_like(centres))
+            cells = PolyCollection([1e3 * o for o in outlines], cmap=cmap, norm=norm,
+                                   array=shown(name, p("phi", r_c, z_c), p(name, r_c, z_c)),
+                                   edgecolors="face", linewidths=0.2)
+            cells.cmap.set_bad("0.85")
+            ax.add_collection(cells)
+            fig.colorbar(cells, ax=ax, label=label, shrink=0.7)
+        else:
+            dense = p.values["phi"] > 0.05
+            sc = ax.scatter(1e3 * p.r_m[dense], 1e3 * p.z_m[dense], s=4, cmap=cmap, norm=norm,
+                            c=shown(name, p.values["phi"][dense], p.values[name][dense]))
+            fig.colorbar(sc, ax=ax, label=label, shrink=0.7)
+        _stagnant_edge_and_streamlines(ax, p, flow.stagnant)
+        ax.set_xlabel("r [mm]")
+        ax.set_aspect("equal")
+        ax.autoscale_view()
+    axes[0].set_ylabel("z [mm]")
+    if axes[0].get_legend_handles_labels()[0]:
+        axes[0].legend(fontsize=7, loc="upper right")
+    fig.suptitle(f"{regime}: the steady window's mean flow", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, case / FLOW_MAP_PNG)
+
+
+def _stagnant_edge_and_streamlines(ax, p: sampling.PlaneField, stagnant: np.ndarray) -> None:
+    """The edge of the stagnant zone (the 0.5 level of the stagnant cells' mask on
+    the plane's triangulation) and grain streamlines from the interpolated velocity."""
+    import matplotlib.tri as mtri
+
+    half = p.r_m >= 0
+    if stagnant.any() and (~stagnant).any():
+        tri = mtri.Triangulation(1e3 * p.r_m[half], 1e3 * p.z_m[half])
+        if p.inside is not None:  # no contour across a wall (below the cone, outside the tube)
+            centroid = 1e-3 * np.column_stack([tri.x[tri.triangles].mean(axis=1),
+                                               tri.y[tri.triangles].mean(axis=1)])
+            tri.set_mask(~p.inside(centroid[:, 0], centroid[:, 1]))
+        ax.tricontour(tri, stagnant[half].astype(float), levels=[0.5], colors="r",
+                      linewidths=1.2)
+        ax.plot([], [], "r-", label="stagnant zone's edge")
+    dense = p.values["phi"] > 0.05
+    r = np.linspace(0, p.r_m[dense].max(), 40)
+    z = np.linspace(p.z_m[dense].min(), p.z_m[dense].max(), 120)
+    R, Z = np.meshgrid(r, z)
+    v_r, v_z, phi = p("v_r", R, Z), p("v_z", R, Z), p("phi", R, Z)
+    moving = np.isfinite(v_r) & np.isfinite(v_z) & (phi > 0.05)
+    if moving.sum() > 10:
+        ax.streamplot(1e3 * R, 1e3 * Z, np.where(moving, v_r, np.nan), np.where(moving, v_z, np.nan),
+                      color="w", linewidth=0.5, density=1.2, arrowsize=0.6)
 
 
 def _save(fig, path: Path) -> Path:

@@ -115,6 +115,54 @@ def cell_centres(case: Path) -> np.ndarray:
     return read_field(case, "0", "C", WALLS)
 
 
+def _foam_list(path: Path) -> str:
+    """The body of an ASCII OpenFOAM list file (header and comments dropped):
+    ``N ( ... )``."""
+    import re
+
+    text = re.sub(r"/\*.*?\*/|//[^\n]*", " ", path.read_text(), flags=re.S)
+    return re.sub(r"FoamFile\s*\{[^}]*\}", " ", text).strip()
+
+
+def cell_outlines_rz(case: Path) -> list[np.ndarray] | None:
+    """Each cell's outline in the (r, z) half-plane, in OpenFOAM's cell order, from
+    constant/polyMesh: the (r, z) of the cell's points, one each, ordered round
+    their mean.  For a wedge (a 3D mesh's azimuthal copies overlap in the plane,
+    and a binary or compressed mesh is not read here: None)."""
+    import re
+
+    poly = Path(case) / "constant" / "polyMesh"
+    try:
+        points = np.array(re.findall(r"\(([-+0-9.eE]+) ([-+0-9.eE]+) ([-+0-9.eE]+)\)",
+                                     _foam_list(poly / "points")), float)
+        faces = [list(map(int, f.split()))
+                 for f in re.findall(r"\d+\(([\d ]+)\)", _foam_list(poly / "faces"))]
+        owner = np.array(_foam_list(poly / "owner").partition("(")[2].rpartition(")")[0].split(),
+                         int)
+        neighbour = np.array(
+            _foam_list(poly / "neighbour").partition("(")[2].rpartition(")")[0].split(), int)
+    except (OSError, ValueError):
+        return None
+    if not len(points) or len(faces) != len(owner):
+        return None
+    theta = np.arctan2(points[:, 1], points[:, 0])
+    if np.ptp(theta) > np.radians(30):  # not a wedge
+        return None
+    cells: list[set[int]] = [set() for _ in range(owner.max() + 1)]
+    for f, face in enumerate(faces):
+        cells[owner[f]].update(face)
+        if f < len(neighbour):
+            cells[neighbour[f]].update(face)
+    r, z = np.hypot(points[:, 0], points[:, 1]), points[:, 2]
+    out = []
+    for cell in cells:
+        ids = list(cell)
+        rz = np.unique(np.round(np.column_stack([r[ids], z[ids]]), 9), axis=0)
+        c = rz.mean(axis=0)
+        out.append(rz[np.argsort(np.arctan2(rz[:, 1] - c[1], rz[:, 0] - c[0]))])
+    return out
+
+
 @dataclass
 class PlaneField:
     """Scalar fields on the (r, z) half-plane, interpolated linearly (mirrored about the axis)."""
