@@ -116,7 +116,8 @@ def test_fluidity_box_solves_the_nonlocal_equation(tmp_path):
     with the shear frozen; the same iteration of the equation written in Python
     (closures.fluidity_periodic_column) gives the same g and nu_f, and the
     nonlocal g differs from the local one (A -> 0) where p_f varies."""
-    from hopperfoam.series import read_field, time_dirs
+    from hopperfoam.folder import time_dirs
+    from hopperfoam.series import read_field
 
     scene = Scene().with_overrides(granular={"theta_conduction": False,
                                              "nonlocal_fluidity": True})

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from conftest import needs_openfoam
 
-from hopperfoam import REPO, case, foam, run
+from hopperfoam import REPO, case, foam, folder, run
 from hopperfoam.checks import rotated_copy, rotation_about_y
 from hopperfoam.series import read_field
 
@@ -178,7 +178,7 @@ def test_wall_conditions_match_johnson_jackson(smoke_run):
     assert proc.returncode == 0, proc.stdout[-2000:]
     rows = [ln.split()[1:] for ln in proc.stdout.splitlines() if ln.startswith("WALL ")]
     assert "PATCHES 2" in proc.stdout and len(rows) > 20
-    scene = case.read_scene(path)
+    scene = folder.read_scene(path)
     gran = scene.granular
     assert gran.wall_model == "JohnsonJackson" and gran.wall_friction_angle_deg > 0
     data = np.array([[float(v) for v in r[1:]] for r in rows])

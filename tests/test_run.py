@@ -9,7 +9,7 @@ import re
 import pytest
 from conftest import needs_openfoam
 
-from hopperfoam import run
+from hopperfoam import folder, run
 from hopperfoam.run import RunError, set_stop_at
 
 pytestmark = [needs_openfoam, pytest.mark.solver]
@@ -234,7 +234,7 @@ def test_a_killed_run_resumes_from_its_last_complete_time(tmp_path, smoke_scene)
         time.sleep(0.2)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
-    killed_at = max(float(d.name) for d in run.time_dirs(path))
+    killed_at = max(float(d.name) for d in folder.time_dirs(path))
     assert killed_at < 0.3
     from hopperfoam.layout import SOLVER_LOG
     from hopperfoam.series import log_summary
@@ -311,7 +311,8 @@ def test_a_developed_start_maps_a_finished_case_and_refuses_what_cannot_be_mappe
     the homogeneous fill at t = 0; another geometry, or a case never run, is refused
     with the parameter named."""
     from hopperfoam import case
-    from hopperfoam.series import read_field, time_dirs
+    from hopperfoam.folder import time_dirs
+    from hopperfoam.series import read_field
 
     source, _, results = smoke_run
     window_start = results["steady_window_s"][0]
@@ -453,7 +454,7 @@ def test_clean_removes_every_output_of_the_run_and_says_so(tmp_path, smoke_run, 
     assert "the mesh, 0.orig and the scene kept" in said
     assert [f for f in RUN_OUTPUTS if (path / f).exists()] == []
     assert [d for d in RUN_OUTPUT_DIRS if (path / d).exists()] == []
-    assert run.time_dirs(path) == []
+    assert folder.time_dirs(path) == []
     assert sorted(f.name for f in path.glob("log.*")) == sorted(KEPT_LOGS)
     assert (path / "constant" / "polyMesh" / "owner").exists() and (path / "0.orig").is_dir()
     assert main(["clean", str(path)]) == 0

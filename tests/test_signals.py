@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 from conftest import needs_openfoam, steady_exit
 
-from hopperfoam import case, lock, report
+from hopperfoam import case, folder, lock, report
 
 pytestmark = [needs_openfoam, pytest.mark.solver]
 
@@ -76,7 +76,7 @@ def test_a_stopped_run_ends_its_solver_and_resumes_to_the_same_W(tmp_path, smoke
     path0, _, uninterrupted = smoke_run
     scene = json.loads((path0 / "scene.json").read_text())
     path = tmp_path / "stopped"
-    case.write(case.read_scene(path0), path)
+    case.write(folder.read_scene(path0), path)
     assert json.loads((path / "scene.json").read_text()) == scene
     proc = subprocess.Popen([HOPPERFOAM, "run", str(path)], stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE, text=True)

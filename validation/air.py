@@ -37,10 +37,10 @@ from pathlib import Path
 import numpy as np
 
 from hopperfoam import foam, records
-from hopperfoam.case import read_scene
+from hopperfoam.folder import read_scene, time_dirs
 from hopperfoam.layout import RESULTS_JSON, SCENE_JSON
 from hopperfoam.scene import Material
-from hopperfoam.series import read_field, time_dirs
+from hopperfoam.series import read_field
 
 HERE = Path(__file__).resolve().parent
 G_M_S2 = 9.81

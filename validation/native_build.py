@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import case, report, run, series
+from hopperfoam import case, folder, report, run, series
 from hopperfoam.checks import rotated_copy
 from hopperfoam.layout import SOLIDS_OUTLET
 from hopperfoam.reference import W90_G_S
@@ -136,7 +136,7 @@ def plot(rows: list[dict], work: Path) -> None:
     for r, ls in zip(rows, ["-", "--", "-", ":"]):
         path = work / r["run"]
         t, flux = series.patch_flux(path, SOLIDS_OUTLET)
-        scene = case.read_scene(path)
+        scene = folder.read_scene(path)
         W = 1e3 * flux / shape_of(scene.geometry, scene.numerics.mesh_3d).mesh_fraction
         ax.plot(t, W, ls, lw=1.2, label=f"{r['run']}: {r['W_g_s']:.1f} ± {r['W_err_g_s']:.1f} g/s")
     ax.axhline(W90_G_S, color="k", ls="--", lw=0.8, label=f"measured {W90_G_S} g/s (seed 002)")

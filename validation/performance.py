@@ -31,7 +31,7 @@ import numpy as np
 
 from hopperfoam import batch, sweep
 from hopperfoam.analysis import steady_window
-from hopperfoam.case import read_scene
+from hopperfoam.folder import read_scene
 from hopperfoam.layout import RESULTS_JSON, W_CSV
 from hopperfoam.scene import compose, parse_sets
 

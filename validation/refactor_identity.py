@@ -27,7 +27,7 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from hopperfoam.series import time_dirs
+from hopperfoam.folder import time_dirs
 
 ALPHAS = (10.0, 30.0, 60.0, 90.0)
 LEVELS = ("smoke", "coarse")

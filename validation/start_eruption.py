@@ -25,10 +25,11 @@ from pathlib import Path
 import numpy as np
 
 from hopperfoam import batch, sweep
+from hopperfoam.folder import time_dirs
 from hopperfoam.layout import ALPHA_FIELD, RESULTS_JSON, U_FIELD
 from hopperfoam.sampling import cell_centres
 from hopperfoam.scene import compose
-from hopperfoam.series import read_field, time_dirs
+from hopperfoam.series import read_field
 
 HERE = Path(__file__).resolve().parent
 FILLS = ("homogeneous", "balanced")
@@ -80,7 +81,7 @@ def row_of(work: Path, alpha: float, level: str, fill: str) -> dict:
 
 
 def _fill_height(case: Path) -> float:
-    from hopperfoam.case import read_scene
+    from hopperfoam.folder import read_scene
 
     return read_scene(case).geometry.fill_m
 

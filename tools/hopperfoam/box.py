@@ -28,9 +28,10 @@ import numpy as np
 
 from . import CASE_TEMPLATE, REPO, closures, foam
 from .case import SCENE_JSON, scene_dict_text
+from .folder import time_dirs
 from .layout import ALPHA_FIELD, CONSTANT_DIR, ORIG_DIR, SCENE_DICT, SYSTEM_DIR, U_FIELD
 from .scene import Scene
-from .series import read_field, time_dirs
+from .series import read_field
 
 BOX_TEMPLATE = REPO / "cases" / "box"
 DT_S = 1.0e-9

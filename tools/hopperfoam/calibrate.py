@@ -55,7 +55,8 @@ from typing import Any, Callable, TextIO, TypeVar
 import numpy as np
 
 from . import REPO, batch
-from .layout import LOG_SUFFIX, RESULTS_JSON, VERDICT_JSON
+from .folder import read_verdict
+from .layout import LOG_SUFFIX, RESULTS_JSON
 from .reference import PHI_BULK, PHI_BULK_ERR, W90_ERR_G_S, W90_G_S
 from .scene import Scene, SceneError, compose, load_parameter_set, six_digits
 from .slurm import Slurm
@@ -173,16 +174,15 @@ class CalibrationError(RuntimeError):
 def _failed(case: Path) -> bool:
     """The run monitor stopped this case (diverged or crashed); a run that was only
     interrupted (killed with its monitor, a session's end) has no such verdict."""
-    v = case / VERDICT_JSON
-    return v.exists() and json.loads(v.read_text()).get("verdict") in ("diverged", "crashed")
+    v = read_verdict(case)
+    return v is not None and v.get("verdict") in ("diverged", "crashed")
 
 
 def _why(case: Path) -> str:
     """The run monitor's verdict of a failed case, in a few words."""
-    v = case / VERDICT_JSON
-    if not v.exists():
+    d = read_verdict(case)
+    if d is None:
         return "no verdict"
-    d = json.loads(v.read_text())
     return (f"{d.get('verdict', '?')} at t = {d.get('time_s', math.nan):.3g} s: "
             f"{d.get('reason', '')[:120]}")
 
@@ -751,7 +751,7 @@ def command(work: Path, level: str, names: list[str], jobs: int, screen_level: s
     stage's runs go to this machine, or with ``slurm`` as one job array a stage
     (waited for: a stage needs the one before)."""
     out = out or sys.stdout
-    from .report import _commit
+    from .records import code_commit as _commit
 
     def write(record: dict) -> None:
         write_toml(record, out_toml, command_line, _commit())

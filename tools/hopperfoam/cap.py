@@ -16,8 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
+from .folder import time_dirs
 from .layout import ALPHA_FIELD, U_FIELD
-from .series import read_field, time_dirs
+from .series import read_field
 
 BED_PHI = 0.3
 """Cells with a solid fraction above this count as bed."""

@@ -17,6 +17,7 @@ import sys
 from pathlib import Path
 
 from . import CASE_TEMPLATE, closures, mesh
+from .folder import has_mesh, read_scene
 from .layout import CONSTANT_DIR, ORIG_DIR, SCENE_DICT, SCENE_JSON, SYSTEM_DIR, WRITTEN_SCENE_JSON
 from .records import CorruptRecord, read_json, write_json
 from .scene import CONVECTION_SCHEMES, Granular, Scene, SceneError
@@ -171,11 +172,6 @@ def check_folder(out: Path, option: str = "--out", own: bool = True) -> Path:
     return Path(out)
 
 
-def has_mesh(case: Path) -> bool:
-    """The case's polyMesh was written (gmshToFoam's last file, owner, is there)."""
-    return (Path(case) / CONSTANT_DIR / "polyMesh" / "owner").exists()
-
-
 def write(scene: Scene, out: Path) -> mesh.MeshReport:
     """Create the case ``out`` for ``scene``: template, sceneDict, mesh."""
     out = check_folder(out)
@@ -207,20 +203,6 @@ def write(scene: Scene, out: Path) -> mesh.MeshReport:
     except BaseException:
         shutil.rmtree(out, ignore_errors=True)  # nothing half-written left behind
         raise
-
-
-def read_scene(case: Path) -> Scene:
-    path = Path(case) / SCENE_JSON
-    if not path.exists():
-        raise FileNotFoundError(f"{path} not found: {case} is not a hopperfoam case "
-                                "(create one with `hopperfoam case`)")
-    data = read_json(path, "write the case again (`hopperfoam case --force`)")
-    missing = [g for g in ("geometry", "material", "granular", "numerics", "run")
-               if not isinstance(data.get(g), dict)]
-    if missing:
-        raise CorruptRecord(f"{path}: no {', '.join(missing)} table: not a scene record; write "
-                            "the case again (`hopperfoam case --force`)")
-    return Scene.from_dict(data)
 
 
 SOLVER_ONLY = frozenset({"numerics." + n for n in (

@@ -77,3 +77,17 @@ def write_csv(rows: list[dict], path: Path, fields: list[str]) -> None:
         w.writeheader()
         for r in rows:
             w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+
+
+def code_commit() -> str:
+    """The project's git commit (short), or "unknown" outside a checkout: which code
+    made a result."""
+    import subprocess
+
+    from . import REPO
+
+    try:
+        return subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"],
+                              capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"

@@ -14,21 +14,22 @@ from __future__ import annotations
 import csv
 import json
 import math
-import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from . import REPO, fill, outlet, series, uncertainty
+from . import fill, outlet, series, uncertainty
 from .analysis import batch_means, cumulative, solids_balance, steady_window
 from .cap import case_cap_stats
-from .case import read_scene, refuse_edits
+from .case import refuse_edits
+from .folder import read_run, read_scene
 from .layout import (
     ALPHA_FIELD,
     MESH_JSON,
     PARAMETERS_JSON,
     RESULTS_JSON,
+    RUN_JSON,
     SOLIDS_INVENTORY,
     SOLIDS_OUTLET,
     SOLIDS_TOP,
@@ -36,9 +37,9 @@ from .layout import (
     W_PNG,
 )
 from .monitor import VERDICT_JSON
-from .records import CorruptRecord, read_json
+from .records import CorruptRecord, code_commit, read_json
 from .reference import measured_W_g_s
-from .run import RUN_JSON, RUN_KEYS, RunError
+from .run import RunError
 from .scene import WALL_MODELS
 from .shape import shape_of
 
@@ -49,11 +50,7 @@ def analyze(case: Path) -> dict:
     run_path = case / RUN_JSON
     if not run_path.exists():
         raise RunError(f"{run_path} not found: run the case first (`hopperfoam run {case}`)")
-    run = read_json(run_path, "run the case again")
-    missing = [k for k in RUN_KEYS if k not in run]
-    if missing:
-        raise CorruptRecord(f"{run_path}: no {', '.join(missing)}: not a run record; run the "
-                            "case again (`hopperfoam clean`, then `hopperfoam run`)")
+    run = read_run(case, "run the case again (`hopperfoam clean`, then `hopperfoam run`)")
     if run["status"] == "failed":
         raise RunError(f"the run in {case} failed ({run['reason']}): no result to analyze")
     if run["status"] == "interrupted":
@@ -153,7 +150,7 @@ def analyze(case: Path) -> dict:
                        else "not recorded (a case made before parameters.json)"),
         "build": run.get("build", "unknown"),
         "allocator": run.get("allocator", "glibc"),
-        "commit": _commit(),
+        "commit": code_commit(),
     }
     results.update(_flow_keys(case, scene, window))
     results.update(uncertainty.columns(scene, results["W_g_s"], results["W_err_g_s"]))
@@ -256,10 +253,3 @@ def summary_line(results: dict) -> str:
             + (f"; {len(results['retries'])} restart(s) after a crash (run.json)"
                if results.get("retries") else ""))
 
-
-def _commit() -> str:
-    try:
-        return subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"],
-                              capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"

@@ -25,7 +25,8 @@ from pathlib import Path
 
 from . import faults, fill, foam, monitor, series, stop
 from .analysis import steady_window
-from .case import apply_edits, has_mesh, read_scene, refuse_edits
+from .case import apply_edits, refuse_edits
+from .folder import RUN_KEYS, has_mesh, read_scene, time_dirs
 from .layout import (
     ALPHA_RANGE,
     CORRUPT_DIR,
@@ -46,11 +47,7 @@ from .layout import (
 )
 from .mesh import PROFILE_PATCH_TYPES
 from .records import CorruptRecord, read_json, write_json
-from .series import time_dirs
 from .shape import shape_of
-
-RUN_KEYS = ("status", "reason", "solver", "wall_time_s", "sim_time_s", "time_steps")
-"""What a run.json must hold to be one."""
 
 
 class RunError(RuntimeError):

@@ -31,8 +31,9 @@ from typing import Callable
 import numpy as np
 
 from . import foam
-from .layout import ALPHA_MEAN, U_MEAN
-from .series import read_field, time_dirs
+from .folder import time_dirs
+from .layout import ALPHA_MEAN, CONSTANT_DIR, U_MEAN
+from .series import read_field
 from .shape import axisymmetric_plane
 
 MEAN_FIELDS = (ALPHA_MEAN, U_MEAN)
@@ -131,7 +132,7 @@ def cell_outlines_rz(case: Path) -> list[np.ndarray] | None:
     and a binary or compressed mesh is not read here: None)."""
     import re
 
-    poly = Path(case) / "constant" / "polyMesh"
+    poly = Path(case) / CONSTANT_DIR / "polyMesh"
     try:
         points = np.array(re.findall(r"\(([-+0-9.eE]+) ([-+0-9.eE]+) ([-+0-9.eE]+)\)",
                                      _foam_list(poly / "points")), float)

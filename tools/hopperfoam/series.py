@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .analysis import solids_balance
-from .case import read_scene
+from .folder import read_scene
 from .layout import (
     ALPHA_RANGE,
     FIELD_MIN_MAX_DAT,
@@ -26,19 +26,6 @@ from .layout import (
     SOLIDS_TOP,
 )
 from .shape import shape_of
-
-
-def time_dirs(case: Path) -> list[Path]:
-    """The time directories of a case (names that are numbers), in time order."""
-    out = []
-    for d in Path(case).iterdir():
-        try:
-            float(d.name)
-        except ValueError:
-            continue
-        if d.is_dir():
-            out.append(d)
-    return sorted(out, key=lambda d: float(d.name))
 
 
 def read_field(case: Path, time: str, name: str, patches: tuple[str, ...] = ()) -> np.ndarray:

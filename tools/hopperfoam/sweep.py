@@ -20,7 +20,8 @@ from pathlib import Path
 
 from . import orifice, records
 from .batch import Case, case_of, run_cases
-from .case import check_folder, read_scene
+from .case import check_folder
+from .folder import read_scene
 from .laws import jenike_conical_mass_flow_limit_deg
 from .layout import LOG_SUFFIX, RESULTS_JSON
 from .records import read_json
