@@ -2,9 +2,11 @@
 # Copyright (C) 2026 the hopperfoam authors
 """pipeline: one case from its scene to its results, in-process or in a process of its own."""
 
+import json
 from pathlib import Path
 
 import pytest
+from conftest import needs_openfoam
 
 from hopperfoam import batch
 from hopperfoam.cli import main
@@ -146,3 +148,23 @@ def test_a_scene_written_through_the_python_api_records_its_sources(tmp_path, mo
     table = json.loads((tmp_path / "c" / "parameters.json").read_text())
     assert table["geometry.alpha_deg"] == {"value": 45.0, "source": "option"}
     assert table["geometry.R_m"]["source"] == "default"
+
+
+@needs_openfoam
+@pytest.mark.solver
+def test_all_resume_runs_a_case_stopped_before_its_first_write_from_the_fill(tmp_path, capsys):
+    # issue 28: a stop during the fill left a written case with no time past 0, and
+    # `all --resume` (the line the stop printed) refused it as "a case of this scene"
+    from hopperfoam import case as case_mod
+    from hopperfoam.pipeline import Job, run_case
+    from hopperfoam.scene import Scene
+
+    scene = Scene().with_overrides(numerics={"level": "smoke"}, run={
+        "end_time_s": 0.1, "write_interval_s": 0.05, "stop_when_steady": False,
+        "steady_min_window_s": 0.05})
+    folder = tmp_path / "c"
+    case_mod.write(scene, folder)
+    results = run_case(Job(scene, folder, resume=True))
+    assert "written, but no time past 0 to go on from: running it from the fill" in \
+        capsys.readouterr().out
+    assert results["W_g_s"] > 0 and json.loads((folder / "run.json").read_text())["status"] == "endTime"

@@ -29,6 +29,7 @@ from . import case as case_mod
 from . import mesh, report, stop
 from . import run as run_mod
 from .foam import FoamError
+from .folder import has_mesh
 from .layout import JOB_SUFFIX, PARAMETERS_JSON, RESULTS_JSON, SCENE_JSON, W_CSV, W_PNG
 from .lock import CaseBusy, owned
 from .records import CorruptRecord, read_json, write_json
@@ -142,6 +143,13 @@ def run_case(job: Job, out=None) -> dict:
             else:
                 print(f"case {folder} ({job.scene.name}): resuming its unfinished run", file=out)
                 run_mod.resume(folder, out=out)
+            return analyze(folder, time.monotonic() - t0, out)
+        if job.resume and same_scene(folder, job.scene) and has_mesh(folder):
+            # written (a stop before its first write, or `case` alone): nothing to go on from
+            print(f"case {folder} ({job.scene.name}): written, but no time past 0 to go on "
+                  "from: running it from the fill", file=out)
+            run_mod.clean(folder, out=out)
+            run_mod.run(folder, out=out)
             return analyze(folder, time.monotonic() - t0, out)
         write_case(job, keep_previous=True, out=out)
         run_mod.run(folder, out=out)
