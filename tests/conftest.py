@@ -27,7 +27,7 @@ def smoke_run(tmp_path_factory, smoke_scene):
     build and Johnson-Jackson walls: (case path, RunRecord, results dict)."""
     if not have_openfoam():
         pytest.skip("OpenFOAM not installed (run ./Alltest)")
-    from hopperfoam import case, report, run
+    from hopperfoam import case, results, run
 
     scene = smoke_scene.with_overrides(
         run={"end_time_s": 0.3, "write_interval_s": 0.1, "stop_when_steady": False,
@@ -35,7 +35,7 @@ def smoke_run(tmp_path_factory, smoke_scene):
     path = tmp_path_factory.mktemp("run") / "flat_smoke"
     case.write(scene, path)
     record = run.run(path)
-    return path, record, report.analyze(path)
+    return path, record, results.analyze(path)
 
 
 def steady_exit(work) -> int:

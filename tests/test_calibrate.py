@@ -11,7 +11,7 @@ import tomllib
 import pytest
 
 from hopperfoam import calibrate
-from hopperfoam.report import RESULTS_JSON
+from hopperfoam.results import RESULTS_JSON
 from hopperfoam.scene import Scene, SceneError
 
 

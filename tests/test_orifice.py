@@ -7,7 +7,7 @@ import math
 import pytest
 
 from hopperfoam import orifice
-from hopperfoam.sweep import Case
+from hopperfoam.batch import Case
 
 
 def synthetic_cases(tmp_path, C=0.55, k=1.8, d=1e-3, rho_p=2500.0):
@@ -45,7 +45,7 @@ def test_fits_recover_beverloo_and_mankoc(tmp_path):
 def test_reports_written_and_too_few_radii_said(tmp_path):
     rows = orifice.table(synthetic_cases(tmp_path))
     fit = orifice.fits(rows, 1e-3, 2500.0)
-    from hopperfoam.sweep import write_csv
+    from hopperfoam.tables import write_csv
 
     write_csv(rows, tmp_path / "flat_R.csv", orifice.FIELDS)
     assert (tmp_path / "flat_R.csv").read_text().startswith("R_mm,status,W_g_s")

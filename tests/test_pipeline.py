@@ -41,7 +41,7 @@ def test_all_resume_keeps_a_finished_run_of_the_same_scene_only(tmp_path, capsys
 
     from hopperfoam.case import SCENE_JSON
     from hopperfoam.pipeline import finished as _finished
-    from hopperfoam.report import RESULTS_JSON
+    from hopperfoam.results import RESULTS_JSON
     from hopperfoam.scene import Scene
 
     scene = Scene().with_overrides(numerics={"level": "smoke"})

@@ -106,7 +106,7 @@ def test_stop_at_edit_keeps_the_include(tmp_path, smoke_run):
 def test_steep_cone_smoke_run(tmp_path, smoke_scene):
     """A true 30 deg cone (sloped faces: needs the corrected build) runs and
     conserves mass."""
-    from hopperfoam import case, report
+    from hopperfoam import case, results
 
     scene = smoke_scene.with_overrides(
         geometry={"alpha_deg": 30}, numerics={"mesher": "quads"},
@@ -115,7 +115,7 @@ def test_steep_cone_smoke_run(tmp_path, smoke_scene):
     path = tmp_path / "cone30"
     case.write(scene, path)
     record = run.run(path)
-    res = report.analyze(path)
+    res = results.analyze(path)
     assert record.status == "endTime" and record.build == "native"
     assert math.isfinite(res["W_kg_s"]) and 0.03 < res["W_kg_s"] < 0.6
     assert -1e-9 <= res["alpha_min"] and res["alpha_max"] <= res["phi_max"] + 1e-9
@@ -125,7 +125,7 @@ def test_steep_cone_smoke_run(tmp_path, smoke_scene):
 def test_parallel_smoke_run(tmp_path, smoke_scene):
     """Two cores: decomposePar, mpirun, the same function objects, the last
     time reconstructed."""
-    from hopperfoam import case, report
+    from hopperfoam import case, results
 
     scene = smoke_scene.with_overrides(
         run={"end_time_s": 0.1, "write_interval_s": 0.05, "stop_when_steady": False,
@@ -133,7 +133,7 @@ def test_parallel_smoke_run(tmp_path, smoke_scene):
     path = tmp_path / "par"
     case.write(scene, path)
     run.run(path)
-    res = report.analyze(path)
+    res = results.analyze(path)
     assert (path / "processor1").is_dir() and (path / "0.1" / "U.particles").exists()
     assert "nProcs : 2" in (path / "log.twoPhaseEulerFoam").read_text()
     assert math.isfinite(res["W_kg_s"]) and res["W_kg_s"] > 0
@@ -219,7 +219,7 @@ def test_a_killed_run_resumes_from_its_last_complete_time(tmp_path, smoke_scene)
 
     import numpy as np
 
-    from hopperfoam import case, report
+    from hopperfoam import case, results
 
     scene = smoke_scene.with_overrides(run={"end_time_s": 0.3, "write_interval_s": 0.05,
                                             "stop_when_steady": False, "steady_min_window_s": 0.1})
@@ -254,7 +254,7 @@ def test_a_killed_run_resumes_from_its_last_complete_time(tmp_path, smoke_scene)
     assert record.sim_time_s == pytest.approx(0.3, abs=1e-6)
     assert 0.15 <= record.resumed_from_s[0] <= killed_at
     assert list(path.glob("log.twoPhaseEulerFoam.resumed1"))
-    res = report.analyze(path)
+    res = results.analyze(path)
     # 0.3 s of start-up: no crash, no divergence; its W window need not be steady
     assert res["verdict"] in ("stable", "not steady")
     t = np.loadtxt(path / "W_t.csv", delimiter=",", skiprows=1)[:, 0]
@@ -392,7 +392,7 @@ def test_a_run_that_cannot_start_the_new_one_is_not_kept(tmp_path, smoke_scene, 
 def _model_smoke_run(tmp_path, smoke_scene, name: str, granular: dict):
     """0.1 s of the smoke case with model switches, run and analysed: it ends at
     its end time on the project's build and conserves mass.  Its folder."""
-    from hopperfoam import case, report
+    from hopperfoam import case, results
 
     scene = smoke_scene.with_overrides(
         granular=granular,
@@ -401,7 +401,7 @@ def _model_smoke_run(tmp_path, smoke_scene, name: str, granular: dict):
     path = tmp_path / name
     case.write(scene, path)
     record = run.run(path)
-    res = report.analyze(path)
+    res = results.analyze(path)
     assert record.status == "endTime" and record.build == "native"
     assert abs(res["mass_balance_error"]) < 1e-3
     return path
@@ -494,9 +494,9 @@ def test_an_edited_scene_is_applied_before_the_run_and_refused_after(tmp_path, s
         "2500.0 -> 2000.0): applying it (mesh and constant/sceneDict written again)" in said
     assert json_.loads((path / "mesh.json").read_text())["cells"] != flat_cells
     assert re.search(r"^rho_p\s+2000;", (path / "constant" / "sceneDict").read_text(), re.M)
-    from hopperfoam import report
+    from hopperfoam import results
 
-    res = report.analyze(path)
+    res = results.analyze(path)
     assert res["alpha_deg"] == 30.0
     assert abs(res["mass_balance_error"]) < 1e-3  # the edited density is the run's
     # after the run: an edit is refused by the analysis and by --resume, with the field

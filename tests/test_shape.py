@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from hopperfoam import batch, laws, profiles, shape
+from hopperfoam import batch, laws, profiles, shape, tables
 from hopperfoam.scene import Geometry
 from hopperfoam.shape import ConicalHopper, MeshRecipe, shape_class, shape_of
 
@@ -109,7 +109,6 @@ def test_records_name_their_shape():
 
 
 def test_a_sweep_table_asks_the_shape_of_its_records(tmp_path):
-    from hopperfoam import sweep
 
     def case(alpha, W, **extra):
         results = {"alpha_deg": alpha, "W_g_s": W, "W_err_g_s": 1.0, "steady": True,
@@ -117,10 +116,10 @@ def test_a_sweep_table_asks_the_shape_of_its_records(tmp_path):
         return batch.Case(alpha, tmp_path / f"a{alpha:g}", tmp_path / f"a{alpha:g}.log",
                           status="done", results=results)
 
-    old = sweep.table([case(90.0, 150.0), case(30.0, 160.0)])  # records before issue 19
-    new = sweep.table([case(90.0, 150.0, hopper_shape="conical"), case(30.0, 160.0)])
+    old = tables.table([case(90.0, 150.0), case(30.0, 160.0)])  # records before issue 19
+    new = tables.table([case(90.0, 150.0, hopper_shape="conical"), case(30.0, 160.0)])
     for rows in (old, new):
         assert [r["hopper_shape"] for r in rows] == ["conical", "conical"]
         assert rows[0]["brown_richards_ratio"] == float(laws.brown_richards_ratio(30.0))
-    sweep.write_markdown(new, tmp_path / "W.md", "test", 1.0)
+    tables.write_markdown(new, tmp_path / "W.md", "test", 1.0)
     assert (tmp_path / "W.md").read_text().startswith("# W(alpha) against Brown-Richards\n")

@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 from conftest import needs_openfoam, steady_exit
 
-from hopperfoam import case, folder, lock, report
+from hopperfoam import case, folder, lock, results
 
 pytestmark = [needs_openfoam, pytest.mark.solver]
 
@@ -92,7 +92,7 @@ def test_a_stopped_run_ends_its_solver_and_resumes_to_the_same_W(tmp_path, smoke
     done = subprocess.run([HOPPERFOAM, "run", "--resume", str(path)], capture_output=True,
                           text=True, timeout=600)
     assert done.returncode == 0, done.stderr
-    res = report.analyze(path)
+    res = results.analyze(path)
     err_W = math.hypot(res["W_err_g_s"], uninterrupted["W_err_g_s"])
     assert abs(res["W_g_s"] - uninterrupted["W_g_s"]) <= max(2 * err_W, 1e-3 * res["W_g_s"])
 

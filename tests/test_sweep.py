@@ -7,7 +7,7 @@ import math
 import pytest
 from conftest import needs_openfoam
 
-from hopperfoam import batch, sweep
+from hopperfoam import batch, sweep, tables
 from hopperfoam.scene import Layers
 
 SHORT = {"run": {"end_time_s": 0.2, "write_interval_s": 0.1, "stop_when_steady": False,
@@ -34,9 +34,9 @@ def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
     assert "alpha30_smoke: failed" in out.getvalue()
     assert "1/2 cases done" in out.getvalue()
 
-    rows = sweep.table(cases)
+    rows = tables.table(cases)
     path = tmp_path / "W_alpha.csv"
-    sweep.write_csv(rows, path)
+    tables.write_csv(rows, path)
     got = {float(r["alpha_deg"]): r for r in csv.DictReader(open(path))}
     assert got[90.0]["status"] == "done"
     if by[90].results["steady"]:
@@ -45,7 +45,7 @@ def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
         assert math.isnan(float(got[90.0]["W_g_s"])) and "not steady" in got[90.0]["reason"]
     assert got[30.0]["status"] == "failed" and math.isnan(float(got[30.0]["W_g_s"]))
     assert float(got[30.0]["brown_richards_ratio"]) == pytest.approx(1.098, abs=1e-3)
-    sweep.write_markdown(rows, tmp_path / "W_alpha.md", "hopperfoam sweep", 1.0)
+    tables.write_markdown(rows, tmp_path / "W_alpha.md", "hopperfoam sweep", 1.0)
     md = (tmp_path / "W_alpha.md").read_text()
     row90 = next(line for line in md.splitlines() if line.startswith("| 90 | done |"))
     assert "| smoke |" in row90 and float(row90.split("|")[-2]) > 0  # the run's CPU seconds
@@ -53,7 +53,7 @@ def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
     if not by[90].results["steady"]:
         assert "- alpha = 90 deg: not steady" in md
     assert "| 90 | 1.000 | 1.000 | 1.000 | 1.000 |" in md  # the Eq. 7 split
-    sweep.plot(rows, tmp_path / "W_alpha.png", "test")
+    tables.plot(rows, tmp_path / "W_alpha.png", "test")
     assert (tmp_path / "W_alpha.png").stat().st_size > 10_000
 
 
@@ -74,7 +74,7 @@ def test_a_case_of_a_scene_and_unfinished(tmp_path):
 def test_eq7_factors_multiply_to_the_eq7_ratio_and_name_the_carrier():
     flat = {"v_c_m_s": 0.50, "phi_c": 0.50, "a": 0.50, "b": 0.02}
     cone = {"v_c_m_s": 0.45, "phi_c": 0.51, "a": 0.30, "b": 0.02}
-    f = sweep.eq7_factors(cone, flat)
+    f = tables.eq7_factors(cone, flat)
     assert f["eq7_v_c_factor"] == pytest.approx(0.9)
     assert f["eq7_phi_c_factor"] == pytest.approx(1.02)
     assert f["eq7_profile_factor"] == pytest.approx(1.52 / 1.32)
@@ -82,7 +82,7 @@ def test_eq7_factors_multiply_to_the_eq7_ratio_and_name_the_carrier():
     def eq7(d):  # W = pi rho phi_c v_c R^2 / (1 + a + b), rho and R cancel
         return d["phi_c"] * d["v_c_m_s"] / (1 + d["a"] + d["b"])
     assert math.prod(f.values()) == pytest.approx(eq7(cone) / eq7(flat))
-    assert all(math.isnan(v) for v in sweep.eq7_factors(cone, {}).values())
+    assert all(math.isnan(v) for v in tables.eq7_factors(cone, {}).values())
 
 
 def test_a_developed_start_is_found_by_its_scene_not_its_name(tmp_path):
@@ -186,6 +186,6 @@ def test_a_table_with_a_case_without_w_is_not_complete():
     out = io.StringIO()
     rows = [{"alpha_deg": 90.0, "status": "done", "W_g_s": 136.0, "reason": ""},
             {"alpha_deg": 10.0, "status": "done", "W_g_s": math.nan, "reason": "not steady (x)"}]
-    assert not sweep.complete(rows, out)
+    assert not tables.complete(rows, out)
     assert "alpha = 10 deg: no W (not steady (x))" in out.getvalue()
-    assert sweep.complete(rows[:1], out)
+    assert tables.complete(rows[:1], out)

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from hopperfoam import REPO
-from hopperfoam.report import RESULTS_JSON
+from hopperfoam.results import RESULTS_JSON
 from hopperfoam.scene import Scene, compose
 
 spec = importlib.util.spec_from_file_location("performance", REPO / "validation" / "performance.py")

@@ -9,7 +9,7 @@ import math
 import pytest
 
 from hopperfoam import REPO
-from hopperfoam.report import RESULTS_JSON
+from hopperfoam.results import RESULTS_JSON
 
 spec = importlib.util.spec_from_file_location("sensitivity", REPO / "validation" / "sensitivity.py")
 sensitivity = importlib.util.module_from_spec(spec)

@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import batch, outlet, sampling, sweep
+from hopperfoam import batch, outlet, sampling, tables
 from hopperfoam.layout import ALPHA_MEAN, RESULTS_JSON, U_MEAN, W_CSV
 from hopperfoam.scene import Scene, compose
 
@@ -254,7 +254,7 @@ def main() -> int:
     if not args.report_only:
         batch.run_cases(batch.unfinished([c for _, c in cases]), jobs=1, resume=True)
     rows = rows_of(cases)
-    sweep.write_csv(rows, args.out, FIELDS)
+    tables.write_csv(rows, args.out, FIELDS)
     lines = table_lines(rows, ".venv/bin/python validation/axisymmetry.py "
                         + shlex.join(sys.argv[1:]))
     write_md(args.md, lines)

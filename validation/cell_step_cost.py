@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import batch, stability, sweep
+from hopperfoam import batch, stability, tables
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import compose
 
@@ -102,7 +102,7 @@ def write(rows: list[dict], out: Path, command: str, end_time_s: float) -> None:
     a_ms, b_us = fit(rows)
     for r in rows:
         r["fit_us_per_cell_step"] = 1e3 * a_ms / r["cells"] + b_us
-    sweep.write_csv(rows, out, FIELDS)
+    tables.write_csv(rows, out, FIELDS)
     fine = next((r for r in rows if r["mesh"] == "fine"), None)
     reach = (f"{1e3 * a_ms / (TARGET_US - b_us):.0f} cells" if b_us < TARGET_US
              else "no mesh (the per-cell part alone is above it)")

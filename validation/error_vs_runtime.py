@@ -25,7 +25,7 @@ import os
 import sys
 from pathlib import Path
 
-from hopperfoam import batch, sweep
+from hopperfoam import batch, tables
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import compose, parse_sets, six_digits
 
@@ -133,7 +133,7 @@ def reference(W1: float, W2: float, W3: float, err23: float = 0.0) -> tuple[floa
 
 
 def write(rows: list[dict], out: Path, command: str) -> None:
-    sweep.write_csv(rows, out, FIELDS)
+    tables.write_csv(rows, out, FIELDS)
     lines = ["# Error against run time", "",
              f"Made by `{command}`.  Cost = the solver's CPU time (OpenFOAM's "
              "ExecutionTime, one core per run; other jobs on the machine do not inflate it); "

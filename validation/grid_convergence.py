@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import batch, convergence, structured, sweep, uncertainty
+from hopperfoam import batch, convergence, structured, tables, uncertainty
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import LEVELS, compose, parse_sets
 from hopperfoam.shape import shape_of
@@ -105,7 +105,7 @@ def triplets_of(rows: list[dict], alpha: float) -> list[tuple[convergence.Triple
 
 
 def write(rows: list[dict], out: Path, command: str) -> None:
-    sweep.write_csv(rows, out, FIELDS)
+    tables.write_csv(rows, out, FIELDS)
     lines = ["# Grid convergence of W (issue 26)", "",
              f"Made by `{command}`.", "",
              "Model (the scene fields that differ from the defaults; hopperfoam.uncertainty "

@@ -29,7 +29,7 @@ import os
 import sys
 from pathlib import Path
 
-from hopperfoam import batch, sweep
+from hopperfoam import batch, tables
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import compose, parse_sets
 
@@ -112,7 +112,7 @@ def _read(case: Path) -> dict:
 
 
 def write(rows: list[dict], out: Path, study: str, command: str) -> None:
-    sweep.write_csv(rows, out, FIELDS)
+    tables.write_csv(rows, out, FIELDS)
     lines = [f"# {study}: levers on W", "", f"Made by `{command}`.", "",
              f"Each lever against its angle's unchanged case; judged against the total "
              f"uncertainty budget of {100 * BUDGET:g} % of W; the change in units of the "

@@ -22,7 +22,7 @@ import shlex
 import sys
 from pathlib import Path
 
-from hopperfoam import batch, laws, sweep
+from hopperfoam import batch, laws, tables
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import compose, six_digits
 
@@ -132,7 +132,7 @@ def cap_lines(work: Path, level: str, variants) -> list[str]:
 
 
 def write(rows: list[dict], out: Path, command: str, level: str, work: Path) -> None:
-    sweep.write_csv(rows, out, FIELDS)
+    tables.write_csv(rows, out, FIELDS)
     by = {(r["variant"], r["alpha_deg"]): r for r in rows}
     variants = list(dict.fromkeys(r["variant"] for r in rows))
     br = " | ".join(f"{float(laws.brown_richards_ratio(a)):.3f}" for a in ANGLES[1:])

@@ -24,7 +24,7 @@ import os
 import sys
 from pathlib import Path
 
-from hopperfoam import batch, box, sweep
+from hopperfoam import batch, box, tables
 from hopperfoam.layout import RESULTS_JSON, VERDICT_JSON
 from hopperfoam.scene import compose, six_digits
 
@@ -83,7 +83,7 @@ def rows_of(alphas, level: str, work: Path) -> list[dict]:
 
 
 def write(rows: list[dict], out: Path, command: str) -> None:
-    sweep.write_csv(rows, out, FIELDS)
+    tables.write_csv(rows, out, FIELDS)
     lines = ["# Built-in against the project's kinetic-theory models", "",
              f"Made by `{command}`.  CPU = the solver's ExecutionTime (one core).  "
              "v1912 = kineticTheory + SinclairJackson + JohnsonJacksonSchaeffer (Fr 0.06 Pa); "

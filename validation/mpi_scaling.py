@@ -24,7 +24,7 @@ import os
 import sys
 from pathlib import Path
 
-from hopperfoam import batch, series, stability, sweep
+from hopperfoam import batch, series, stability, tables
 from hopperfoam.layout import RESULTS_JSON, SOLVER_LOG
 from hopperfoam.records import read_json
 from hopperfoam.scene import compose
@@ -77,7 +77,7 @@ def rows_of(work: Path) -> list[dict]:
 
 
 def write(rows: list[dict], out: Path, command: str) -> None:
-    sweep.write_csv(rows, out, FIELDS)
+    tables.write_csv(rows, out, FIELDS)
     lines = ["# MPI scaling: 1 and 2 ranks (issue 20)", "",
              f"Made by `{command}` on this machine ({os.cpu_count()} cores, one run at a "
              "time): the flat silo from the fill, no steady stop; decomposePar `simple`, "

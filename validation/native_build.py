@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import case, folder, report, run, series
+from hopperfoam import case, folder, results, run, series
 from hopperfoam.checks import rotated_copy
 from hopperfoam.layout import SOLIDS_OUTLET
 from hopperfoam.reference import W90_G_S
@@ -67,8 +67,8 @@ def main() -> int:
             case.write(scene, path)
             run.prepare(path)
         run.solve(path)
-        res = report.analyze(path)
-        print(f"{name}: {report.summary_line(res)}", flush=True)
+        res = results.analyze(path)
+        print(f"{name}: {results.summary_line(res)}", flush=True)
         rows.append({"run": name, "build": build, "wall_model": wall, "rotation_deg": angle,
                      "W_g_s": res["W_g_s"], "W_err_g_s": res["W_err_g_s"],
                      "steady_from_s": res["steady_window_s"][0],

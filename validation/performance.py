@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import batch, sweep
+from hopperfoam import batch, tables
 from hopperfoam.analysis import steady_window
 from hopperfoam.folder import read_scene
 from hopperfoam.layout import RESULTS_JSON, W_CSV
@@ -208,7 +208,7 @@ def rows_of(work: Path, levers: list[Lever]) -> list[dict]:
 
 
 def write(rows: list[dict], levers: list[Lever], out: Path, command: str) -> None:
-    sweep.write_csv(rows, out, FIELDS)
+    tables.write_csv(rows, out, FIELDS)
     what = {BASELINE.name: BASELINE.what, **{lv.name: lv.what for lv in levers},
             **{n: (f"stop rule replayed on the baseline: window >= {r['min_window_s']:g} s and "
                    f">= {r['window_taus']:g} correlation times of W, error <= "
@@ -245,9 +245,9 @@ def write(rows: list[dict], levers: list[Lever], out: Path, command: str) -> Non
 def compare_sweeps(base: Path, new: Path, out: Path, command: str) -> list[dict]:
     """Angle by angle, a sweep folder against a baseline sweep folder: W, its change
     in combined errors, and the CPU."""
-    base_of = {c.path.name: c.results for c in sweep.collect(base)}
+    base_of = {c.path.name: c.results for c in tables.collect(base)}
     rows = []
-    for c in sorted(sweep.collect(new), key=lambda c: -c.alpha_deg):
+    for c in sorted(tables.collect(new), key=lambda c: -c.alpha_deg):
         b, r = base_of.get(c.path.name, {}), c.results
         row = _row(Path(new).name, c.alpha_deg, r, c.path)
         if b:
@@ -255,7 +255,7 @@ def compare_sweeps(base: Path, new: Path, out: Path, command: str) -> list[dict]
             row["cpu_ratio"] = b["cpu_time_s"] / r["cpu_time_s"]
             row["base_W_g_s"], row["base_cpu_s"] = b["W_g_s"], b["cpu_time_s"]
         rows.append(row)
-    sweep.write_csv(rows, out, [*FIELDS, "base_W_g_s", "base_cpu_s"])
+    tables.write_csv(rows, out, [*FIELDS, "base_W_g_s", "base_cpu_s"])
     lines = ["# A sweep against the baseline sweep", "", f"Made by `{command}`: {new} against "
              f"{base}, level {LEVEL}; dW in combined errors.", "",
              "| alpha | steps | sim (s) | CPU (s) | baseline CPU (s) | W (g/s) | baseline W | "

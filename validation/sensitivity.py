@@ -22,7 +22,7 @@ import os
 import sys
 from pathlib import Path
 
-from hopperfoam import batch, calibrate, sweep
+from hopperfoam import batch, calibrate, tables
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import Numerics, compose, six_digits
 
@@ -90,7 +90,7 @@ def rows_of(sets: dict[str, dict], work: Path, level: str, sweep_work: Path) -> 
 
 
 def write(rows: list[dict], out: Path, command: str, level: str) -> None:
-    sweep.write_csv(rows, out, FIELDS)
+    tables.write_csv(rows, out, FIELDS)
     lines = ["# Sensitivity of W(alpha)/W90 to the calibrated parameters", "",
              f"Made by `{command}` at the {level} level; each parameter at the ends of its "
              "range (tools/hopperfoam/calibrate.py PARAMETERS), the others as calibrated "

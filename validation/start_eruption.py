@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import batch, sweep
+from hopperfoam import batch, tables
 from hopperfoam.folder import time_dirs
 from hopperfoam.layout import ALPHA_FIELD, RESULTS_JSON, U_FIELD
 from hopperfoam.sampling import cell_centres
@@ -87,7 +87,7 @@ def _fill_height(case: Path) -> float:
 
 
 def write(rows: list[dict], out: Path, command: str) -> None:
-    sweep.write_csv(rows, out, FIELDS)
+    tables.write_csv(rows, out, FIELDS)
     lines = ["# Does the start erupt? (issue 26)", "", f"Made by `{command}`.", "",
              "The first 0.3 s with the particle phase's top open.  'launched': the first "
              f"written time (every 0.01 s) with a particle above the fill surface rising "

@@ -24,7 +24,7 @@ import os
 import sys
 from pathlib import Path
 
-from hopperfoam import batch, sweep, uncertainty
+from hopperfoam import batch, tables, uncertainty
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import compose, merged, parse_sets
 
@@ -66,7 +66,7 @@ def rows_of(alphas, level: str, work: Path, sets: dict) -> list[dict]:
 
 
 def write(rows: list[dict], out: Path, command: str) -> None:
-    sweep.write_csv(rows, out, FIELDS)
+    tables.write_csv(rows, out, FIELDS)
     lines = ["# W over the measured wall friction (15.3-17.7 deg)", "",
              f"Made by `{command}`.", "",
              f"Model: `{rows[0]['model'] if rows else '-'}` (the wall friction aside).  "

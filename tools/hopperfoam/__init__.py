@@ -15,7 +15,7 @@ from .layout import SYSTEM_DIR
 
 if TYPE_CHECKING:  # the public API, imported on first use (below)
     from .pipeline import Job, analyze, run_case, write_case
-    from .report import summary_line
+    from .results import summary_line
     from .run import RunError
     from .scene import Layers, Scene, SceneError, compose, load_parameter_set, parse_sets
     from .sweep import run as run_sweep
@@ -24,7 +24,7 @@ API = {
     "Scene": "scene", "Layers": "scene", "compose": "scene", "parse_sets": "scene",
     "load_parameter_set": "scene", "SceneError": "scene",
     "Job": "pipeline", "run_case": "pipeline", "write_case": "pipeline", "analyze": "pipeline",
-    "RunError": "run", "summary_line": "report", "run_sweep": "sweep.run",
+    "RunError": "run", "summary_line": "results", "run_sweep": "sweep.run",
 }
 """What a user of the package imports from ``hopperfoam`` (name -> module[.attribute]):
 a scene, its layers, one case from scene to results, a sweep."""

@@ -10,7 +10,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from . import batch, box, calibrate, foam, pipeline, stability, stop, sweep
+from . import batch, box, calibrate, foam, pipeline, stability, stop, sweep, tables
 from . import case as case_mod
 from . import run as run_mod
 from .lock import owned
@@ -180,7 +180,7 @@ def _add_suites(sub) -> None:
                    help="alpha: W(alpha) against Brown-Richards (default); R: the flat silo "
                         "against the orifice radius (Beverloo, Mankoc, gamma(R))")
     p.add_argument("--csv", type=Path, default=None, help="table (WORK/W_alpha.csv, WORK/flat_R.csv)")
-    p.set_defaults(func=lambda a: sweep.report_command(a.work, a.by, a.csv, _command()))
+    p.set_defaults(func=lambda a: tables.report_command(a.work, a.by, a.csv, _command()))
     p = sub.add_parser("stability", help="stiff and extreme cases, their verdicts -> stability.md")
     p.add_argument("--level", choices=list(LEVELS), default="smoke", help="mesh level (smoke)")
     p.add_argument("--end-time", type=float, default=1.0, metavar="S", help="per case (1 s)")

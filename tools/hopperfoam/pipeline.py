@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import case as case_mod
-from . import mesh, report, stop
+from . import mesh, results, stop
 from . import run as run_mod
 from .foam import FoamError
 from .folder import has_mesh
@@ -159,8 +159,8 @@ def run_case(job: Job, out=None) -> dict:
 def analyze(case: Path, total_wall_s: float | None = None, out=None) -> dict:
     """W, its window and error, the outlet analysis -> results.json; a summary printed."""
     out = out or sys.stdout
-    res = report.analyze(case)
-    print(f"{case}: {report.summary_line(res)}", file=out)
+    res = results.analyze(case)
+    print(f"{case}: {results.summary_line(res)}", file=out)
     ref = measured_W_g_s(res["alpha_deg"], res["R_m"])
     if ref is not None:
         print(f"  measured (seed 002, flat, R = 10 mm): {ref} +- {W90_ERR_G_S} g/s; "
