@@ -62,6 +62,7 @@ def fake_runner(cases, jobs, out=None, resume=False):
                 return (2 * R - 1.5e-3) ** 2.5
             W *= bev(c.R_m) / bev(0.010)
         c.path.mkdir(parents=True, exist_ok=True)
+        (c.path / "scene.json").write_text(json.dumps(c.job.scene.to_dict()))  # as a run does
         (c.path / RESULTS_JSON).write_text(json.dumps(
             {"W_g_s": W, "W_err_g_s": 0.3, "phi_bulk": phi_b, "gamma_integral": 1.1,
              "cpu_time_s": 1.0}))

@@ -189,3 +189,23 @@ def test_a_table_with_a_case_without_w_is_not_complete():
     assert not tables.complete(rows, out)
     assert "alpha = 10 deg: no W (not steady (x))" in out.getvalue()
     assert tables.complete(rows[:1], out)
+
+
+def test_a_finished_case_of_another_scene_under_the_same_name_is_not_reused(tmp_path):
+    # issue 30: identity by scene.json, not by name (calibrate's names hold the
+    # parameter values but not the level)
+    import json
+
+    from hopperfoam.layout import RESULTS_JSON, SCENE_JSON
+    from hopperfoam.scene import Scene
+
+    fine, coarse = Scene(), Scene().with_overrides(numerics={"level": "coarse"})
+    c = batch.case_of(tmp_path, "flat_Fr0_Pa0.1", fine)
+    c.path.mkdir()
+    (c.path / RESULTS_JSON).write_text("{}")
+    (c.path / SCENE_JSON).write_text(json.dumps(coarse.to_dict()))
+    assert batch.unfinished([c]) == [c]
+    data = fine.to_dict()
+    del data["granular"]["nonlocal_fluidity"]  # a field added since: its default
+    (c.path / SCENE_JSON).write_text(json.dumps(data))
+    assert batch.unfinished([c]) == []

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import slurm, stop
+from .folder import read_scene
 from .layout import LOG_SUFFIX, RESULTS_JSON, SLURM_DIR
 from .pipeline import Job, finished, start, write_job
 from .records import read_json
@@ -58,8 +59,23 @@ def case_of(work: Path, name: str, scene: Scene, parameters: dict | None = None,
 
 
 def unfinished(cases: list[Case]) -> list[Case]:
-    """The cases without a results.json: what a resumable driver still has to run."""
-    return [c for c in cases if not (c.path / RESULTS_JSON).exists()]
+    """What a resumable driver still has to run: the cases without a results.json of
+    their own scene.  Identity is the folder's scene.json against the job's scene
+    (read back, so a field added since takes its default), not the folder's name:
+    a finished case of another scene under the same name (another level, another
+    value) is run again, not reused."""
+    return [c for c in cases if not _done_as(c)]
+
+
+def _done_as(c: Case) -> bool:
+    if not (c.path / RESULTS_JSON).exists():
+        return False
+    if c.job is None:  # a case read back from its folder: its own scene
+        return True
+    try:
+        return read_scene(c.path) == c.job.scene
+    except (FileNotFoundError, ValueError, KeyError, TypeError):
+        return False
 
 
 def jobs_of(jobs: int | None, n_procs: int = 1) -> int:
