@@ -30,7 +30,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import re
 import sys
 from pathlib import Path
 
@@ -39,6 +38,7 @@ import numpy as np
 from hopperfoam import foam, records
 from hopperfoam.folder import read_scene, time_dirs
 from hopperfoam.layout import RESULTS_JSON, SCENE_JSON
+from hopperfoam.sampling import read_label_list
 from hopperfoam.scene import Material
 from hopperfoam.series import read_field
 
@@ -96,18 +96,6 @@ def _ensure(case: Path, times: list[str]) -> None:
     if missing:
         foam.run_step(case, ["postProcess", "-func", "grad(p)", "-time", ",".join(missing)],
                       name="postProcess.gradp", overwrite=True)
-
-
-def read_label_list(path: Path) -> np.ndarray:
-    """An ASCII OpenFOAM label list (polyMesh/owner): the header dictionary and
-    comments dropped, then ``N ( l0 l1 ... )``."""
-    text = re.sub(r"/\*.*?\*/|//[^\n]*", " ", path.read_text(), flags=re.S)
-    text = re.sub(r"FoamFile\s*\{[^}]*\}", " ", text)
-    count, _, rest = text.strip().partition("(")
-    labels = np.array(rest.rpartition(")")[0].split(), dtype=int)
-    if labels.size != int(count):
-        raise ValueError(f"{path}: {labels.size} labels where the list says {count.strip()}")
-    return labels
 
 
 def _owner_cells(case: Path, patch: str) -> np.ndarray:

@@ -21,10 +21,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import slurm, stop
-from .folder import read_scene
+from .folder import read_results, read_scene
 from .layout import LOG_SUFFIX, RESULTS_JSON, SLURM_DIR
 from .pipeline import Job, finished, start, write_job
-from .records import read_json
 from .scene import Scene, SceneError
 from .slurm import Slurm
 
@@ -169,7 +168,7 @@ def _run_on_slurm(cases: list[Case], options: Slurm, report_s: float, out,
         raise ValueError("a case read back from its folder has no job to run")
     kept = [c for c in cases if resume and c.job is not None and finished(c.path, c.job.scene)]
     for c in kept:
-        c.status, c.results = "done", read_json(c.path / RESULTS_JSON)
+        c.status, c.results = "done", read_results(c.path)
         print(f"[sweep] {c.path.name}: a finished run of this scene: kept", file=out, flush=True)
     todo = [c for c in cases if c not in kept]
     if not todo:
@@ -238,7 +237,7 @@ def _finish(c: Case, returncode: int | None) -> None:
     """The case's status from its process's exit code and results.json."""
     res = c.path / RESULTS_JSON
     if returncode == 0 and res.exists():
-        c.status, c.results = "done", read_json(res, "analyse the case again (`hopperfoam analyze`)")
+        c.status, c.results = "done", read_results(c.path)
         return
     c.status = "failed"
     text = c.log.read_text(errors="replace") if c.log.exists() else ""

@@ -67,6 +67,8 @@ class FlowAnalysis:
     bed: list[dict] = field(default_factory=list)
     plane: sampling.PlaneField | None = None
     stagnant: np.ndarray | None = None
+    centres_m: np.ndarray | None = None
+    """The cell (then wall-face) centres the analysis read, for the flow map's cells."""
 
 
 def analyze_fields(scene: Scene, centres_m: np.ndarray, alpha: np.ndarray, U_m_s: np.ndarray,
@@ -176,7 +178,7 @@ def analyze_fields(scene: Scene, centres_m: np.ndarray, alpha: np.ndarray, U_m_s
         "stagnant_rule": f"speed < {STAGNANT_FRACTION:g} x centreline speed at that height, "
                          "touching the wall (r > 0.9 wall radius) -> funnel flow",
     }
-    return FlowAnalysis(keys, outlet, centre, bed, plane, stagnant)
+    return FlowAnalysis(keys, outlet, centre, bed, plane, stagnant, centres_m)
 
 
 BULK_MARGIN_M = 0.02
@@ -337,7 +339,8 @@ def _flow_map(flow: FlowAnalysis, case: Path, regime: str) -> Path:
     p = flow.plane
     assert p is not None and flow.stagnant is not None
     outlines = sampling.cell_outlines_rz(case)
-    centres = sampling.cell_centres(case)[:len(outlines)] if outlines else None
+    centres = (flow.centres_m[:len(outlines)]
+               if outlines is not None and flow.centres_m is not None else None)
     fig, axes = plt.subplots(1, 2, figsize=(9, 7), sharey=True)
     panels = (("speed", "log10 |U.particles| [m/s] (grains only)", "viridis", Normalize(-4, 0.5)),
               ("phi", "solid fraction phi", "cividis", Normalize(0, 0.65)))

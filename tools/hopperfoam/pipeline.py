@@ -29,7 +29,7 @@ from . import case as case_mod
 from . import mesh, results, stop
 from . import run as run_mod
 from .foam import FoamError
-from .folder import has_mesh
+from .folder import has_mesh, read_results
 from .layout import JOB_SUFFIX, PARAMETERS_JSON, RESULTS_JSON, SCENE_JSON, W_CSV, W_PNG
 from .lock import CaseBusy, owned
 from .records import CorruptRecord, read_json, write_json
@@ -135,7 +135,7 @@ def run_case(job: Job, out=None) -> dict:
         if job.resume and finished(folder, job.scene):
             print(f"case {folder} ({job.scene.name}): a finished run of this scene: kept",
                   file=out)
-            return read_json(folder / RESULTS_JSON)
+            return read_results(folder)
         if job.resume and resumable(folder, job.scene):
             if run_mod.has_finished(folder):  # run, but not analysed
                 print(f"case {folder} ({job.scene.name}): its run has finished: analysing it",
@@ -145,11 +145,11 @@ def run_case(job: Job, out=None) -> dict:
                 run_mod.resume(folder, out=out)
             return analyze(folder, time.monotonic() - t0, out)
         if job.resume and same_scene(folder, job.scene) and has_mesh(folder):
-            # written (a stop before its first write, or `case` alone): nothing to go on from
+            # written (a stop before its first write, or `case` alone): run.resume runs
+            # a case with no time past 0 from the fill
             print(f"case {folder} ({job.scene.name}): written, but no time past 0 to go on "
                   "from: running it from the fill", file=out)
-            run_mod.clean(folder, out=out)
-            run_mod.run(folder, out=out)
+            run_mod.resume(folder, out=out)
             return analyze(folder, time.monotonic() - t0, out)
         write_case(job, keep_previous=True, out=out)
         run_mod.run(folder, out=out)

@@ -111,17 +111,16 @@ def prepare(case: Path) -> None:
     """Fresh 0/ from 0.orig and the initial fill (hopperfoam.fill)."""
     case = Path(case)
     read_scene(case)  # refuses a directory that is not a hopperfoam case
-    if not ((case / SOLVER_LOG).exists() or any(float(d.name) > 0 for d in time_dirs(case))):
-        apply_edits(case)  # an edited scene.json: sceneDict (and the mesh) follow it
-    scene = read_scene(case)
-    if not has_mesh(case):
-        raise RunError(f"{case} has no mesh (constant/polyMesh): its writing was cut short; "
-                       "`hopperfoam case --force` (or `all --force`) writes it again")
     if (case / SOLVER_LOG).exists() or any(float(d.name) > 0 for d in time_dirs(case)):
         raise RunError(
             f"{case} has already been run (log or time directories present): "
             "run `hopperfoam clean DIR` first, or create a new case"
         )
+    apply_edits(case)  # an edited scene.json: sceneDict (and the mesh) follow it
+    scene = read_scene(case)
+    if not has_mesh(case):
+        raise RunError(f"{case} has no mesh (constant/polyMesh): its writing was cut short; "
+                       "`hopperfoam case --force` (or `all --force`) writes it again")
     shutil.rmtree(case / "0", ignore_errors=True)
     shutil.copytree(case / ORIG_DIR, case / "0")
     fill.write_fields(case, scene)

@@ -125,6 +125,16 @@ def _foam_list(path: Path) -> str:
     return re.sub(r"FoamFile\s*\{[^}]*\}", " ", text).strip()
 
 
+def read_label_list(path: Path) -> np.ndarray:
+    """An ASCII OpenFOAM label list (polyMesh/owner, neighbour): ``N ( l0 l1 ... )``,
+    its count checked."""
+    count, _, rest = _foam_list(Path(path)).partition("(")
+    labels = np.array(rest.rpartition(")")[0].split(), dtype=int)
+    if labels.size != int(count):
+        raise ValueError(f"{path}: {labels.size} labels where the list says {count.strip()}")
+    return labels
+
+
 def cell_outlines_rz(case: Path) -> list[np.ndarray] | None:
     """Each cell's outline in the (r, z) half-plane, in OpenFOAM's cell order, from
     constant/polyMesh: the (r, z) of the cell's points, one each, ordered round
@@ -138,10 +148,7 @@ def cell_outlines_rz(case: Path) -> list[np.ndarray] | None:
                                      _foam_list(poly / "points")), float)
         faces = [list(map(int, f.split()))
                  for f in re.findall(r"\d+\(([\d ]+)\)", _foam_list(poly / "faces"))]
-        owner = np.array(_foam_list(poly / "owner").partition("(")[2].rpartition(")")[0].split(),
-                         int)
-        neighbour = np.array(
-            _foam_list(poly / "neighbour").partition("(")[2].rpartition(")")[0].split(), int)
+        owner, neighbour = read_label_list(poly / "owner"), read_label_list(poly / "neighbour")
     except (OSError, ValueError):
         return None
     if not len(points) or len(faces) != len(owner):

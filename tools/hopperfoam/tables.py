@@ -16,9 +16,9 @@ from pathlib import Path
 
 from . import orifice, records
 from .batch import Case
+from .folder import read_results
 from .laws import jenike_conical_mass_flow_limit_deg
 from .layout import LOG_SUFFIX, RESULTS_JSON
-from .records import read_json
 from .reference import W90_ERR_G_S
 from .scene import WALL_FRICTION_BAND_DEG, SceneError
 from .shape import shape_class
@@ -146,7 +146,7 @@ def collect(work: Path) -> list[Case]:
     """The finished cases of a sweep folder (each <work>/<case>/results.json), by angle."""
     cases = []
     for res in sorted(Path(work).glob(f"*/{RESULTS_JSON}")):
-        r = read_json(res, "analyse the case again (`hopperfoam analyze`)")
+        r = read_results(res.parent)
         c = Case(float(r["alpha_deg"]), res.parent, res.parent.with_name(res.parent.name + LOG_SUFFIX),
                  status="done", results=r, wall_s=float(r.get("wall_time_s", math.nan)),
                  R_m=float(r["R_m"]))
