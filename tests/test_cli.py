@@ -240,7 +240,7 @@ def test_a_case_records_each_fields_value_and_source(tmp_path, capsys, monkeypat
 
 def test_no_options_run_the_scene_defaults(tmp_path, monkeypatch):
     """Scene() is what `hopperfoam case` runs with no options: no parameter set is
-    layered on unless --calibration names one (validation/calibrated.toml included)."""
+    layered on unless --calibration names one (validation/prediction/calibrated.toml included)."""
     import json
 
     from hopperfoam import pipeline

@@ -136,7 +136,7 @@ def test_a_3d_and_a_wedge_case_have_names_of_their_own():
 @pytest.mark.parametrize("radii, name", [(None, "W_alpha.csv"), ([0.01, 0.015], "flat_R.csv")])
 def test_a_sweep_table_goes_to_its_work_folder_not_validation(tmp_path, monkeypatch, radii, name):
     # issue 28 item 3: run from the project root, a smoke sweep to /tmp overwrote
-    # the committed validation/W_alpha.*
+    # the committed validation/prediction/W_alpha.*
     monkeypatch.chdir(tmp_path)
     (tmp_path / "validation").mkdir()
     written = []

@@ -20,7 +20,7 @@ centre; f there is volume-weighted (sum of -dp'/dz dV over sum of phi rho_p g dV
 The air's volume fluxes through the top and the outlet say where the air that
 fills the dilating grains comes from.
 
-    .venv/bin/python validation/air.py CASE [CASE ...] [--zone-R 2] [--out validation/air]
+    .venv/bin/python validation/air.py CASE [CASE ...] [--zone-R 2] [--out validation/model/air]
 
 Writes <out>.csv (the axis profiles of every case), <out>.md and <out>.png.
 """
@@ -238,7 +238,7 @@ def main() -> int:
     ap.add_argument("cases", type=Path, nargs="+")
     ap.add_argument("--zone-R", type=float, default=2.0,
                     help="radius of the zone around the orifice, in orifice radii")
-    ap.add_argument("--out", type=Path, default=HERE / "air")
+    ap.add_argument("--out", type=Path, default=HERE / "model" / "air")
     args = ap.parse_args()
     rows, summaries = [], []
     for case in args.cases:

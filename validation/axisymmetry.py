@@ -7,8 +7,8 @@ discharge without the steady stop; plus the wedge at other wedge angles (2.5 and
 
 W is compared over the same window (0.3-0.6 s, from W_t.csv) and by each run's
 own steady-window rule; the outlet profiles (a, b, phi_c, v_c) and gamma are
-recomputed over the same window for every run.  Writes validation/axisymmetry.csv
-and the table between the markers of validation/axisymmetry.md.  Resumable:
+recomputed over the same window for every run.  Writes validation/convergence/axisymmetry.csv
+and the table between the markers of validation/convergence/axisymmetry.md.  Resumable:
 finished runs are kept, cut-short ones go on.  The cases run one at a time (a 3D
 case takes both cores).
 
@@ -246,8 +246,8 @@ def main() -> int:
     ap.add_argument("--level", default="smoke")
     ap.add_argument("--wedge-angles", type=float, nargs="*", default=list(WEDGE_ANGLES))
     ap.add_argument("--work", type=Path, default=Path("runs/axisymmetry"))
-    ap.add_argument("--out", type=Path, default=HERE / "axisymmetry.csv")
-    ap.add_argument("--md", type=Path, default=HERE / "axisymmetry.md")
+    ap.add_argument("--out", type=Path, default=HERE / "convergence" / "axisymmetry.csv")
+    ap.add_argument("--md", type=Path, default=HERE / "convergence" / "axisymmetry.md")
     ap.add_argument("--report-only", action="store_true")
     args = ap.parse_args()
     cases = cases_of(args.work, args.alphas, args.level, args.wedge_angles)

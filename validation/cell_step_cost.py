@@ -14,7 +14,7 @@ paid once per step) from what each cell adds.
     .venv/bin/python validation/cell_step_cost.py [-j 2] [--work runs/cellcost]
         [--end-time 0.15] [--report-only]
 
-Writes validation/cell_step_cost.{csv,md,png}.
+Writes validation/cost/cell_step_cost.{csv,md,png}.
 """
 
 from __future__ import annotations
@@ -156,7 +156,7 @@ def main() -> int:
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--work", type=Path, default=Path("runs/cellcost"))
     ap.add_argument("--end-time", type=float, default=0.15, help="simulated seconds per mesh")
-    ap.add_argument("--out", type=Path, default=HERE / "cell_step_cost.csv")
+    ap.add_argument("--out", type=Path, default=HERE / "cost" / "cell_step_cost.csv")
     ap.add_argument("--report-only", action="store_true", help="tabulate what has run")
     args = ap.parse_args()
     if not args.report_only:

@@ -3,7 +3,7 @@
 """The mesh ladder of every closure tried for issue 27, side by side.
 
 Reads the ladders validation/grid_convergence.py wrote (one CSV per closure,
-listed in LADDERS), and writes validation/closure_ladders.{md,png}: per closure
+listed in LADDERS), and writes validation/convergence/closure_ladders.{md,png}: per closure
 and angle, W at each level, the step ratio e21/e32 of the finest triplet, its
 verdict, order and GCI (hopperfoam.convergence), and W per level relative to
 its coarsest rung in the plot.  Nothing is run.
@@ -29,7 +29,7 @@ LADDERS = {
     "Barker-Gray mu(I) below I_N (c)": "grid_bg.csv",
     "diagnostic: frictionless, specular walls": "grid_smoothwall.csv",
 }
-"""Closure (or diagnostic) -> its ladder's CSV in validation/."""
+"""Closure (or diagnostic) -> its ladder's CSV in validation/convergence/."""
 
 
 def read(path: Path) -> list[dict]:
@@ -61,7 +61,7 @@ def main() -> int:
              "|---|---|" + "---|" * len(levels) + "---|---|---|---|"]
     curves = []
     for name, fname in LADDERS.items():
-        path = HERE / fname
+        path = HERE / "convergence" / fname
         if not path.exists():
             lines.append(f"| {name} | not run ({fname} missing) |" + " |" * (len(levels) + 4))
             continue
@@ -77,7 +77,7 @@ def main() -> int:
                        else "- | - |"))
             lines.append(f"| {name} | {a:g} | " + " | ".join(cells) + f" | {tail}")
             curves.append((name, a, [(r["h_d"], r["W_g_s"]) for r in mine]))
-    out = HERE / "closure_ladders.md"
+    out = HERE / "convergence" / "closure_ladders.md"
     out.write_text("\n".join(lines) + "\n")
     plot(curves, out.with_suffix(".png"))
     print(f"wrote {out} and {out.with_suffix('.png')}")

@@ -11,7 +11,7 @@ Per run: cells, time steps, simulated time to the steady window, wall time,
 cost per cell-step, W, W_err, gamma, a, b.  Reference per angle: the
 Richardson extrapolation of the three valid meshes where they converge
 monotonically (with the observed order), else the finest mesh (the table says
-which).  Writes validation/error_vs_runtime.{csv,md,png}.
+which).  Writes validation/convergence/error_vs_runtime.{csv,md,png}.
 
     .venv/bin/python validation/error_vs_runtime.py [--alphas 90 60 30 10] [-j 2] [--subgrain]
 """
@@ -228,7 +228,7 @@ def main() -> int:
     ap.add_argument("--alphas", type=float, nargs="+", default=[90, 60, 30, 10])
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--work", type=Path, default=Path("runs/error_vs_runtime"))
-    ap.add_argument("--out", type=Path, default=HERE / "error_vs_runtime.csv")
+    ap.add_argument("--out", type=Path, default=HERE / "convergence" / "error_vs_runtime.csv")
     ap.add_argument("--subgrain", action="store_true",
                     help="also the 0.7 and 0.5 d rungs (beyond the model's validity; never the "
                          "reference)")

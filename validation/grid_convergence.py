@@ -11,7 +11,7 @@ top.  For each three consecutive levels the observed order and the grid
 convergence index (Celik et al. 2008, Fs = 1.25; hopperfoam.convergence), or
 "not converging" with the ratio of differences.  Resumable: a finished case is
 kept, one cut short continues (run it again with the same arguments).  Writes
-validation/grid_convergence.{csv,md,png}.
+validation/convergence/grid_convergence.{csv,md,png}.
 
     .venv/bin/python validation/grid_convergence.py [--alphas 10 30 60 90]
         [--levels coarse medium fine fine07 fine05] [-j 2] [--work runs/grid]
@@ -210,7 +210,7 @@ def main() -> int:
     ap.add_argument("--levels", nargs="+", default=list(LADDER), choices=list(LEVELS))
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--work", type=Path, default=Path("runs/grid"))
-    ap.add_argument("--out", type=Path, default=HERE / "grid_convergence.csv")
+    ap.add_argument("--out", type=Path, default=HERE / "convergence" / "grid_convergence.csv")
     ap.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                     help="scene override of every case (e.g. a model variant)")
     ap.add_argument("--report-only", action="store_true", help="tabulate, run nothing")

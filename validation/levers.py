@@ -14,9 +14,10 @@ statistical error is stated beside it.
 A lever's value may name another lever's case of the same angle as
 ``{case:NAME}`` (e.g. ``run.start_from={case:wall17.7}``): those levers run after
 the rest; ``{alpha}`` is the angle (``run.start_from=runs/grid/alpha{alpha}_coarse``).
-Writes validation/<study>.{csv,md}; resumable.
+Writes validation/<folder>/<name>.{csv,md} for ``--study folder/name`` (the
+folder of the study's question: model, convergence, ...); resumable.
 
-    .venv/bin/python validation/levers.py --study mesh_realisation --alphas 30 90 \\
+    .venv/bin/python validation/levers.py --study convergence/mesh_realisation --alphas 30 90 \\
         --lever growth1.07 numerics.growth=1.07 --lever tube_aspect1.5 numerics.tube_cell_aspect=1.5
 """
 
@@ -132,7 +133,9 @@ def write(rows: list[dict], out: Path, study: str, command: str) -> None:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--study", required=True, help="name of the study: validation/<study>.*")
+    ap.add_argument("--study", required=True, metavar="FOLDER/NAME",
+                    help="the study: validation/FOLDER/NAME.{csv,md} (FOLDER the question's, "
+                         "e.g. model/packing_limits)")
     ap.add_argument("--alphas", type=float, nargs="+", default=[30, 90])
     ap.add_argument("--level", default="fine")
     ap.add_argument("--lever", nargs="+", action="append", default=[],
@@ -145,19 +148,24 @@ def main() -> int:
     ap.add_argument("--baseline-work", type=Path, default=Path("runs/grid"))
     ap.add_argument("--report-only", action="store_true")
     args = ap.parse_args()
+    folder, _, name = args.study.rpartition("/")
+    if not folder or not (HERE / folder).is_dir() or folder.startswith("archive"):
+        ap.error(f"--study {args.study}: give FOLDER/NAME with FOLDER one of validation/'s "
+                 "question folders (" + ", ".join(sorted(
+                     d.name for d in HERE.iterdir() if d.is_dir() and d.name != "archive")) + ")")
     levers = {}
     for spec in args.lever:
         if len(spec) < 2:
             ap.error(f"--lever {' '.join(spec)}: give a name and at least one GROUP.FIELD=VALUE")
         levers[spec[0]] = spec[1:]
-    work = args.work or Path("runs") / args.study
+    work = args.work or Path("runs") / name
     if not args.report_only:
         first, second = cases(args.alphas, args.level, levers, work, args.baseline_work, args.set)
         for stage in (first, second):
             batch.run_cases(batch.unfinished(stage), args.jobs, resume=True)
     rows = rows_of(args.alphas, args.level, levers, work, args.baseline_work)
-    out = HERE / f"{args.study}.csv"
-    write(rows, out, args.study, ".venv/bin/python validation/levers.py " + " ".join(
+    out = HERE / folder / f"{name}.csv"
+    write(rows, out, name, ".venv/bin/python validation/levers.py " + " ".join(
         f"'{a}'" if " " in a or "{" in a else a for a in sys.argv[1:] if a != "--report-only"))
     print(out.with_suffix(".md").read_text())
     return 0

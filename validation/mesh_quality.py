@@ -5,7 +5,7 @@
 For each (alpha, level, wedge | 3D): cells, checkMesh verdict and failed
 checks, max non-orthogonality, max skewness, volume error against the
 analytic volume, and the cell size at the orifice edge in units of R (the
-level's target).  Writes validation/mesh_quality.{csv,md}.  Usage:
+level's target).  Writes validation/archive/mesh_quality.{csv,md}.  Usage:
 
     .venv/bin/python validation/mesh_quality.py                       # wedges, all levels
     .venv/bin/python validation/mesh_quality.py --3d --levels smoke coarse medium \
@@ -47,7 +47,7 @@ def main() -> int:
     ap.add_argument("--out", type=Path, default=None,
                     help="table (default validation/mesh_quality[_3d].csv, .md beside it)")
     args = ap.parse_args()
-    out = args.out or HERE / ("mesh_quality_3d.csv" if args.full_3d else "mesh_quality.csv")
+    out = args.out or HERE / "archive" / ("mesh_quality_3d.csv" if args.full_3d else "mesh_quality.csv")
 
     rows = []
     work = Path(tempfile.mkdtemp(prefix="hopperfoam-meshq-"))

@@ -6,7 +6,7 @@ The pre-issue-16 model ("before": the wall-balance Theta in the Johnson-Jackson
 shear stress, no Coulomb wall friction, no dilute limiter, maxNut 1 m2/s) and
 one variant per change, at 10, 30, 60 and 90 deg, with the literature
 parameters (``--calibration none``) at a cheap level; W/W90 from each
-variant's own flat silo.  Writes validation/model_form.{csv,md,png}.
+variant's own flat silo.  Writes validation/model/model_form.{csv,md,png}.
 Resumable: finished runs are kept, cut-short ones go on.
 
     .venv/bin/python validation/model_form.py [--level coarse] [-j 2] [--report-only]
@@ -184,7 +184,7 @@ def main() -> int:
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--work", type=Path, default=Path("runs/model_form"))
     ap.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
-    ap.add_argument("--out", type=Path, default=HERE / "model_form.csv")
+    ap.add_argument("--out", type=Path, default=HERE / "model" / "model_form.csv")
     ap.add_argument("--report-only", action="store_true")
     args = ap.parse_args()
     if not args.report_only:

@@ -10,7 +10,7 @@ The flat silo (90 deg) and a steep hopper (30 deg), each with
                   Schaeffer viscosity)  [the default];
   - project mu(I): the same with the mu(I) frictional viscosity.
 Per run: W, W_err, gamma, a, b, phi_c, cells, steps, CPU time.  Writes
-validation/models.{csv,md}.  Resumable: finished runs are kept.
+validation/archive/models.{csv,md}.  Resumable: finished runs are kept.
 
     .venv/bin/python validation/models.py [--alphas 90 30] [--level coarse] [-j 2]
 """
@@ -115,7 +115,7 @@ def main() -> int:
     ap.add_argument("--level", default="coarse")
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--work", type=Path, default=Path("runs/models"))
-    ap.add_argument("--out", type=Path, default=HERE / "models.csv")
+    ap.add_argument("--out", type=Path, default=HERE / "archive" / "models.csv")
     ap.add_argument("--sets", nargs="+", default=list(SETS), choices=list(SETS))
     ap.add_argument("--report-only", action="store_true",
                     help="tabulate the finished runs, run nothing")

@@ -14,7 +14,7 @@ ratio of their wall times.
 
     .venv/bin/python validation/mpi_scaling.py [--work runs/mpi] [--report-only]
 
-Writes validation/mpi_scaling.{csv,md}.
+Writes validation/cost/mpi_scaling.{csv,md}.
 """
 
 from __future__ import annotations
@@ -108,7 +108,7 @@ def write(rows: list[dict], out: Path, command: str) -> None:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--work", type=Path, default=Path("runs/mpi"))
-    ap.add_argument("--out", type=Path, default=HERE / "mpi_scaling.csv")
+    ap.add_argument("--out", type=Path, default=HERE / "cost" / "mpi_scaling.csv")
     ap.add_argument("--meshes", nargs="+", default=list(MESHES), choices=list(MESHES))
     ap.add_argument("--report-only", action="store_true")
     args = ap.parse_args()

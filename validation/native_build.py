@@ -7,7 +7,7 @@
 3. Johnson-Jackson walls, the project's build (the default from now on)
 4. as 3, with mesh and gravity rotated by 30 deg (identical physics: must agree with 3)
 
-Writes validation/native_build.{csv,md,png}.  Usage (about 10 min on 2 cores):
+Writes validation/build/native_build.{csv,md,png}.  Usage (about 10 min on 2 cores):
 
     .venv/bin/python validation/native_build.py [--level coarse] [--work runs/native_build]
 """
@@ -77,7 +77,7 @@ def main() -> int:
                      "time_steps": res["time_steps"], "wall_time_s": res["wall_time_s"],
                      "commit": res["commit"]})
 
-    with open(HERE / "native_build.csv", "w", newline="") as fh:
+    with open(HERE / "build" / "native_build.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
         for r in rows:
@@ -123,7 +123,7 @@ def write_markdown(rows: list[dict], args) -> None:
         "",
         "W(t) of all four: `native_build.png`.",
     ]
-    (HERE / "native_build.md").write_text("\n".join(lines) + "\n")
+    (HERE / "build" / "native_build.md").write_text("\n".join(lines) + "\n")
 
 
 def plot(rows: list[dict], work: Path) -> None:
@@ -146,7 +146,7 @@ def plot(rows: list[dict], work: Path) -> None:
     ax.set_title("Flat silo, coarse: build, wall model, rotated mesh")
     ax.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
-    fig.savefig(HERE / "native_build.png", dpi=120)
+    fig.savefig(HERE / "build" / "native_build.png", dpi=120)
     plt.close(fig)
 
 

@@ -14,7 +14,7 @@ share of the steps done by then).
     .venv/bin/python validation/performance.py [-j 2] [--work runs/perf]
         [--levers tube10mm ...] [--report-only]
 
-Writes validation/performance.{md,csv}.
+Writes validation/cost/performance.{md,csv}.
 """
 
 from __future__ import annotations
@@ -43,12 +43,12 @@ LEVEL = "fine"
 GLIBC = (("HOPPERFOAM_ALLOCATOR", "glibc"),)
 TCMALLOC = (("HOPPERFOAM_ALLOCATOR", "tcmalloc"),)
 COARSE = "runs/evr/alpha{alpha:g}_coarse_co0.3"
-"""The finished coarse (2 d) cases of validation/error_vs_runtime.md."""
+"""The finished coarse (2 d) cases of validation/convergence/error_vs_runtime.md."""
 RERUN = "{work}/baseline/alpha{alpha:g}_fine"
 """The baseline's own finished cases."""
 OTHER_MODEL = "runs/sweep_wall17.7_lit/alpha{alpha:g}_fine"
 """Finished fine cases of another model (wall friction angle 17.7 instead of 15.3 deg,
-W 0.7-1.9 % lower: validation/W_alpha_wall17.7.md), the developed start of a model change."""
+W 0.7-1.9 % lower: validation/prediction/W_alpha_wall17.7.md), the developed start of a model change."""
 
 
 @dataclass(frozen=True)
@@ -75,14 +75,15 @@ LEVERS = (
           "90 deg), instead of 0.60: does the start-up relaxation of W shorten?",
           ("granular.phi_0=0.58",)),
     Lever("outer1", "one PIMPLE outer corrector instead of two (pre-issue-16 model: W +3.8 % "
-          "at 90 deg coarse, validation/profile.md)", ("numerics.n_outer=1",)),
+          "at 90 deg coarse, validation/archive/profile.md)", ("numerics.n_outer=1",)),
     Lever("tube40mm", "free-fall tube 4 cm: is W independent of where the outlet is? (a "
           "domain check, since the 1 cm tube moved W)", ("geometry.tube_length_m=0.04",),
           (60.0, 90.0)),
     Lever("co045", "Courant limits 0.45 instead of 0.3 (maxCo = maxAlphaCo)",
           ("numerics.max_co=0.45", "numerics.max_alpha_co=0.45")),
     Lever("developed", "a developed start: each angle from the finished coarse (2 d) case of "
-          "validation/error_vs_runtime.md (run.start_from, mapFields), the rest as the baseline",
+          "validation/convergence/error_vs_runtime.md (run.start_from, mapFields), the rest as "
+          "the baseline",
           ("run.steady_min_window_developed_s=1.5",),
           start_from=COARSE),
     Lever("tcmalloc", "the baseline with tcmalloc (foam.allocator_name, now the default) instead "
@@ -282,7 +283,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--work", type=Path, default=Path("runs/perf"))
-    ap.add_argument("--out", type=Path, default=HERE / "performance.csv")
+    ap.add_argument("--out", type=Path, default=HERE / "cost" / "performance.csv")
     ap.add_argument("--levers", nargs="+", default=[lv.name for lv in LEVERS],
                     choices=[lv.name for lv in LEVERS])
     ap.add_argument("--report-only", action="store_true",

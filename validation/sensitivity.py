@@ -3,11 +3,11 @@
 """Which knob the angle dependence hangs on (issue 8): W(alpha)/W90 at 30 and 60 deg
 with each calibrated parameter moved to either end of its range.
 
-For the calibrated set (validation/calibrated.toml) and for each parameter it
+For the calibrated set (validation/prediction/calibrated.toml) and for each parameter it
 calibrated: the flat silo, 60 and 30 deg with that parameter at the low and at
 the high end of its range (calibrate.PARAMETERS), the others as calibrated;
 plus the calibrated set itself.  Per angle W/W90 (both from the same set) and
-its change against the calibrated set.  Writes validation/sensitivity.{csv,md,png}.
+its change against the calibrated set.  Writes validation/archive/sensitivity.{csv,md,png}.
 Resumable (finished runs are kept; cut-short ones go on).
 
     .venv/bin/python validation/sensitivity.py [--level fine] [-j 2] [--report-only]
@@ -94,7 +94,7 @@ def write(rows: list[dict], out: Path, command: str, level: str) -> None:
     lines = ["# Sensitivity of W(alpha)/W90 to the calibrated parameters", "",
              f"Made by `{command}` at the {level} level; each parameter at the ends of its "
              "range (tools/hopperfoam/calibrate.py PARAMETERS), the others as calibrated "
-             "(validation/calibrated.toml).", "",
+             "(validation/prediction/calibrated.toml).", "",
              "| set | W30/W90 | change | W60/W90 | change |", "|---|---|---|---|---|"]
     by = {(r["set"], r["alpha_deg"]): r for r in rows}
     for label in dict.fromkeys(r["set"] for r in rows):
@@ -141,7 +141,7 @@ def main() -> int:
     ap.add_argument("--work", type=Path, default=Path("runs/sensitivity"))
     ap.add_argument("--sweep-work", type=Path, default=Path("runs/sweep"),
                     help="the sweep's folder: the calibrated set's cases (default %(default)s)")
-    ap.add_argument("--out", type=Path, default=HERE / "sensitivity.csv")
+    ap.add_argument("--out", type=Path, default=HERE / "archive" / "sensitivity.csv")
     ap.add_argument("--report-only", action="store_true")
     args = ap.parse_args()
     sets = sets_of(calibrate.load(args.calibration))

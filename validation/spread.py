@@ -4,19 +4,19 @@
 calibrated set at fine (the prediction), the same set at medium (its level change)
 and, at medium, the wall at the other end of its specularity range (the spread the
 flat silo leaves: `hopperfoam calibrate`'s probe finds it cannot tell the two walls
-apart, validation/calibrated.toml [probe.specularity]).
+apart, validation/prediction/calibrated.toml [probe.specularity]).
 
 The band is the fine prediction plus the wall's spread measured at medium (each
 angle's smooth-wall ratio minus the calibrated one, both at medium): it assumes the
 spread, not the ratio, carries over from medium to fine.  Writes
-validation/W_alpha_spread.{csv,md,png} from the three sweep tables:
+validation/archive/W_alpha_spread.{csv,md,png} from the three sweep tables:
 
     hopperfoam sweep --resume                                      (W_alpha.csv, fine)
-    hopperfoam sweep --level medium --resume --csv validation/W_alpha_medium.csv
+    hopperfoam sweep --level medium --resume --csv validation/archive/W_alpha_medium.csv
     hopperfoam sweep --level medium --resume --work runs/sweep_smooth \\
-        --set granular.specularity=0.01 --csv validation/W_alpha_smooth_medium.csv
+        --set granular.specularity=0.01 --csv validation/archive/W_alpha_smooth_medium.csv
     hopperfoam sweep --alpha 30 90 --resume --work runs/sweep_smooth \
-        --set granular.specularity=0.01 --csv validation/W_alpha_smooth_fine.csv  (optional)
+        --set granular.specularity=0.01 --csv validation/archive/W_alpha_smooth_fine.csv  (optional)
     .venv/bin/python validation/spread.py
 """
 
@@ -134,12 +134,12 @@ def plot(rows: list[dict], path: Path) -> None:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--fine", type=Path, default=HERE / "W_alpha.csv")
-    ap.add_argument("--medium", type=Path, default=HERE / "W_alpha_medium.csv")
-    ap.add_argument("--smooth", type=Path, default=HERE / "W_alpha_smooth_medium.csv")
-    ap.add_argument("--smooth-fine", type=Path, default=HERE / "W_alpha_smooth_fine.csv",
+    ap.add_argument("--fine", type=Path, default=HERE / "prediction" / "W_alpha.csv")
+    ap.add_argument("--medium", type=Path, default=HERE / "archive" / "W_alpha_medium.csv")
+    ap.add_argument("--smooth", type=Path, default=HERE / "archive" / "W_alpha_smooth_medium.csv")
+    ap.add_argument("--smooth-fine", type=Path, default=HERE / "archive" / "W_alpha_smooth_fine.csv",
                     help="the smooth wall at fine, where run (optional; default %(default)s)")
-    ap.add_argument("--out", type=Path, default=HERE / "W_alpha_spread.csv")
+    ap.add_argument("--out", type=Path, default=HERE / "archive" / "W_alpha_spread.csv")
     args = ap.parse_args()
     for p in (args.fine, args.medium, args.smooth):
         if not p.exists():

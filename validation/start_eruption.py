@@ -8,7 +8,7 @@ particle phase's top open (numerics.particle_top = open) so that what the surfac
 throws up can leave: the fastest upward particle velocity among the cells above
 the fill surface at each written time (every 0.01 s), when it first exceeds
 0.1 m/s, and the mass that left through the top.  Writes
-validation/start_eruption.{csv,md}.
+validation/model/start_eruption.{csv,md}.
 
     .venv/bin/python validation/start_eruption.py [--alphas 90 30] [--levels coarse fine] [-j 2]
 """
@@ -110,7 +110,7 @@ def main() -> int:
     ap.add_argument("--levels", nargs="+", default=["coarse", "fine"])
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--work", type=Path, default=Path("runs/start_eruption"))
-    ap.add_argument("--out", type=Path, default=HERE / "start_eruption.csv")
+    ap.add_argument("--out", type=Path, default=HERE / "model" / "start_eruption.csv")
     args = ap.parse_args()
     keys = [(a, lv, f) for a in args.alphas for lv in args.levels for f in FILLS]
     cases = [case_of(args.work, *k) for k in keys]

@@ -6,7 +6,7 @@ Seed 000 Table I measures glass beads on Lucite at 15.3 deg and on aluminium at
 17.7 deg; the PLA of the experiment's hoppers is unmeasured, so W is reported
 with the band W(17.7 deg) - W(15.3 deg) at every angle of the sweep.  Each angle
 runs twice at one level with the model given by --set (both ends of the band);
-the 15.3 deg cases are the sweep's own scene.  Writes validation/wall_band.csv
+the 15.3 deg cases are the sweep's own scene.  Writes validation/prediction/wall_band.csv
 (alpha_deg, level, model, W_15_3_g_s, W_17_7_g_s and their errors), which
 hopperfoam.uncertainty reads for results.json's W_wall_band_g_s, and a .md.
 Resumable: finished cases are kept.
@@ -87,7 +87,7 @@ def main() -> int:
     ap.add_argument("--level", default="fine")
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--work", type=Path, default=Path("runs/wall_band"))
-    ap.add_argument("--out", type=Path, default=HERE / "wall_band.csv")
+    ap.add_argument("--out", type=Path, default=HERE / "prediction" / "wall_band.csv")
     ap.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE")
     ap.add_argument("--report-only", action="store_true")
     args = ap.parse_args()

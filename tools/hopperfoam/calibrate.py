@@ -30,7 +30,7 @@ and deliberate, not a grid:
 4. a check, not a fit: the chosen set at R = 6, 8, 12 and 15 mm, against
    Beverloo (k of order 1-2 d) and gamma(R) (seed 002: ~1.2);
 5. the chosen set, the objective and every run behind them go to
-   ``<work>/calibrated.toml`` (``--out validation/calibrated.toml``: the project's), a
+   ``<work>/calibrated.toml`` (``--out validation/prediction/calibrated.toml``: the project's), a
    named parameter set: ``hopperfoam sweep`` (and case/all) apply it when given
    ``--calibration FILE``;
    without it they run the defaults of scene.py (scene.compose: one layering).
@@ -64,7 +64,7 @@ from .slurm import Slurm
 Numbers = TypeVar("Numbers", float, np.ndarray)
 """A number, or an array of them (the surrogate's grid)."""
 
-DEFAULT_TOML = REPO / "validation" / "calibrated.toml"
+DEFAULT_TOML = REPO / "validation" / "prediction" / "calibrated.toml"
 
 
 
@@ -141,7 +141,7 @@ BEVERLOO_K_RANGE_D = (1.0, 2.0)
 GAMMA_EXPECTED, GAMMA_TOL = 1.2, 0.2
 """Seed 002: gamma ~ 1.2 at every R.  The check passes where every radius's gamma
 lies within GAMMA_TOL of it (this project's tolerance: the flat silo's gamma moved
-by 0.1-0.3 between model sets and levels, validation/models.md)."""
+by 0.1-0.3 between model sets and levels, validation/archive/models.md)."""
 
 GRID_POINTS = 21
 """Values per parameter (over its runnable range) where the surrogate's J is evaluated."""
@@ -151,7 +151,7 @@ SWITCH_MARGIN = 1.0
 than this (one unit: one standard error squared); otherwise the default stays."""
 
 PROBED: tuple[str, ...] = ()
-"""Calibrated parameters the hopper angles hang on (validation/sensitivity.md: a
+"""Calibrated parameters the hopper angles hang on (validation/archive/sensitivity.md: a
 smooth wall, specularity 0.01, moves W30/W90 by +0.27 at medium) while the flat
 silo may hardly feel them: the chosen set is run again at the calibration level
 with each at the other end of its range.  Where W90 and phi_b do not move beyond

@@ -6,7 +6,7 @@
 about the y axis.  The physics is identical, so every result (cell
 velocities rotated back, the outlet flux) must be too; on Debian's stock
 v1912 binaries it is not (cells that are not aligned with the axes get wrong
-velocities, see validation/README.md).  The fill is copied from the prepared original (the
+velocities, see validation/build/README.md).  The fill is copied from the prepared original (the
 rotated frame would select other cells with setFields' box).
 """
 

@@ -101,8 +101,9 @@ def _scene_args(p: argparse.ArgumentParser) -> None:
 
 def _layer_args(p) -> None:
     p.add_argument("--calibration", default=None, metavar="FILE",
-                   help="a parameter set (a calibration TOML, e.g. validation/calibrated.toml) "
-                        "over the defaults, before --set (default: none)")
+                   help="a parameter set (a calibration TOML, e.g. "
+                        "validation/prediction/calibrated.toml) over the defaults, before --set "
+                        "(default: none)")
     p.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                    help="override any scene field, e.g. --set granular.drag=none (repeatable)")
 
@@ -165,7 +166,8 @@ def _add_sweep(sub) -> None:
     p.add_argument("--start-from", type=Path, default=None, metavar="DIR",
                    help="a sweep folder of finished cases (any level) each angle starts from")
     p.add_argument("--csv", type=Path, default=None, help="table (default WORK/W_alpha.csv, WORK/"
-                   "flat_R.csv with several --R, a .md beside it; validation/W_alpha.csv: ours)")
+                   "flat_R.csv with several --R, a .md beside it; "
+                   "validation/prediction/W_alpha.csv: ours)")
     p.add_argument("--png", type=Path, default=None, help="plot (default: the table's, .png)")
     _scheduler_args(p, can_return=True)
     p.set_defaults(func=lambda a: sweep.command(

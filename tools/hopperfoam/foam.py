@@ -19,7 +19,7 @@ or ``glibc``, chosen by HOPPERFOAM_ALLOCATOR.  OpenFOAM allocates and frees ever
 temporary field of every step; glibc hands the memory back to the kernel and
 faults it in again (1.3 million page faults in 1012 steps of the fine 90 deg case,
 18 000 with tcmalloc), which cost 1.1-1.4x the solver's CPU on this machine and
-made it vary by +-15 % from run to run (validation/performance.md).  The fields
+made it vary by +-15 % from run to run (validation/cost/performance.md).  The fields
 are bit for bit the same with either.
 """
 

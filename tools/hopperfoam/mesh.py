@@ -199,9 +199,9 @@ def _full_3d(gmsh, scene: Scene, shape: HopperShape) -> None:
     across (0.2 h0, half a grain) and 0.04 h0^3 in volume, against 2.5 mm in the
     wedge: the 3D mesh was several levels finer than its level where the
     discharge passes, and W came out 13-14 % below the wedge's (the wedge's W
-    falls under refinement too: validation/README.md, "The mesh error").  The
+    falls under refinement too: validation/convergence/README.md, "The mesh error").  The
     paved core's cells are 1-2.5 mm across (0.16-0.6 h0^3) and W agrees with
-    the wedge within the wedge's own spread (validation/axisymmetry.md)."""
+    the wedge within the wedge's own spread (validation/convergence/axisymmetry.md)."""
     geo = scene.geometry
     h0 = scene.h0_m
     r_core = CORE_RADIUS_OVER_R * geo.R_m

@@ -36,7 +36,7 @@ class Geometry:
     """Cylindrical silo on a conical hopper, axisymmetric about z.
 
     z is measured up from the orifice plane.  Below the orifice a short
-    free-fall tube of radius R ends in the ``outlet`` patch (see validation/README.md).
+    free-fall tube of radius R ends in the ``outlet`` patch (see validation/model/README.md).
     """
 
     alpha_deg: float = 90.0
@@ -52,7 +52,7 @@ class Geometry:
     fill_head_m: float = 0.30
     """Initial bed surface above the hopper top, used when fill_height_m is unset.
     0.30 m: the flat silo's W is independent of the head from there on
-    (validation/fill_height.md: 0.15 m read 5 % high)."""
+    (validation/archive/fill_height.md: 0.15 m read 5 % high)."""
     tube_length_m: float = 0.02
     """Free-fall tube below the orifice (empty at start), ends in the outlet patch."""
     wedge_angle_deg: float = 5.0
@@ -122,7 +122,7 @@ class Material:
 
     d_p_m: float = 1.0e-3
     rho_p_kg_m3: float = 2500.0
-    """Soda-lime glass; seed 002 gives no density (an assumption, see validation/README.md)."""
+    """Soda-lime glass; seed 002 gives no density (an assumption, see validation/model/README.md)."""
     e_n: float = 0.97
     """Normal coefficient of restitution of particle collisions."""
     friction_angle_deg: float = 30.0
@@ -140,7 +140,7 @@ class Material:
     the 60 deg fill a second, 8 % of its W, until the monitor stopped the run;
     with the constant density 8e-7 over the same 0.6 s.  W30 with the perfect gas:
     +0.58 % (4.9 errors), as large as the other numerical levers there while W does
-    not converge (issue 26, validation/numerical_levers.md)."""
+    not converge (issue 26, validation/convergence/numerical_levers.md)."""
 
     def __post_init__(self) -> None:
         for name in ("d_p_m", "rho_p_kg_m3", "air_mu_Pa_s", "air_molar_mass_kg_kmol", "T_K", "p_Pa"):
@@ -207,7 +207,7 @@ class Granular:
     mu_s p_f + mu_I_slope d sqrt(rho p_f) gammaDot keeps the yield stress and adds
     a finite viscosity, the regularisation issue 16 asked for.  With Schaeffer's
     the steep cones pulsed (W10 swinging 40-300 g/s over ~0.5 s at coarse) and with
-    mu(I) they drain steadily (validation/model_form.md)."""
+    mu(I) they drain steadily (validation/model/model_form.md)."""
     mu_s: float = 0.365
     """mu(I) static friction coefficient (seed 001, 1 mm glass beads)."""
     mu_I_slope: float = 0.827
@@ -298,17 +298,17 @@ class Granular:
     algebraic Theta follows the local strain rate, which at the orifice edge grows
     as the cells shrink: the flat silo's W90 fell 146.6 -> 134.1 -> 129.3 g/s at
     2, 1.4, 1 d cells; with it 149.3 -> 141.5 -> 138.7 g/s (same CPU per run;
-    validation/error_vs_runtime.md)."""
+    validation/convergence/error_vs_runtime.md)."""
     max_nut_m2_s: float = 10.0
     """Cap of the particle viscosity.  Frictional viscosities divide by the strain
     rate, so the cap binds in the plug, the dead zones and the upper cone.  With
     1 m2/s (the pre-issue-16 value) 54 % of the flat silo's bed cells sat at the
     cap and crept at 4.5 mm/s (the descent of the bed is 4.7 mm/s): dead zones
     flowed.  With 10 m2/s 13-27 % are capped and they move at 0.1-0.7 mm/s
-    (validation/model_form.md, coarse).  100 m2/s ran but left the 30 deg cone
+    (validation/model/model_form.md, coarse).  100 m2/s ran but left the 30 deg cone
     unsteady with Schaeffer's viscosity (W30/W90 0.59 +- 0.06); 10 m2/s had made
     the PIMPLE correctors diverge with the pre-issue-16 wall and dilute limit
-    (validation/formulation.md) and runs through with the present ones."""
+    (validation/archive/formulation.md) and runs through with the present ones."""
     drag: str = "GidaspowErgunWenYu"
     """Gas-solid drag model, or 'none' for the paper's decoupled phases."""
 
@@ -548,7 +548,7 @@ class Numerics:
     """Mesh resolution level, one of LEVELS (cell size at the orifice in particle
     diameters).  fine (1 d): the finest level a two-fluid model describes.  It is not
     mesh-converged: medium -> fine moves W by -2.0 % (90 deg), +1.2 % (60), -4.5 % (30)
-    (validation/error_vs_runtime.md).  coarse or smoke for a quick look."""
+    (validation/convergence/error_vs_runtime.md).  coarse or smoke for a quick look."""
     mesher: str = "structured"
     """Profile mesh: 'structured' (quad blocks whose every cell is the level's h times
     a level-independent function of position, so that each level refines every cell
@@ -565,7 +565,7 @@ class Numerics:
     keeps them, but the cloud it traps (phi up to 0.2 under it) made the 60 deg case
     crash twice on a negative particle temperature and lose 0.12 % of its solid
     through the alpha equation's compressibility sources (issue 26,
-    validation/start_state.md)."""
+    validation/model/start_state.md)."""
     mesh_3d: bool = False
     """Full 3D mesh instead of the wedge: the quad profile outside a core radius 0.55 R
     revolved in four quarters, around a core paved with quads of the level's size (no
@@ -588,7 +588,7 @@ class Numerics:
     time step (alpha.particles -> -165 / 184, SIGFPE in the Ergun drag)."""
     n_outer: int = 2
     """PIMPLE outer correctors.  2, not 3: 38 % less CPU per cell-step with W within its
-    error at 90 and 30 deg; 1 moves W by 4 % (validation/profile.md)."""
+    error at 90 and 30 deg; 1 moves W by 4 % (validation/archive/profile.md)."""
     n_corr: int = 1
     n_alpha_subcycles: int = 2
     convection: str = "upwind"
@@ -652,7 +652,7 @@ class RunControl:
     has W within 1.5 errors of the baseline at every angle (validation/
     performance_sweep.md); 0.5 s is too short for the funnel flow at 60 deg, whose W
     swings by +-1 % with a period of about a second (from the coarse case: W60 -1.2 %,
-    3.3 errors; validation/performance.md, lever from_coarse)."""
+    3.3 errors; validation/cost/performance.md, lever from_coarse)."""
     steady_window_taus: float = 10.0
     """The steady window must also span this many integrated correlation times of
     W(t), measured on the window (fine level, detrended: 46 ms at 10 deg, 68 at 30,
@@ -683,7 +683,7 @@ class RunControl:
     Off, because the flow keeps the other model's memory: the flat silo started from
     the fine case of a wall friction angle of 17.7 instead of 15.3 deg gave W = 135.5
     +- 0.1 g/s over its whole window, against 138.6 from the fill (issue 17,
-    validation/performance.md, lever model_change): its stagnant zone, shaped by
+    validation/cost/performance.md, lever model_change): its stagnant zone, shaped by
     the old friction, does not yield.  For measuring that memory, not for results."""
     crash_retries: int = 2
     """A solver crash (signal or error exit) restarts the run from its latest complete

@@ -10,7 +10,7 @@ suite's recommendation (:data:`RECOMMENDED`: the crash restarts on and the
 Courant limits halved).  Every run is watched by the run monitor
 (:mod:`hopperfoam.monitor`); its ``verdict.json`` names the field, the time
 and the place of a divergence.  ``hopperfoam stability`` runs it and writes
-``<work>/stability.{csv,md}`` (``--csv validation/stability.csv``: the project's).
+``<work>/stability.{csv,md}`` (``--csv validation/stability/stability.csv``: the project's).
 """
 
 from __future__ import annotations

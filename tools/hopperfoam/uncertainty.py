@@ -5,10 +5,10 @@
 
 - statistical: the batch-means error of W over its steady window (analysis);
 - numerical: the grid convergence index of W at the run's angle and level, from
-  the mesh ladder of the same model (validation/grid_convergence.csv, written by
+  the mesh ladder of the same model (validation/convergence/grid_convergence.csv, written by
   validation/grid_convergence.py; hopperfoam.convergence), GCI x W;
 - input: the band of W over the measured wall friction, 15.3 deg (glass on
-  Lucite) to 17.7 deg (on aluminium), seed 000 Table I (validation/wall_band.csv,
+  Lucite) to 17.7 deg (on aluminium), seed 000 Table I (validation/prediction/wall_band.csv,
   written by validation/wall_band.py).
 
 The experimental uncertainty (seed 002's standard deviation of W90,
@@ -28,8 +28,8 @@ from pathlib import Path
 from . import REPO, convergence
 from .scene import LEVELS, WALL_FRICTION_BAND_DEG, Scene
 
-LADDER_CSV = REPO / "validation" / "grid_convergence.csv"
-WALL_BAND_CSV = REPO / "validation" / "wall_band.csv"
+LADDER_CSV = REPO / "validation" / "convergence" / "grid_convergence.csv"
+WALL_BAND_CSV = REPO / "validation" / "prediction" / "wall_band.csv"
 WALL_BAND_DEG = WALL_FRICTION_BAND_DEG
 """The measured wall friction of glass beads (seed 000 Table I: Lucite, aluminium)."""
 
@@ -133,7 +133,7 @@ def numerical_uncertainty(scene: Scene, rows: list[dict] | None = None) -> Numer
 
 def wall_band_g_s(scene: Scene, rows: list[dict] | None = None) -> tuple[float, str]:
     """W at 17.7 deg wall friction minus W at 15.3 deg, g/s, at the scene's angle
-    and level (validation/wall_band.csv), and why not if there is none."""
+    and level (validation/prediction/wall_band.csv), and why not if there is none."""
     rows = read_rows(WALL_BAND_CSV) if rows is None else rows
     model = model_id(scene, LADDER_FREE + ("granular.wall_friction_angle_deg",))
     for r in rows:
