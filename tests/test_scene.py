@@ -259,3 +259,20 @@ def test_3d_needs_the_quad_mesher():
 
     with pytest.raises(SceneError, match="mesh_3d"):
         Numerics(mesh_3d=True, mesher="structured")
+
+
+def test_every_driver_names_its_case_folders_through_scene_case_name(tmp_path, monkeypatch):
+    """One owner of the format (issue 30): the sweep, calibrate and stability
+    name a case alpha<deg>[_R<mm>mm]_<level>[_3d|_quads][_<label>]."""
+    from hopperfoam import batch, calibrate, scene, stability
+
+    assert scene.case_name(90, "fine") == Scene().case_name() == "alpha90_fine"
+    assert scene.case_name(30, "coarse", 0.015, "3d", "x") == "alpha30_R15mm_coarse_3d_x"
+    assert calibrate.run_name({"Fr0_Pa": 0.1}, "fine") == "alpha90_fine_Fr0_Pa0.1"
+    ev = calibrate.Evaluator(tmp_path, "coarse")
+    assert ev._case({"Fr0_Pa": 0.1}, R_m=0.006).path.name == "alpha90_R6mm_coarse_Fr0_Pa0.1"
+    ran = []
+    monkeypatch.setattr(batch, "run_cases", lambda cases, *a, **k: ran.extend(cases))
+    chosen = [c for c in stability.CASES if c.name in ("phi0_062", "R_5d")]
+    stability._pass(chosen, "smoke", 0.5, tmp_path, 1, {}, None)
+    assert [c.path.name for c in ran] == ["alpha60_smoke_phi0_062", "alpha90_R5mm_fine_R_5d"]

@@ -58,7 +58,7 @@ def case_of(work: Path, label: str, values: dict, alpha: float, level: str,
         name, work = scene.case_name(), sweep_work
     else:
         # the level in the name: a run at another level is another case
-        name = f"{scene.case_name()}_" + calibrate.run_name(values).removeprefix("flat_")
+        name = scene.case_name(label=calibrate.values_label(values))
     return batch.case_of(work, name, scene, parameters)
 
 

@@ -58,7 +58,7 @@ from . import REPO, batch
 from .folder import read_verdict
 from .layout import LOG_SUFFIX, RESULTS_JSON
 from .reference import PHI_BULK, PHI_BULK_ERR, W90_ERR_G_S, W90_G_S
-from .scene import Scene, SceneError, compose, load_parameter_set, six_digits
+from .scene import Scene, SceneError, case_name, compose, load_parameter_set, six_digits
 from .slurm import Slurm
 
 Numbers = TypeVar("Numbers", float, np.ndarray)
@@ -193,8 +193,14 @@ def _fmt(v) -> str:
     return v if isinstance(v, str) else f"{v:.6g}"
 
 
-def run_name(values: dict) -> str:
-    return "flat_" + "_".join(f"{k}{_fmt(values[k])}" for k in sorted(values))
+def values_label(values: dict) -> str:
+    """A parameter set as a case name's label: ``Fr0_Pa0.1_mu_s0.5``."""
+    return "_".join(f"{k}{_fmt(values[k])}" for k in sorted(values))
+
+
+def run_name(values: dict, level: str, R_m: float | None = None) -> str:
+    """The flat silo's case name (scene.case_name) labelled by the parameter values."""
+    return case_name(90.0, level, R_m, label=values_label(values))
 
 
 @dataclass
@@ -215,7 +221,8 @@ class Evaluator:
         rows = []
         for values in sets:
             r = _read(self._case(values).path)
-            row = {"stage": stage, "level": self.level, "name": run_name(values), **values,
+            row = {"stage": stage, "level": self.level, "name": run_name(values, self.level),
+                   **values,
                    "W_g_s": r.get("W_g_s", math.nan), "W_err_g_s": r.get("W_err_g_s", math.nan),
                    "phi_bulk": r.get("phi_bulk", math.nan),
                    "gamma_integral": r.get("gamma_integral", math.nan),
@@ -247,7 +254,7 @@ class Evaluator:
     def _case(self, values: dict[str, float], R_m: float | None = None) -> batch.Case:
         """The flat silo with the literature defaults and ``values`` (6 significant
         digits: a run's name holds them, and a rerun must find its scene again)."""
-        name = run_name(values) if R_m is None else f"R{R_m * 1e3:g}mm_{run_name(values)}"
+        name = run_name(values, self.level, R_m)
         geometry = {"alpha_deg": 90.0} if R_m is None else {"alpha_deg": 90.0, "R_m": R_m}
         try:
             scene, parameters = compose(options={
@@ -455,7 +462,7 @@ def calibrate(work: Path, level: str, names: list[str], jobs: int = 1,
         back = 0
         while r["status"] != "done" and back < 2:
             back += 1
-            notes.append(f"{run_name(values)} does not run ({_why(ev.work / r['name'])}); "
+            notes.append(f"{run_name(values, ev.level)} does not run ({_why(ev.work / r['name'])}); "
                          "halfway back to the centre")
             u = {n: 0.5 * (u[n] + sur.centre[n]) for n in u}
             values = _values(params, u, switched)

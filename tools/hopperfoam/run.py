@@ -26,7 +26,7 @@ from pathlib import Path
 from . import faults, fill, foam, monitor, series, stop
 from .analysis import steady_window
 from .case import apply_edits, refuse_edits
-from .folder import RUN_KEYS, has_mesh, read_scene, time_dirs
+from .folder import has_mesh, read_run, read_scene, time_dirs
 from .layout import (
     ALPHA_RANGE,
     CORRUPT_DIR,
@@ -46,7 +46,7 @@ from .layout import (
     VTK_DIR,
 )
 from .mesh import PROFILE_PATCH_TYPES
-from .records import CorruptRecord, read_json, write_json
+from .records import read_json, write_json
 from .shape import shape_of
 
 
@@ -607,11 +607,8 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
               "again from the fill", file=out, flush=True)
         clean(case)
         return run(case, out=out)
-    previous = read_json(case / RUN_JSON, "run the case again") if (case / RUN_JSON).exists() else {}
-    if (case / RUN_JSON).exists() and any(k not in previous for k in RUN_KEYS):
-        missing = ", ".join(k for k in RUN_KEYS if k not in previous)
-        raise CorruptRecord(f"{case / RUN_JSON}: no {missing}: not a run record; delete it to "
-                            "resume from the solver's log")
+    previous = (read_run(case, "delete it to resume from the solver's log")
+                if (case / RUN_JSON).exists() else {})
     if has_finished(case):
         raise RunError(f"{case} has finished ({previous.get('reason', previous['status'])}, "
                        f"t = {previous.get('sim_time_s', float('nan')):g} s): nothing to resume; "
@@ -633,7 +630,7 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
     try:
         solve(case, out=out)
     finally:  # the record of the whole run, also when the resumed part fails
-        record = RunRecord(**read_json(case / RUN_JSON, "run the case again"))
+        record = RunRecord(**read_run(case))
         record.time_steps += steps_before
         record.wall_time_s += previous.get("wall_time_s", 0.0)
         record.cpu_time_s += previous.get("cpu_time_s", 0.0)

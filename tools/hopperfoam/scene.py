@@ -727,6 +727,19 @@ GROUPS: dict[str, type] = {"geometry": Geometry, "material": Material, "granular
 """The scene's groups (its fields) and their dataclasses."""
 
 
+def case_name(alpha_deg: float, level: str, R_m: float | None = None, mesh: str = "",
+              label: str = "") -> str:
+    """The one format of a case folder's name: ``alpha<deg>[_R<mm>mm]_<level>``, then
+    what else changes the mesh (``_3d``, the revolved mesh; ``_quads``, the quad
+    mesher on a wedge), so a 3D and a wedge sweep in one folder do not share
+    folders, then a study's label of the variant (``_Fr0_0.1``, a calibration's
+    values; ``_phi0_062``, a stiff case).  Identity is scene.json's; the name is
+    for people."""
+    radius = f"_R{R_m * 1e3:g}mm" if R_m is not None else ""
+    return (f"alpha{alpha_deg:g}{radius}_{level}" + (f"_{mesh}" if mesh else "")
+            + (f"_{label}" if label else ""))
+
+
 @dataclass(frozen=True)
 class Scene:
     geometry: Geometry = field(default_factory=Geometry)
@@ -772,15 +785,11 @@ class Scene:
     def name(self) -> str:
         return self.case_name(with_radius=True)
 
-    def case_name(self, with_radius: bool = False) -> str:
-        """The one format of a case folder's name: ``alpha<deg>[_R<mm>mm]_<level>``,
-        then what else changes the mesh: ``_3d`` (the revolved mesh) or ``_quads``
-        (the quad mesher on a wedge), so a 3D and a wedge sweep in one folder do
-        not share folders.  Identity is scene.json's; the name is for people."""
+    def case_name(self, with_radius: bool = False, label: str = "") -> str:
+        """This scene's case folder name (:func:`case_name`)."""
         g, n = self.geometry, self.numerics
-        radius = f"_R{g.R_m * 1e3:g}mm" if with_radius else ""
-        mesh = "_3d" if n.mesh_3d else ("_quads" if n.mesher != Numerics().mesher else "")
-        return f"alpha{g.alpha_deg:g}{radius}_{n.level}{mesh}"
+        mesh = "3d" if n.mesh_3d else ("quads" if n.mesher != Numerics().mesher else "")
+        return case_name(g.alpha_deg, n.level, g.R_m if with_radius else None, mesh, label)
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)

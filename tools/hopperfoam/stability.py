@@ -137,7 +137,8 @@ def _pass(cases, level, end_time_s, work, jobs, extra, out, slurm=None) -> dict[
     runs = []
     for c in cases:
         scene, parameters = scene_of(c, level, end_time_s, extra)
-        runs.append(batch.case_of(work, c.name, scene, parameters, from_fill=True))
+        name = scene.case_name(with_radius=c.R_m is not None, label=c.name)
+        runs.append(batch.case_of(work, name, scene, parameters, from_fill=True))
     batch.run_cases(runs, jobs, out=out, slurm=slurm)
     return {c.name: _outcome(r) for c, r in zip(cases, runs)}
 
