@@ -35,7 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import foam, records
+from hopperfoam import foam, records, sampling
 from hopperfoam.folder import read_scene, time_dirs
 from hopperfoam.layout import RESULTS_JSON, SCENE_JSON
 from hopperfoam.sampling import read_label_list
@@ -135,6 +135,16 @@ def patch_flux_m3_s(case: Path, times: list[str], phase: str, patch: str) -> flo
     return revolve * total / len(times)
 
 
+def axis_cells(case: Path, r: np.ndarray) -> np.ndarray:
+    """The cells of the column along the axis: on a wedge those with a point on it
+    (the first cell of each row, however wide the cone makes it); on a 3D mesh,
+    those within 1.5 of the innermost cell centre's radius."""
+    outlines = sampling.cell_outlines_rz(case)
+    if outlines is None:
+        return np.flatnonzero(r < 1.5 * r.min())
+    return np.flatnonzero([o[:, 0].min() < 1e-9 for o in outlines])
+
+
 def analyse(case: Path, zone_R: float) -> tuple[list[dict], dict]:
     scene = read_scene(case)
     mat, geo = scene.material, scene.geometry
@@ -148,7 +158,7 @@ def analyse(case: Path, zone_R: float) -> tuple[list[dict], dict]:
     dpdz = f["grad(p)"][:, 2] + rho_a * G_M_S2 * (1.0 - phi)   # grad p' = grad p - alpha_a rho_a g
     p_rel = f["p"] - mat.p_Pa + rho_a * G_M_S2 * z
     slip = f["U.air"][:, 2] - f["U.particles"][:, 2]
-    axis = np.flatnonzero(r < 1.5 * r.min())
+    axis = axis_cells(case, r)
     axis = axis[np.argsort(z[axis])]
     fa = force_fraction(dpdz[axis], phi[axis], rho_p)
     label = f"{case.parent.name}/{case.name}"
@@ -228,9 +238,7 @@ def plot(rows: list[dict], out: Path, R_m: float) -> None:
     axes[0].set_ylabel("z / R (orifice at 0), on the axis")
     axes[0].legend(fontsize=7)
     fig.suptitle("The air on the axis, averaged over each case's steady window")
-    fig.tight_layout()
-    fig.savefig(out.with_suffix(".png"), dpi=120)
-    plt.close(fig)
+    records.save_figure(fig, out.with_suffix(".png"))
 
 
 def main() -> int:

@@ -19,15 +19,13 @@ Writes validation/cost/cell_step_cost.{csv,md,png}.
 
 from __future__ import annotations
 
-import argparse
 import json
-import os
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import batch, stability, tables
+from hopperfoam import batch, records, stability, tables
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import compose
 
@@ -146,18 +144,13 @@ def _plot(rows: list[dict], a_ms: float, b_us: float, path: Path) -> None:
     ax.set_ylabel("CPU per cell and time step (us)")
     ax.set_title("Flat silo, twoPhaseEulerFoam step cost against mesh size")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    records.save_figure(fig, path)
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--work", type=Path, default=Path("runs/cellcost"))
+    ap = batch.driver_parser(__doc__, work="runs/cellcost")
     ap.add_argument("--end-time", type=float, default=0.15, help="simulated seconds per mesh")
     ap.add_argument("--out", type=Path, default=HERE / "cost" / "cell_step_cost.csv")
-    ap.add_argument("--report-only", action="store_true", help="tabulate what has run")
     args = ap.parse_args()
     if not args.report_only:
         run(args.work, args.end_time, args.jobs)

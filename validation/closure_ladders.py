@@ -17,7 +17,7 @@ import csv
 import sys
 from pathlib import Path
 
-from hopperfoam import convergence
+from hopperfoam import convergence, records
 from hopperfoam.scene import LEVELS
 
 HERE = Path(__file__).resolve().parent
@@ -109,9 +109,7 @@ def plot(curves, path: Path) -> None:
     from matplotlib.lines import Line2D
     axes[0][-1].legend(handles=[Line2D([], [], color=f"C{i}", marker="o", ms=3, label=n)
                                 for i, n in enumerate(names)], fontsize=6, loc="lower right")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    records.save_figure(fig, path)
 
 
 if __name__ == "__main__":

@@ -18,14 +18,12 @@ which).  Writes validation/convergence/error_vs_runtime.{csv,md,png}.
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import os
 import sys
 from pathlib import Path
 
-from hopperfoam import batch, tables
+from hopperfoam import batch, records, tables
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import compose, parse_sets, six_digits
 
@@ -218,16 +216,12 @@ def plot(rows: list[dict], path: Path) -> None:
                  "+ 0.7 d, x 0.5 d (sub-grain); "
                  "hollow: on the reference's own mesh (time-step error only)", fontsize=9)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    records.save_figure(fig, path)
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = batch.driver_parser(__doc__, work="runs/error_vs_runtime")
     ap.add_argument("--alphas", type=float, nargs="+", default=[90, 60, 30, 10])
-    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--work", type=Path, default=Path("runs/error_vs_runtime"))
     ap.add_argument("--out", type=Path, default=HERE / "convergence" / "error_vs_runtime.csv")
     ap.add_argument("--subgrain", action="store_true",
                     help="also the 0.7 and 0.5 d rungs (beyond the model's validity; never the "
@@ -236,8 +230,6 @@ def main() -> int:
                     help="scene override of every rung (e.g. a model variant)")
     ap.add_argument("--skip-dt", action="store_true",
                     help="leave out the time-step rung (medium at maxCo 0.15) where not yet run")
-    ap.add_argument("--report-only", action="store_true",
-                    help="tabulate the finished rungs, run nothing (a failed rung stays failed)")
     args = ap.parse_args()
     if not args.report_only:
         run(args.alphas, args.work, args.jobs, args.subgrain, parse_sets(args.set),

@@ -20,16 +20,14 @@ validation/convergence/grid_convergence.{csv,md,png}.
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import os
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import batch, convergence, structured, tables, uncertainty
+from hopperfoam import batch, convergence, records, structured, tables, uncertainty
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import LEVELS, compose, parse_sets
 from hopperfoam.shape import shape_of
@@ -171,9 +169,7 @@ def plot(rows: list[dict], path: Path) -> None:
         ax.set_title(f"alpha = {a:g} deg", fontsize=9)
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("W (g/s)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    records.save_figure(fig, path)
 
 
 def plot_meshes(alphas, path: Path, levels=("coarse", "fine")) -> None:
@@ -205,15 +201,12 @@ def plot_meshes(alphas, path: Path, levels=("coarse", "fine")) -> None:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = batch.driver_parser(__doc__, work="runs/grid")
     ap.add_argument("--alphas", type=float, nargs="+", default=[10, 30, 60, 90])
     ap.add_argument("--levels", nargs="+", default=list(LADDER), choices=list(LEVELS))
-    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--work", type=Path, default=Path("runs/grid"))
     ap.add_argument("--out", type=Path, default=HERE / "convergence" / "grid_convergence.csv")
     ap.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                     help="scene override of every case (e.g. a model variant)")
-    ap.add_argument("--report-only", action="store_true", help="tabulate, run nothing")
     args = ap.parse_args()
     sets = parse_sets(args.set)
     if not args.report_only:

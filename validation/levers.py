@@ -23,10 +23,8 @@ folder of the study's question: model, convergence, ...); resumable.
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import os
 import sys
 from pathlib import Path
 
@@ -132,7 +130,7 @@ def write(rows: list[dict], out: Path, study: str, command: str) -> None:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = batch.driver_parser(__doc__)
     ap.add_argument("--study", required=True, metavar="FOLDER/NAME",
                     help="the study: validation/FOLDER/NAME.{csv,md} (FOLDER the question's, "
                          "e.g. model/packing_limits)")
@@ -143,10 +141,8 @@ def main() -> int:
                     help="a named variant and its settings (repeat the option for more)")
     ap.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                     help="a setting of every case, the baselines too")
-    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--work", type=Path, default=None, help="default runs/<study>")
     ap.add_argument("--baseline-work", type=Path, default=Path("runs/grid"))
-    ap.add_argument("--report-only", action="store_true")
     args = ap.parse_args()
     folder, _, name = args.study.rpartition("/")
     if not folder or not (HERE / folder).is_dir() or folder.startswith("archive"):

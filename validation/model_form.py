@@ -14,15 +14,13 @@ Resumable: finished runs are kept, cut-short ones go on.
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import os
 import shlex
 import sys
 from pathlib import Path
 
-from hopperfoam import batch, laws, tables
+from hopperfoam import batch, laws, records, tables
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import compose, six_digits
 
@@ -173,19 +171,14 @@ def plot(rows: list[dict], path: Path, level: str) -> None:
     ax.set_ylabel("W(alpha) / W(90)")
     ax.set_title(f"Model form, each change alone and together ({level})", fontsize=10)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    records.save_figure(fig, path)
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = batch.driver_parser(__doc__, work="runs/model_form")
     ap.add_argument("--level", default="coarse")
-    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--work", type=Path, default=Path("runs/model_form"))
     ap.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
     ap.add_argument("--out", type=Path, default=HERE / "model" / "model_form.csv")
-    ap.add_argument("--report-only", action="store_true")
     args = ap.parse_args()
     if not args.report_only:
         cases = [case_of(args.work, v, a, args.level) for v in args.variants for a in ANGLES]

@@ -17,10 +17,8 @@ validation/archive/models.{csv,md}.  Resumable: finished runs are kept.
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import os
 import sys
 from pathlib import Path
 
@@ -110,15 +108,11 @@ def write(rows: list[dict], out: Path, command: str) -> None:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = batch.driver_parser(__doc__, work="runs/models")
     ap.add_argument("--alphas", type=float, nargs="+", default=[90, 30])
     ap.add_argument("--level", default="coarse")
-    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--work", type=Path, default=Path("runs/models"))
     ap.add_argument("--out", type=Path, default=HERE / "archive" / "models.csv")
     ap.add_argument("--sets", nargs="+", default=list(SETS), choices=list(SETS))
-    ap.add_argument("--report-only", action="store_true",
-                    help="tabulate the finished runs, run nothing")
     args = ap.parse_args()
     for name in set(SETS) - set(args.sets):
         del SETS[name]

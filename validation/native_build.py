@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import case, folder, results, run, series
+from hopperfoam import case, folder, records, results, run, series
 from hopperfoam.checks import rotated_copy
 from hopperfoam.layout import SOLIDS_OUTLET
 from hopperfoam.reference import W90_G_S
@@ -145,9 +145,7 @@ def plot(rows: list[dict], work: Path) -> None:
     ax.set_ylim(0, 300)
     ax.set_title("Flat silo, coarse: build, wall model, rotated mesh")
     ax.legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
-    fig.savefig(HERE / "build" / "native_build.png", dpi=120)
-    plt.close(fig)
+    records.save_figure(fig, HERE / "build" / "native_build.png")
 
 
 if __name__ == "__main__":

@@ -19,10 +19,8 @@ Writes validation/cost/performance.{md,csv}.
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import os
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -280,14 +278,10 @@ def compare_sweeps(base: Path, new: Path, out: Path, command: str) -> list[dict]
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--work", type=Path, default=Path("runs/perf"))
+    ap = batch.driver_parser(__doc__, work="runs/perf")
     ap.add_argument("--out", type=Path, default=HERE / "cost" / "performance.csv")
     ap.add_argument("--levers", nargs="+", default=[lv.name for lv in LEVERS],
                     choices=[lv.name for lv in LEVERS])
-    ap.add_argument("--report-only", action="store_true",
-                    help="tabulate what has run (and the replays), run nothing")
     ap.add_argument("--compare", type=Path, nargs=2, metavar=("BASE", "NEW"), default=None,
                     help="compare two sweep folders angle by angle instead (-> --out)")
     args = ap.parse_args()

@@ -15,14 +15,12 @@ Resumable (finished runs are kept; cut-short ones go on).
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import os
 import sys
 from pathlib import Path
 
-from hopperfoam import batch, calibrate, tables
+from hopperfoam import batch, calibrate, records, tables
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.scene import Numerics, compose, six_digits
 
@@ -128,21 +126,16 @@ def plot(rows: list[dict], path: Path, level: str) -> None:
     ax.set_ylabel("change of W(alpha)/W90 against the calibrated set")
     ax.set_title(f"Which knob the angle dependence hangs on ({level})", fontsize=10)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    records.save_figure(fig, path)
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = batch.driver_parser(__doc__, work="runs/sensitivity")
     ap.add_argument("--calibration", type=Path, default=calibrate.DEFAULT_TOML)
     ap.add_argument("--level", default=Numerics().level)
-    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--work", type=Path, default=Path("runs/sensitivity"))
     ap.add_argument("--sweep-work", type=Path, default=Path("runs/sweep"),
                     help="the sweep's folder: the calibrated set's cases (default %(default)s)")
     ap.add_argument("--out", type=Path, default=HERE / "archive" / "sensitivity.csv")
-    ap.add_argument("--report-only", action="store_true")
     args = ap.parse_args()
     sets = sets_of(calibrate.load(args.calibration))
     if not args.report_only:

@@ -28,6 +28,8 @@ import math
 import sys
 from pathlib import Path
 
+from hopperfoam import records
+
 HERE = Path(__file__).resolve().parent
 FIELDS = ["alpha_deg", "fine", "fine_err", "medium", "medium_err", "level_change",
           "smooth_medium", "smooth_medium_err", "wall_spread", "band_lo", "band_hi",
@@ -127,9 +129,7 @@ def plot(rows: list[dict], path: Path) -> None:
     ax.set_ylim(0.6, 2.0)
     ax.set_title("Blind prediction and the wall the flat silo cannot identify", fontsize=10)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    records.save_figure(fig, path)
 
 
 def main() -> int:

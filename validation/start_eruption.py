@@ -15,10 +15,8 @@ validation/model/start_eruption.{csv,md}.
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import os
 import sys
 from pathlib import Path
 
@@ -105,11 +103,9 @@ def write(rows: list[dict], out: Path, command: str) -> None:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = batch.driver_parser(__doc__, work="runs/start_eruption", report_only=False)
     ap.add_argument("--alphas", type=float, nargs="+", default=[90, 30])
     ap.add_argument("--levels", nargs="+", default=["coarse", "fine"])
-    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--work", type=Path, default=Path("runs/start_eruption"))
     ap.add_argument("--out", type=Path, default=HERE / "model" / "start_eruption.csv")
     args = ap.parse_args()
     keys = [(a, lv, f) for a in args.alphas for lv in args.levels for f in FILLS]

@@ -17,10 +17,8 @@ Resumable: finished cases are kept.
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import os
 import sys
 from pathlib import Path
 
@@ -82,14 +80,11 @@ def write(rows: list[dict], out: Path, command: str) -> None:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = batch.driver_parser(__doc__, work="runs/wall_band")
     ap.add_argument("--alphas", type=float, nargs="+", default=[90, 80, 70, 60, 50, 40, 30, 20, 10])
     ap.add_argument("--level", default="fine")
-    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--work", type=Path, default=Path("runs/wall_band"))
     ap.add_argument("--out", type=Path, default=HERE / "prediction" / "wall_band.csv")
     ap.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE")
-    ap.add_argument("--report-only", action="store_true")
     args = ap.parse_args()
     sets = parse_sets(args.set)
     if not args.report_only:

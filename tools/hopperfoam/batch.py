@@ -11,6 +11,7 @@ case process before the driver exits (hopperfoam.stop).
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import math
 import os
@@ -252,3 +253,21 @@ def _last_progress(log: Path) -> str:
         if line.startswith("[hopperfoam] t ="):
             return line.removeprefix("[hopperfoam] ")
     return "meshing / starting"
+
+
+def driver_parser(doc: str, work: str | None = None, jobs: bool = True,
+                  report_only: bool = True) -> argparse.ArgumentParser:
+    """The command line every study driver (validation/*.py) shares: its docstring's
+    first paragraph as the description, ``-j/--jobs`` (cases at once, default one
+    per core), ``--work`` (its cases' folder under runs/) and ``--report-only``
+    (tabulate what has run, run nothing)."""
+    ap = argparse.ArgumentParser(description=doc.split("\n\n")[0])
+    if jobs:
+        ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
+                        help="cases at once (default: one per core)")
+    if work is not None:
+        ap.add_argument("--work", type=Path, default=Path(work), help=f"its cases (default {work})")
+    if report_only:
+        ap.add_argument("--report-only", action="store_true",
+                        help="tabulate what has run; run nothing")
+    return ap

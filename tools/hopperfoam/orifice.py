@@ -164,9 +164,7 @@ def plot(rows: list[dict], fit: dict, path: Path, d_p_m: float, rho_p_kg_m3: flo
     ax.set_ylabel("gamma")
     ax.legend(fontsize=7)
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    records.save_figure(fig, path)
 
 
 def write_report(cases, csv_path: Path, png: Path, title: str, command: str) -> bool:

@@ -2,7 +2,8 @@
 # Copyright (C) 2026 the hopperfoam authors
 """Reading the JSON and TOML records a case folder or the project keeps
 (scene.json, run.json, results.json, verdict.json, mesh.json, calibration
-TOML): a damaged file is named with the fix, never a traceback."""
+TOML): a damaged file is named with the fix, never a traceback; and writing
+them, the tables (CSV) and figures (PNG) beside them."""
 
 from __future__ import annotations
 
@@ -91,3 +92,12 @@ def code_commit() -> str:
                               capture_output=True, text=True, check=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
+
+
+def save_figure(fig, path: Path) -> None:
+    """A figure as PNG beside its table (120 dpi, tight), and its memory freed."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

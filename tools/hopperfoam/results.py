@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import fill, outlet, series, uncertainty
+from . import fill, outlet, records, series, uncertainty
 from .analysis import batch_means, cumulative, solids_balance, steady_window
 from .cap import case_cap_stats
 from .case import refuse_edits
@@ -234,9 +234,7 @@ def plot_w(path: Path, t: np.ndarray, W: np.ndarray, window, title: str,
     ax.set_ylim(0, top)
     ax.set_title(title)
     ax.legend(fontsize=8, loc="upper right")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    records.save_figure(fig, path)
 
 
 def summary_line(results: dict) -> str:

@@ -269,9 +269,7 @@ def plot(rows: list[dict], path: Path, title: str) -> None:
     ax.set_xlim(5, 95)
     ax.set_title(title)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    records.save_figure(fig, path)
 
 
 def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: float) -> None:
@@ -425,6 +423,5 @@ def plot_profiles(rows: list[dict], path: Path, title: str) -> None:
         if ax is not axes[0, 2]:
             ax.set_xlim(5, 95)
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    records.save_figure(fig, path)
+
