@@ -8,7 +8,7 @@ import pytest
 
 from hopperfoam import CASE_TEMPLATE
 from hopperfoam.case import drag_table, scene_dict_text, scene_entries
-from hopperfoam.scene import Scene
+from hopperfoam.scene import Scene, SceneError
 
 
 def strip_comments(text):
@@ -165,3 +165,28 @@ def test_a_folder_holding_a_case_written_in_part_is_named_so(tmp_path):
     (tmp_path / "c" / "scene.json").write_text(json.dumps(scene.to_dict()))
     with pytest.raises(FileExistsError, match="written only in part: it has no mesh"):
         case.write(scene, tmp_path / "c")
+
+
+def test_sn_grad_auto_leaves_out_the_correction_only_on_an_orthogonal_mesh():
+    from hopperfoam.case import sn_grad_scheme
+
+    auto = Scene().with_overrides(numerics={"sn_grad": "auto"})
+    assert sn_grad_scheme(auto, 0.0) == "uncorrected"     # the flat silo's blocks
+    assert sn_grad_scheme(auto, 28.7) == "corrected"      # a 30 deg cone
+    assert sn_grad_scheme(auto, None) == "corrected"      # no mesh yet: the safe side
+    assert sn_grad_scheme(Scene(), 0.0) == "corrected"    # the default keeps it
+    entries = {n: v for n, v, _ in scene_entries(auto, 0.0)}
+    assert entries["snGradScheme"] == "uncorrected"
+    gauss = Scene().with_overrides(numerics={"gradient": "Gauss", "theta_rel_tol": 0.01})
+    entries = {n: v for n, v, _ in scene_entries(gauss)}
+    assert entries["gradScheme"] == "Gauss linear" and entries["thetaRelTol"] == "0.01"
+
+
+@pytest.mark.parametrize("field, value, named", [
+    ("gradient", "fourthOrder", "gradient = 'fourthOrder'"),
+    ("sn_grad", "limited", "sn_grad = 'limited'"),
+    ("theta_rel_tol", 1.0, "theta_rel_tol = 1"),
+])
+def test_a_bad_numerics_choice_is_named(field, value, named):
+    with pytest.raises(SceneError, match=named):
+        Scene().with_overrides(numerics={field: value})

@@ -18,13 +18,35 @@ from pathlib import Path
 
 from . import CASE_TEMPLATE, closures, mesh
 from .folder import has_mesh, read_scene
-from .layout import CONSTANT_DIR, ORIG_DIR, SCENE_DICT, SCENE_JSON, SYSTEM_DIR, WRITTEN_SCENE_JSON
+from .layout import (
+    CONSTANT_DIR,
+    MESH_JSON,
+    ORIG_DIR,
+    SCENE_DICT,
+    SCENE_JSON,
+    SYSTEM_DIR,
+    WRITTEN_SCENE_JSON,
+)
 from .records import CorruptRecord, read_json, write_json
-from .scene import CONVECTION_SCHEMES, Granular, Scene, SceneError
+from .scene import CONVECTION_SCHEMES, GRADIENT_SCHEMES, ORTHOGONAL_DEG, Granular, Scene, SceneError
 
 
-def scene_entries(scene: Scene) -> list[tuple[str, str, str]]:
-    """(name, OpenFOAM value, comment) for every template variable."""
+def sn_grad_scheme(scene: Scene, non_orthogonality_deg: float | None) -> str:
+    """The face-normal gradient scheme of numerics.sn_grad: 'auto' leaves out the
+    non-orthogonal correction where the mesh (its checkMesh maximum) is orthogonal
+    within ORTHOGONAL_DEG, and keeps it where the mesh is not, or not yet, known."""
+    mode = scene.numerics.sn_grad
+    if mode == "auto":
+        orthogonal = (non_orthogonality_deg is not None
+                      and non_orthogonality_deg < ORTHOGONAL_DEG)
+        return "uncorrected" if orthogonal else "corrected"
+    return mode
+
+
+def scene_entries(scene: Scene, non_orthogonality_deg: float | None = None
+                  ) -> list[tuple[str, str, str]]:
+    """(name, OpenFOAM value, comment) for every template variable; the mesh's
+    largest non-orthogonality (deg) where it is known (numerics.sn_grad 'auto')."""
     geo, mat, gran, num, run = (scene.geometry, scene.material, scene.granular,
                                 scene.numerics, scene.run)
     return [
@@ -106,6 +128,13 @@ def scene_entries(scene: Scene) -> list[tuple[str, str, str]]:
          f"convection of the solid fraction ({num.convection})"),
         ("divU", CONVECTION_SCHEMES[num.convection][1],
          f"convection of the phase momenta ({num.convection})"),
+        ("gradScheme", GRADIENT_SCHEMES[num.gradient], f"cell gradients ({num.gradient})"),
+        ("snGradScheme", sn_grad_scheme(scene, non_orthogonality_deg),
+         f"face-normal gradients (numerics.sn_grad {num.sn_grad}"
+         + (f"; mesh non-orthogonality {non_orthogonality_deg:.3g} deg)"
+            if non_orthogonality_deg is not None else ")")),
+        ("thetaTolerance", f"{num.theta_tolerance:g}", "absolute tolerance of the Theta solve"),
+        ("thetaRelTol", f"{num.theta_rel_tol:g}", "its relative tolerance"),
         ("endTime", f"{run.end_time_s:g}", "last simulated time, s (steady stop earlier)"),
         ("writeInterval", f"{run.write_interval_s:g}", "field write interval, s"),
         ("nProcs", f"{run.n_procs:d}", "cores (decomposeParDict)"),
@@ -133,13 +162,14 @@ def drag_table(model: str) -> str:
             "swarmCorrection { type none; } } )")
 
 
-def scene_dict_text(scene: Scene) -> str:
+def scene_dict_text(scene: Scene, non_orthogonality_deg: float | None = None) -> str:
     lines = [
         "/* Written by hopperfoam from the scene in ../scene.json: edit the scene,",
         "   not this file.  Included by every dictionary of the case. */",
     ]
-    width = max(len(n) for n, _, _ in scene_entries(scene))
-    for name, value, comment in scene_entries(scene):
+    entries = scene_entries(scene, non_orthogonality_deg)
+    width = max(len(n) for n, _, _ in entries)
+    for name, value, comment in entries:
         lines.append(f"{name:<{width}}  {value};  // {comment}")
     lines.append(f"\n// particle wall conditions ({scene.granular.wall_model}): "
                  "particleWallU, particleWallTheta")
@@ -198,6 +228,9 @@ def write(scene: Scene, out: Path) -> mesh.MeshReport:
         (out / SCENE_JSON).write_text(json.dumps(scene.to_dict(), indent=2) + "\n")
         (out / f"{out.name}.foam").touch()  # ParaView opens the case through this file
         report = mesh.build(scene, out)
+        # again with the mesh's non-orthogonality known (numerics.sn_grad auto)
+        (out / CONSTANT_DIR / SCENE_DICT).write_text(
+            scene_dict_text(scene, report.max_non_orthogonality_deg))
         write_json(out / WRITTEN_SCENE_JSON, scene.to_dict())
         return report
     except BaseException:
@@ -207,9 +240,19 @@ def write(scene: Scene, out: Path) -> mesh.MeshReport:
 
 SOLVER_ONLY = frozenset({"numerics." + n for n in (
     "max_co", "max_alpha_co", "max_dt_s", "initial_dt_s", "face_momentum", "n_outer", "n_corr",
-    "n_alpha_subcycles", "convection")})
+    "n_alpha_subcycles", "convection", "gradient", "sn_grad", "theta_tolerance",
+    "theta_rel_tol")})
 """Numerics fields the mesh does not depend on; every other geometry and numerics
 field, and the grain size (a level is cells per grain), re-meshes when edited."""
+
+
+def mesh_non_orthogonality_deg(case: Path) -> float | None:
+    """The case's largest non-orthogonality from its mesh.json (None: no mesh yet)."""
+    path = Path(case) / MESH_JSON
+    if not path.exists():
+        return None
+    return read_json(path, "write the case again (`hopperfoam case --force`)").get(
+        "max_non_orthogonality_deg")
 
 
 def scene_edits(case: Path) -> list[str]:
@@ -246,6 +289,8 @@ def apply_edits(case: Path, out=None) -> list[str]:
     if needs_mesh(edits):
         shutil.rmtree(case / CONSTANT_DIR / "polyMesh", ignore_errors=True)
         mesh.build(scene, case)
+    (case / CONSTANT_DIR / SCENE_DICT).write_text(
+        scene_dict_text(scene, mesh_non_orthogonality_deg(case)))
     write_json(case / WRITTEN_SCENE_JSON, scene.to_dict())
     return edits
 

@@ -501,6 +501,13 @@ MESHERS = ("structured", "quads")
 PARTICLE_TOPS = ("lid", "open")
 """The particle phase at the silo top (cases/silo/constant/particleTop/<name>)."""
 
+GRADIENT_SCHEMES: dict[str, str] = {"leastSquares": "leastSquares", "Gauss": "Gauss linear"}
+"""Cell-gradient schemes (numerics.gradient) and their OpenFOAM entries."""
+SN_GRAD_MODES = ("corrected", "uncorrected", "auto")
+"""numerics.sn_grad: the non-orthogonal correction of face-normal gradients."""
+ORTHOGONAL_DEG = 1.0
+"""sn_grad 'auto' leaves out the correction below this non-orthogonality (deg)."""
+
 CONVECTION_SCHEMES: dict[str, tuple[str, str]] = {
     "upwind": ("Gauss upwind", "Gauss upwind"),
     "limited": ("Gauss vanLeer", "Gauss limitedLinearV 1"),
@@ -593,11 +600,36 @@ class Numerics:
     n_alpha_subcycles: int = 2
     convection: str = "upwind"
     """Convection schemes, one of CONVECTION_SCHEMES."""
+    gradient: str = "leastSquares"
+    """Cell gradients, one of GRADIENT_SCHEMES: least squares (exact for a linear
+    field on any mesh) or Gauss linear (face interpolation; the fluidisedBed
+    tutorial's)."""
+    sn_grad: str = "corrected"
+    """Face-normal gradients of the Laplacians, one of SN_GRAD_MODES: 'corrected'
+    (the non-orthogonal correction from the cell gradients), 'uncorrected', or
+    'auto': uncorrected where the mesh's largest non-orthogonality is below
+    ORTHOGONAL_DEG (there the correction is zero but still costs a gradient per
+    Laplacian), corrected elsewhere."""
+    theta_tolerance: float = 1e-10
+    """Absolute tolerance of the Theta solve (the algebraic model's conduction
+    filter, or the transport equation)."""
+    theta_rel_tol: float = 0.0
+    """Its relative tolerance (0: to the absolute one)."""
 
     def __post_init__(self) -> None:
         if self.convection not in CONVECTION_SCHEMES:
             raise SceneError(f"convection = {self.convection!r}: choose one of "
                              f"{', '.join(CONVECTION_SCHEMES)}")
+        if self.gradient not in GRADIENT_SCHEMES:
+            raise SceneError(f"gradient = {self.gradient!r}: choose one of "
+                             f"{', '.join(GRADIENT_SCHEMES)}")
+        if self.sn_grad not in SN_GRAD_MODES:
+            raise SceneError(f"sn_grad = {self.sn_grad!r}: choose one of "
+                             f"{', '.join(SN_GRAD_MODES)}")
+        if not (self.theta_tolerance > 0 and 0 <= self.theta_rel_tol < 1):
+            raise SceneError(f"theta_tolerance = {self.theta_tolerance:g}, theta_rel_tol = "
+                             f"{self.theta_rel_tol:g}: need a tolerance > 0 and a relative "
+                             "one in [0, 1)")
         if self.level not in LEVELS:
             raise SceneError(
                 f"level = {self.level!r}: choose one of {', '.join(LEVELS)}"
