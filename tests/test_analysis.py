@@ -6,11 +6,13 @@ import numpy as np
 import pytest
 
 from hopperfoam.analysis import (
+    StopRule,
     batch_means,
     cumulative,
     mass_balance,
     mser_truncation,
     steady_window,
+    stop_window,
     t95,
 )
 
@@ -180,3 +182,38 @@ def test_correlation_time_of_an_ar1_rate_and_the_window_it_asks_for():
     assert short is not None and not short.steady and "correlation times" in short.reason
     long = steady_window(t, W, min_window_s=0.2, window_taus=10)
     assert long.tau_s == pytest.approx(tau, rel=0.5) and "correlation" not in long.reason
+
+
+def _flat(t_end, noise, seed=3, W=0.136):
+    t = irregular_times(t_end, seed=seed)
+    rng = np.random.default_rng(seed)
+    return t, W + noise * rng.standard_normal(t.size)
+
+
+RULE = StopRule(min_window_s=1.5, rel_err=0.02, short_window_s=1.0, target_rel_err=0.005)
+
+
+def test_a_well_measured_W_stops_on_the_short_window():
+    # (issue 29) 1.45 s of a quiet W: too short for the 1.5 s window, its error well
+    # below 0.5 % on the 1 s one
+    t, W = _flat(1.45, 0.002)
+    w, stop = stop_window(t, W, RULE)
+    assert stop and 1.0 <= w.length_s < 1.45
+    assert abs(w.W_kg_s - 0.136) < 0.005 * 0.136
+
+
+def test_a_noisy_W_waits_for_the_long_window_and_its_own_error():
+    t, W = _flat(1.2, 0.08)                  # error above 0.5 % on 1 s: no stop yet
+    w, stop = stop_window(t, W, RULE)
+    assert not stop and w is not None and w.length_s < 1.5
+    t, W = _flat(2.0, 0.08)                  # the long window, error < 2 %: stops
+    w, stop = stop_window(t, W, RULE)
+    assert stop and w.length_s >= 1.5
+
+
+def test_without_a_shorter_window_the_rule_is_the_long_one():
+    t, W = _flat(1.45, 0.002)
+    same = StopRule(1.5, 0.02, 1.5, 0.005)
+    assert stop_window(t, W, same) == (None, False)
+    t, W = _flat(0.5, 0.002)
+    assert stop_window(t, W, RULE) == (None, False)  # shorter than both windows

@@ -174,7 +174,8 @@ def test_sn_grad_auto_leaves_out_the_correction_only_on_an_orthogonal_mesh():
     assert sn_grad_scheme(auto, 0.0) == "uncorrected"     # the flat silo's blocks
     assert sn_grad_scheme(auto, 28.7) == "corrected"      # a 30 deg cone
     assert sn_grad_scheme(auto, None) == "corrected"      # no mesh yet: the safe side
-    assert sn_grad_scheme(Scene(), 0.0) == "corrected"    # the default keeps it
+    kept = Scene().with_overrides(numerics={"sn_grad": "corrected"})
+    assert sn_grad_scheme(kept, 0.0) == "corrected"      # asked for: kept
     entries = {n: v for n, v, _ in scene_entries(auto, 0.0)}
     assert entries["snGradScheme"] == "uncorrected"
     gauss = Scene().with_overrides(numerics={"gradient": "Gauss", "theta_rel_tol": 0.01})

@@ -68,9 +68,21 @@ def slip_wall(case: Path) -> None:
     _sub(start / "U.particles", r"type\s+JohnsonJacksonWallSlip;[^}]*", "type slip;\n")
 
 
+def schemes(block: str, value: str) -> Callable[[Path], None]:
+    """The default of an fvSchemes block (written out, old case or new template)."""
+    return lambda case: _sub(case / SYSTEM_DIR / "fvSchemes",
+                             rf"^({block}\s*\{{\s*default\s+)[^;]+;", rf"\g<1>{value};")
+
+
 def theta_tolerances(case: Path) -> None:
-    scene_entry("thetaTolerance", "1e-08")(case)
-    scene_entry("thetaRelTol", "0.01")(case)
+    path = case / SYSTEM_DIR / "fvSolution"
+    _sub(path, r'("Theta\.\*"\s*\{[^}]*?tolerance\s+)[^;]+;', r"\g<1>1e-08;")
+    _sub(path, r'("Theta\.\*"\s*\{[^}]*?relTol\s+)[^;]+;', r"\g<1>0.01;")
+
+
+GAUSS = schemes("gradSchemes", "Gauss linear")
+UNCORRECTED = (schemes("laplacianSchemes", "Gauss linear uncorrected"),
+               schemes("snGradSchemes", "uncorrected"))
 
 
 @dataclass(frozen=True)
@@ -82,10 +94,9 @@ class Variant:
 
 VARIANTS = (
     Variant("default", "the default case as it is"),
-    Variant("gauss", "Gauss linear gradients instead of least squares",
-            (scene_entry("gradScheme", "Gauss linear"),)),
+    Variant("gauss", "Gauss linear gradients instead of least squares", (GAUSS,)),
     Variant("uncorrected", "no non-orthogonal correction (exact on this orthogonal mesh)",
-            (scene_entry("snGradScheme", "uncorrected"),)),
+            UNCORRECTED),
     Variant("theta_tol", "the Theta conduction solve to 1e-8 and 1 % relative, not 1e-10",
             (theta_tolerances,)),
     Variant("no_functions", "no function objects (W, the top flux, the inventory)",
@@ -98,9 +109,8 @@ VARIANTS = (
             (scene_entry("nOuter", "1"),)),
     Variant("co045", "Courant limits 0.45 instead of 0.3 (fewer, equally dear steps)",
             (control("maxCo", "0.45"), control("maxAlphaCo", "0.45"))),
-    Variant("all_exact", "gauss, uncorrected and theta_tol together",
-            (scene_entry("gradScheme", "Gauss linear"),
-             scene_entry("snGradScheme", "uncorrected"), theta_tolerances)),
+    Variant("all_three", "gauss, uncorrected and theta_tol together",
+            (GAUSS, *UNCORRECTED, theta_tolerances)),
 )
 
 

@@ -47,6 +47,8 @@ class Rule:
     min_window_s: float
     rel_err: float
     window_taus: float = 10.0
+    drift_tol: float | None = None
+    """Drift allowed across the window, a fraction of W (None: the scene's, 1 %)."""
 
 
 RULES = (
@@ -55,6 +57,8 @@ RULES = (
     Rule("0.3 s, 0.5 %", 0.3, 0.005),
     Rule("0.3 s, 0.25 %", 0.3, 0.0025),
     Rule("1.0 s, 0.5 %", 1.0, 0.005),
+    Rule("0.5 s, 0.5 %, drift 0.25 %", 0.5, 0.005, drift_tol=0.0025),
+    Rule("0.3 s, 0.5 %, drift 0.25 %", 0.3, 0.005, drift_tol=0.0025),
 )
 
 FIELDS = ["case", "alpha_deg", "rule", "min_window_s", "rel_err", "stopped", "t_stop_s",
@@ -89,7 +93,8 @@ def rows_of(cases: list[Path]) -> list[dict]:
         whole = steady_window(t, W, rc.min_window_s, drift_tol=rc.steady_drift_tol,
                               window_taus=rc.steady_window_taus)
         for rule in RULES:
-            n, w = replay(t, W, rule, rc.steady_drift_tol)
+            n, w = replay(t, W, rule, rule.drift_tol if rule.drift_tol is not None
+                          else rc.steady_drift_tol)
             stopped = w is not None
             dW = (w.W_kg_s - whole.W_kg_s) / whole.W_kg_s if stopped else math.nan
             rows.append({

@@ -27,6 +27,12 @@ is the mass it discharged divided by its duration.
    value) or negligible (drift across the window below ``drift_tol`` x W).
 4. A remaining drift is an uncertainty too: W_err combines the batch-means
    standard error with the drift's standard deviation (range / sqrt 12).
+
+The stop (``stop_window``): a run ends on the first steady window of at least
+``min_window`` whose W_err is below ``rel_err`` x W, or, sooner, on a steady window
+of at least ``short_window`` whose W_err is below the tighter ``target_rel_err`` x W
+(issue 29: a well-measured W needs no fixed 1.5 s).  ``analyze`` reports the same
+window the rule stops on.
 """
 
 from __future__ import annotations
@@ -283,3 +289,39 @@ def solids_balance(t, W, t_top, top_kg_s, inventory_kg):
     balance = mass_balance(float(inventory_kg[0]), float(inventory_kg[n - 1]),
                            float(discharged[n - 1] - discharged[0]))
     return balance, discharged
+
+
+@dataclass(frozen=True)
+class StopRule:
+    """When a run's W is measured well enough to stop (the module doc's stop)."""
+    min_window_s: float
+    rel_err: float
+    short_window_s: float
+    target_rel_err: float
+    drift_tol: float = 0.01
+    window_taus: float = 0.0
+
+
+def stop_window(t: np.ndarray, rate: np.ndarray, rule: StopRule
+                ) -> tuple[SteadyWindow | None, bool]:
+    """(the window W is reported on, whether the rule stops the run on it): the
+    long window when it is steady with W_err < rel_err W; else the short one when
+    it is steady with W_err < target_rel_err W; else the long window (or the short,
+    where the series is shorter than the long), not accepted; None where the series
+    is shorter than both."""
+
+    def accepted(w: SteadyWindow | None, rel: float) -> bool:
+        return w is not None and w.steady and w.W_err_kg_s < rel * abs(w.W_kg_s)
+
+    long = steady_window(t, rate, rule.min_window_s, drift_tol=rule.drift_tol,
+                         window_taus=rule.window_taus)
+    if accepted(long, rule.rel_err):
+        return long, True
+    if rule.short_window_s < rule.min_window_s:
+        short = steady_window(t, rate, rule.short_window_s, drift_tol=rule.drift_tol,
+                              window_taus=rule.window_taus)
+        if accepted(short, rule.target_rel_err):
+            return short, True
+        if long is None:
+            return short, False
+    return long, False

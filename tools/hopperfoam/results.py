@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from . import fill, outlet, records, series, uncertainty
-from .analysis import batch_means, cumulative, solids_balance, steady_window
+from .analysis import batch_means, cumulative, solids_balance, stop_window
 from .cap import case_cap_stats
 from .case import refuse_edits
 from .folder import read_run, read_scene
@@ -66,13 +66,12 @@ def analyze(case: Path) -> dict:
     t_inv, inv = series.vol_integral(case, SOLIDS_INVENTORY)
     W = out_flux * to_full  # kg/s, full silo
 
-    window = steady_window(t, W, scene.run.min_window_s,
-                           drift_tol=scene.run.steady_drift_tol,
-                           window_taus=scene.run.steady_window_taus)
+    rule = scene.run.stop_rule
+    window, _ = stop_window(t, W, rule)
     if window is None:
         raise RunError(
             f"only {t[-1]:.3f} s simulated in {case}: shorter than the steady window "
-            f"({scene.run.min_window_s} s); raise end_time_s"
+            f"({rule.short_window_s:g} s); raise end_time_s"
         )
 
     balance, discharged = solids_balance(t, W, t_top, top_flux * to_full, inv * rho * to_full)
@@ -112,7 +111,9 @@ def analyze(case: Path) -> dict:
         "batch_r1": window.batch_r1,
         "steady_tau_s": window.tau_s,
         "steady_rule": "MSER-truncated start-up, window >= steady_min_window_s (after a "
-                       "developed start steady_min_window_developed_s) and >= "
+                       "developed start steady_min_window_developed_s) with W_err < "
+                       "steady_rel_err W, or >= steady_short_window_s with W_err < "
+                       "steady_target_rel_err W, and >= "
                        "steady_window_taus correlation times of W, 10 batch "
                        "means without significant or with < steady_drift_tol drift; "
                        "W_err = batch-means SE x sqrt((1+r1)/(1-r1)) for lag-1 "

@@ -24,7 +24,7 @@ from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
 from . import faults, fill, foam, monitor, series, stop
-from .analysis import steady_window
+from .analysis import stop_window
 from .case import apply_edits, refuse_edits
 from .folder import has_mesh, read_run, read_scene, time_dirs
 from .layout import (
@@ -388,8 +388,8 @@ def _attempt(case, command, env, rc, to_full, t_wall0, poll_s, report_s, out, co
             # every poll: the check costs ~4 ms, and every 5 polls (10 s) it cost a
             # short run (30-50 s of CPU after a developed start) 5 s on average
             if rc.stop_when_steady and not stop_requested:
-                w = _steady(case, rc, to_full)
-                if w is not None and w.steady and w.W_err_kg_s < rc.steady_rel_err * abs(w.W_kg_s):
+                w, accepted = _steady(case, rc, to_full)
+                if accepted:
                     set_stop_at(case, "writeNow")
                     stop_requested = True
                     status = "steady"
@@ -550,12 +550,12 @@ def latest_complete_time(case: Path, parallel: bool = False) -> Path | None:
 
 
 def _steady(case: Path, rc, to_full: float):
+    """(the window so far, whether the stop rule ends the run on it)."""
     try:
         t, flux = series.patch_flux(case, SOLIDS_OUTLET)
     except (FileNotFoundError, ValueError):
-        return None
-    return steady_window(t, flux * to_full, rc.min_window_s,
-                         drift_tol=rc.steady_drift_tol, window_taus=rc.steady_window_taus)
+        return None, False
+    return stop_window(t, flux * to_full, rc.stop_rule)
 
 
 def _progress(log: Path, case: Path, end_time: float, wall: float, to_full: float, out) -> None:

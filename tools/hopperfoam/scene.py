@@ -15,8 +15,12 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from . import closures
+
+if TYPE_CHECKING:
+    from .analysis import StopRule
 
 GAS_CONSTANT_J_KMOL_K = 8314.46
 """The universal gas constant."""
@@ -609,12 +613,18 @@ class Numerics:
     (the non-orthogonal correction from the cell gradients), 'uncorrected', or
     'auto': uncorrected where the mesh's largest non-orthogonality is below
     ORTHOGONAL_DEG (there the correction is zero but still costs a gradient per
-    Laplacian), corrected elsewhere."""
+    Laplacian), corrected elsewhere.  On the flat silo's orthogonal blocks 'auto'
+    gave W = 135.96 +- 0.08 g/s, the same as 'corrected', 16 % less CPU per
+    cell-step (issue 29, validation/cost/levers29_parts.md, step_cost.md); the
+    cones keep the correction."""
     theta_tolerance: float = 1e-10
     """Absolute tolerance of the Theta solve (the algebraic model's conduction
     filter, or the transport equation)."""
     theta_rel_tol: float = 0.0
-    """Its relative tolerance (0: to the absolute one)."""
+    """Its relative tolerance (0: to the absolute one).  Not a free saving: 1e-8 with
+    a relative 1 % saved 9 % of a step but let W drift up by 1.3 % over 1.5 s at 90
+    deg (and 3.3 % of the fill left through the top, twice the default's; issue 29,
+    validation/cost/levers29_parts.md)."""
 
     def __post_init__(self) -> None:
         if self.convection not in CONVECTION_SCHEMES:
@@ -694,6 +704,15 @@ class RunControl:
     below this fraction of W."""
     steady_drift_tol: float = 0.01
     """A trend whose drift across the window is below this fraction of W is negligible."""
+    steady_short_window_s: float = 1.0
+    """The run stops sooner, on a window this long, once W's error there is below
+    steady_target_rel_err (issue 29, validation/cost/stop_rule.md: at the default
+    level the 90 and 30 deg runs stop at 0.71 and 0.75 of their steps with W moved by
+    0.00 and +0.01 %; a 0.5 s window moved the 30 deg W by +0.57 %, its start-up not
+    over; the 10 and 60 deg W pulse or wander by 1.5 % and never meet the target, so
+    they stop as before)."""
+    steady_target_rel_err: float = 0.005
+    """The error of W that makes the short window enough (the answer's 0.5 % budget)."""
     write_closures: bool = False
     """Also write gs0, g0prime, pf and pfPrime of the particles
     (ChialvoSundaresanKineticTheory only; the box checks use them)."""
@@ -727,7 +746,8 @@ class RunControl:
 
     def __post_init__(self) -> None:
         for name in ("end_time_s", "write_interval_s", "steady_min_window_s",
-                     "steady_min_window_developed_s", "steady_rel_err", "steady_drift_tol"):
+                     "steady_min_window_developed_s", "steady_rel_err", "steady_drift_tol",
+                     "steady_short_window_s", "steady_target_rel_err"):
             _positive(name, getattr(self, name))
         if self.write_interval_s > self.end_time_s:
             raise SceneError(f"write_interval_s = {self.write_interval_s:g} s is longer than "
@@ -752,6 +772,16 @@ class RunControl:
     def min_window_s(self) -> float:
         """The shortest steady window of this run: after the fill or a developed start."""
         return self.steady_min_window_developed_s if self.start_from else self.steady_min_window_s
+
+    @property
+    def stop_rule(self) -> StopRule:
+        """This run's stop (hopperfoam.analysis.stop_window)."""
+        from .analysis import StopRule  # (numpy and scipy: not for every scene import)
+
+        return StopRule(self.min_window_s, self.steady_rel_err,
+                        min(self.steady_short_window_s, self.min_window_s),
+                        self.steady_target_rel_err, self.steady_drift_tol,
+                        self.steady_window_taus)
 
 
 GROUPS: dict[str, type] = {"geometry": Geometry, "material": Material, "granular": Granular,
