@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from hopperfoam import batch, records
-from hopperfoam.analysis import steady_window
+from hopperfoam.analysis import StopRule, steady_window, stop_window
 from hopperfoam.folder import read_scene
 from hopperfoam.layout import W_CSV
 
@@ -49,10 +49,14 @@ class Rule:
     window_taus: float = 10.0
     drift_tol: float | None = None
     """Drift allowed across the window, a fraction of W (None: the scene's, 1 %)."""
+    short_window_s: float | None = None
+    """With target_rel_err: the shorter way out of analysis.stop_window."""
+    target_rel_err: float = 0.005
 
 
 RULES = (
-    Rule("in force: 1.5 s, 2 %", 1.5, 0.02),
+    Rule("before issue 29: 1.5 s, 2 %", 1.5, 0.02),
+    Rule("since issue 29: 1.5 s, 2 % or 1.0 s, 0.5 %", 1.5, 0.02, short_window_s=1.0),
     Rule("0.5 s, 0.5 %", 0.5, 0.005),
     Rule("0.3 s, 0.5 %", 0.3, 0.005),
     Rule("0.3 s, 0.25 %", 0.3, 0.0025),
@@ -75,11 +79,13 @@ def replay(t: np.ndarray, W: np.ndarray, rule: Rule, drift_tol: float) -> tuple[
     """(rows up to the stop, its window) for the first poll the rule stops at;
     (len(t), None) when it does not stop before the series ends."""
     polls = np.append(np.arange(t[0] + POLL_S, t[-1], POLL_S), t[-1])  # and the last row
+    stop = StopRule(rule.min_window_s, rule.rel_err,
+                    rule.short_window_s if rule.short_window_s is not None else rule.min_window_s,
+                    rule.target_rel_err, drift_tol, rule.window_taus)
     for t_poll in polls:
         n = int(np.searchsorted(t, t_poll, side="right"))
-        w = steady_window(t[:n], W[:n], rule.min_window_s, drift_tol=drift_tol,
-                          window_taus=rule.window_taus)
-        if w is not None and w.steady and w.W_err_kg_s < rule.rel_err * abs(w.W_kg_s):
+        w, accepted = stop_window(t[:n], W[:n], stop)
+        if accepted:
             return n, w
     return len(t), None
 

@@ -608,7 +608,7 @@ class Numerics:
     """Cell gradients, one of GRADIENT_SCHEMES: least squares (exact for a linear
     field on any mesh) or Gauss linear (face interpolation; the fluidisedBed
     tutorial's)."""
-    sn_grad: str = "corrected"
+    sn_grad: str = "auto"
     """Face-normal gradients of the Laplacians, one of SN_GRAD_MODES: 'corrected'
     (the non-orthogonal correction from the cell gradients), 'uncorrected', or
     'auto': uncorrected where the mesh's largest non-orthogonality is below
