@@ -203,13 +203,10 @@ void ChialvoSundaresanKineticTheory::readCoeffs()
             << "or total (I from p_f + p_k)" << exit(FatalIOError);
     }
     inertialTotal_ = inertial == "total";
+    const auto* jj = muIFriction();
     if (inertialTotal_)
     {
-        const auto* jj = dynamic_cast
-        <
-            const kineticTheoryModels::frictionalStressModels::JohnsonJacksonFrPhi*
-        >(frictionalStressModel_.get());
-        if (!jj || !jj->muI())
+        if (!jj)
         {
             FatalIOErrorInFunction(coeffDict_)
                 << "inertialNumberPressure total needs frictionalStressModel "
@@ -222,11 +219,7 @@ void ChialvoSundaresanKineticTheory::readCoeffs()
     fluidityRelax_ = coeffDict_.lookupOrDefault<scalar>("fluidityRelax", 0.3);
     if (fluidity_)
     {
-        const auto* jj = dynamic_cast
-        <
-            const kineticTheoryModels::frictionalStressModels::JohnsonJacksonFrPhi*
-        >(frictionalStressModel_.get());
-        if (!jj || !jj->muI() || jj->barkerGray())
+        if (!jj || jj->barkerGray())
         {
             FatalIOErrorInFunction(coeffDict_)
                 << "fluidity on takes mu_s and b from frictionalStressModel "
@@ -404,11 +397,8 @@ Foam::tmp<Foam::volScalarField> ChialvoSundaresanKineticTheory::fluidityViscosit
     const volScalarField& gammaDot
 )
 {
-    const auto& jj = refCast
-    <
-        const kineticTheoryModels::frictionalStressModels::JohnsonJacksonFrPhi
-    >(frictionalStressModel_());
-    const scalar mus = jj.mus(), b = jj.muISlope();
+    const auto* jj = muIFriction();     // readCoeffs checked it: the fluidity needs it
+    const scalar mus = jj->mus(), b = jj->muISlope();
     if (!g_.valid())
     {
         FatalErrorInFunction
@@ -449,6 +439,17 @@ Foam::tmp<Foam::volScalarField> ChialvoSundaresanKineticTheory::fluidityViscosit
     tmp<volScalarField> tnu(chi*pfk/max(g, gFloor));
     tnu.ref().rename("nuFluidity");
     return tnu;
+}
+
+
+const Foam::kineticTheoryModels::frictionalStressModels::JohnsonJacksonFrPhi*
+ChialvoSundaresanKineticTheory::muIFriction() const
+{
+    const auto* jj = dynamic_cast
+    <
+        const kineticTheoryModels::frictionalStressModels::JohnsonJacksonFrPhi*
+    >(frictionalStressModel_.get());
+    return jj && jj->muI() ? jj : nullptr;
 }
 
 

@@ -141,6 +141,14 @@
 
 namespace Foam
 {
+namespace kineticTheoryModels
+{
+namespace frictionalStressModels
+{
+    class JohnsonJacksonFrPhi;
+}
+}
+
 namespace RASModels
 {
 
@@ -251,6 +259,11 @@ class ChialvoSundaresanKineticTheory
 
     void readCoeffs();
     volScalarField diagnostic(const word& name, const dimensionSet& dims) const;
+
+    //- The frictional model where it is JohnsonJacksonFrPhi with the mu(I)
+    //  viscosity (what the total inertial pressure and the fluidity need), else null
+    const kineticTheoryModels::frictionalStressModels::JohnsonJacksonFrPhi*
+    muIFriction() const;
 
     void correctNut() {}
 

@@ -61,15 +61,18 @@ Foam::scalar ChialvoSundaresan::jam(scalar alphaMax) const
 
 namespace
 {
+    // (ac - a)^1.5 and ^2.5 as s sqrt(s) and s^2 sqrt(s): one square root, no pow()
     inline Foam::scalar cs(Foam::scalar a, Foam::scalar ac)
     {
-        return (1 - 0.5*a)/Foam::pow3(1 - a) + 0.58*Foam::sqr(a)/Foam::pow(ac - a, 1.5);
+        const Foam::scalar s = ac - a;
+        return (1 - 0.5*a)/Foam::pow3(1 - a) + 0.58*Foam::sqr(a)/(s*Foam::sqrt(s));
     }
 
     inline Foam::scalar csPrime(Foam::scalar a, Foam::scalar ac)
     {
+        const Foam::scalar s = ac - a, s15 = s*Foam::sqrt(s);
         return (2.5 - a)/Foam::pow4(1 - a)
-             + 0.58*(2*a/Foam::pow(ac - a, 1.5) + 1.5*Foam::sqr(a)/Foam::pow(ac - a, 2.5));
+             + 0.58*(2*a/s15 + 1.5*Foam::sqr(a)/(s15*s));
     }
 }
 

@@ -143,22 +143,39 @@ Foam::scalar JohnsonJacksonFrPhi::alphaStar
 
 
 // The power law f(a) = a x^eta / y^p, x = a - amin, y = amax - a, and its
-// derivative f' = [x^eta + a eta x^(eta-1)]/y^p + p a x^eta / y^(p+1).
+// derivative f' = [x^eta + a eta x^(eta-1)]/y^p + p a x^eta / y^(p+1), written
+// with each power taken once (x > 0 and y > 0 where they are called).
 namespace
 {
+    // x^n: repeated products where n is a small whole number (the exponents
+    // 2 and 5 of Johnson & Jackson's law), pow() otherwise
+    inline Foam::scalar power(Foam::scalar x, Foam::scalar n)
+    {
+        const int k = static_cast<int>(n);
+        if (k == n && k >= 0 && k <= 8)
+        {
+            Foam::scalar r = 1;
+            for (int i = 0; i < k; ++i)
+            {
+                r *= x;
+            }
+            return r;
+        }
+        return Foam::pow(x, n);
+    }
+
     inline Foam::scalar f(Foam::scalar a, Foam::scalar amin, Foam::scalar amax,
                           Foam::scalar eta, Foam::scalar p)
     {
-        const Foam::scalar x = a - amin, y = amax - a;
-        return a*Foam::pow(x, eta)/Foam::pow(y, p);
+        return a*power(a - amin, eta)/power(amax - a, p);
     }
 
     inline Foam::scalar fPrime(Foam::scalar a, Foam::scalar amin, Foam::scalar amax,
                                Foam::scalar eta, Foam::scalar p)
     {
         const Foam::scalar x = a - amin, y = amax - a;
-        return (Foam::pow(x, eta) + a*eta*Foam::pow(x, eta - 1))/Foam::pow(y, p)
-             + p*a*Foam::pow(x, eta)/Foam::pow(y, p + 1);
+        const Foam::scalar xEta = power(x, eta), yP = power(y, p);
+        return (xEta + a*eta*xEta/x)/yP + p*a*xEta/(yP*y);
     }
 }
 
