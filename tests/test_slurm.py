@@ -125,7 +125,7 @@ def test_the_stability_suite_through_a_real_slurm(cluster, tmp_path, monkeypatch
                            tmp_path / "stability.csv", "test", out=open(os.devnull, "w"),
                            slurm=slurm.Slurm(poll_s=1.0))
     assert rows[0]["outcome"] == "stable with the defaults", rows[0]
-    assert (tmp_path / "work" / "defaults" / "alpha90.exit").read_text().strip() == "0"
+    assert (tmp_path / "work" / "defaults" / "alpha90_smoke_alpha90.exit").read_text().strip() == "0"
 
 
 def test_calibrate_sends_every_stage_to_slurm_and_waits(monkeypatch, tmp_path):

@@ -141,8 +141,15 @@ def cost_of(log: str, cells: int) -> dict:
             "us_per_cell_step": 1e6 * (cpu[-1] - cpu[SKIP]) / ((steps - 1 - SKIP) * cells)}
 
 
-def run_solver(case: Path) -> str:
-    proc = subprocess.run(["twoPhaseEulerFoam"], cwd=case, env=foam.foam_env(case),
+def run_solver(case: Path, prefix: Path | None = None) -> str:
+    """The solver in ``case``: the project's build, or the one installed at ``prefix``
+    (a copy of an earlier native-<key> folder: bin/, lib/, lib-project/)."""
+    env = foam.foam_env(case)
+    if prefix is not None:
+        env["PATH"] = f"{prefix / 'bin'}:{env['PATH']}"
+        env["LD_LIBRARY_PATH"] = f"{prefix / 'lib'}:{prefix / 'lib-project'}:" \
+                                 f"{env['LD_LIBRARY_PATH']}"
+    proc = subprocess.run(["twoPhaseEulerFoam"], cwd=case, env=env,
                           capture_output=True, text=True)
     (case / "log.twoPhaseEulerFoam").write_text(proc.stdout + proc.stderr)
     if proc.returncode:
@@ -194,8 +201,10 @@ def write(rows: list[dict], out: Path, command: str, source: Path, t_from: float
              f"Made by `{command}`: each variant a copy of `{source}` restarted from its "
              f"developed state at {t_from:g} s for {sim_s:g} s, one core, the project's "
              f"corrected build; CPU per cell and step over the steps after the first {SKIP} "
-             "(the solver's ExecutionTime).  Change: against the default's cost per "
-             "cell-step (the step count is in 'steps': co045 takes fewer).", "",
+             "(the solver's ExecutionTime), the fastest of the rounds (`--repeat`: this "
+             "machine's timings scatter by 10-30 % from run to run).  Change: against the "
+             "default's cost per cell-step (the step count is in 'steps': co045 takes "
+             "fewer).", "",
              "| variant | what | cells | steps | CPU (s) | us per cell-step | change |",
              "|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -212,27 +221,42 @@ def main() -> int:
     ap.add_argument("--sim", type=float, default=0.1, help="simulated s of every variant")
     ap.add_argument("--variants", nargs="+", default=[v.name for v in VARIANTS])
     ap.add_argument("--no-tutorial", action="store_true")
+    ap.add_argument("--before-build", type=Path, default=None, metavar="PREFIX",
+                    help="also the default variant with an earlier build (a native-<key> copy)")
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="rounds over the variants; each variant's fastest round is kept")
     ap.add_argument("--out", type=Path, default=HERE / "cost" / "step_cost.csv")
     args = ap.parse_args()
     read_scene(args.case)  # a hopperfoam case, or a clear error
     cells = records.read_json(args.case / MESH_JSON)["cells"]
-    rows = []
-    for v in VARIANTS:
-        if v.name not in args.variants:
-            continue
-        case = args.work / v.name
-        restart_copy(args.case, case, args.from_time, args.sim)
-        for edit in v.edits:
-            edit(case)
-        rows.append({"variant": v.name, "what": v.what, "cells": cells,
-                     **cost_of(run_solver(case), cells)})
-        print(f"[step_cost] {v.name}: {rows[-1]['us_per_cell_step']:.1f} us per cell-step",
-              flush=True)
-    if not args.no_tutorial:
-        for fm in (False, True):
-            rows.append(tutorial(args.work, fm))
-            print(f"[step_cost] {rows[-1]['variant']}: {rows[-1]['us_per_cell_step']:.1f} us",
-                  flush=True)
+    timed: dict[str, list[dict]] = {}
+    for rep in range(args.repeat):  # rounds over all variants: a slow spell hits one round
+        for v in VARIANTS:
+            if v.name not in args.variants:
+                continue
+            case = args.work / v.name
+            restart_copy(args.case, case, args.from_time, args.sim)
+            for edit in v.edits:
+                edit(case)
+            timed.setdefault(v.name, []).append(
+                {"variant": v.name, "what": v.what, "cells": cells,
+                 **cost_of(run_solver(case), cells)})
+            if v.name == "default" and args.before_build:
+                name = "default, build before"
+                timed.setdefault(name, []).append(
+                    {"variant": name, "what": f"the default with the build at "
+                     f"{args.before_build} (every power by pow())", "cells": cells,
+                     **cost_of(run_solver(case, args.before_build), cells)})
+            print(f"[step_cost] round {rep + 1}: {v.name}: "
+                  f"{timed[v.name][-1]['us_per_cell_step']:.1f} us per cell-step", flush=True)
+        if not args.no_tutorial:
+            for fm in (False, True):
+                r = tutorial(args.work, fm)
+                timed.setdefault(r["variant"], []).append(r)
+                print(f"[step_cost] round {rep + 1}: {r['variant']}: "
+                      f"{r['us_per_cell_step']:.1f} us", flush=True)
+    # the least disturbed round of each: the machine's other work only ever adds
+    rows = [min(runs, key=lambda r: r["us_per_cell_step"]) for runs in timed.values()]
     write(rows, args.out, ".venv/bin/python validation/step_cost.py " + shlex.join(
         sys.argv[1:]), args.case, args.from_time, args.sim)
     print(args.out.with_suffix(".md").read_text())
