@@ -276,3 +276,17 @@ def test_every_driver_names_its_case_folders_through_scene_case_name(tmp_path, m
     chosen = [c for c in stability.CASES if c.name in ("phi0_062", "R_5d")]
     stability._pass(chosen, "smoke", 0.5, tmp_path, 1, {}, None)
     assert [c.path.name for c in ran] == ["alpha60_smoke_phi0_062", "alpha90_R5mm_fine_R_5d"]
+
+
+def test_the_shorter_stop_is_an_option_off_by_default():
+    """Issue 29: a 1 s window at 0.5 % stopped a 60 deg run on a window blind to its
+    slow wander, so it is not a default; asked for, it joins the 1.5 s rule."""
+    rule = Scene().run.stop_rule
+    assert rule.short_window_s == rule.min_window_s == 1.5
+    asked = Scene().with_overrides(run={"steady_short_window_s": 1.0}).run.stop_rule
+    assert (asked.short_window_s, asked.target_rel_err, asked.min_window_s) == (1.0, 0.005, 1.5)
+    developed = Scene().with_overrides(run={"steady_short_window_s": 2.0,
+                                            "start_from": "x"}).run.stop_rule
+    assert developed.short_window_s == developed.min_window_s == 1.0
+    with pytest.raises(SceneError, match="steady_short_window_s = -1"):
+        Scene().with_overrides(run={"steady_short_window_s": -1.0})

@@ -55,8 +55,9 @@ class Rule:
 
 
 RULES = (
-    Rule("before issue 29: 1.5 s, 2 %", 1.5, 0.02),
-    Rule("since issue 29: 1.5 s, 2 % or 1.0 s, 0.5 %", 1.5, 0.02, short_window_s=1.0),
+    Rule("the default: 1.5 s, 2 %", 1.5, 0.02),
+    Rule("1.5 s, 2 % or 1.0 s, 0.5 % (steady_short_window_s 1)", 1.5, 0.02,
+         short_window_s=1.0),
     Rule("0.5 s, 0.5 %", 0.5, 0.005),
     Rule("0.3 s, 0.5 %", 0.3, 0.005),
     Rule("0.3 s, 0.25 %", 0.3, 0.0025),

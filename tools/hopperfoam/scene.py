@@ -614,7 +614,7 @@ class Numerics:
     'auto': uncorrected where the mesh's largest non-orthogonality is below
     ORTHOGONAL_DEG (there the correction is zero but still costs a gradient per
     Laplacian), corrected elsewhere.  On the flat silo's orthogonal blocks 'auto'
-    gave W = 135.96 +- 0.08 g/s, the same as 'corrected', 16 % less CPU per
+    gave W = 135.96 +- 0.08 g/s, the same as 'corrected', 16-32 % less CPU per
     cell-step (issue 29, validation/cost/levers29_parts.md, step_cost.md); the
     cones keep the correction."""
     theta_tolerance: float = 1e-10
@@ -704,13 +704,15 @@ class RunControl:
     below this fraction of W."""
     steady_drift_tol: float = 0.01
     """A trend whose drift across the window is below this fraction of W is negligible."""
-    steady_short_window_s: float = 1.0
-    """The run stops sooner, on a window this long, once W's error there is below
-    steady_target_rel_err (issue 29, validation/cost/stop_rule.md: at the default
-    level the 90 and 30 deg runs stop at 0.71 and 0.75 of their steps with W moved by
-    0.00 and +0.01 %; a 0.5 s window moved the 30 deg W by +0.57 %, its start-up not
-    over; the 10 and 60 deg W pulse or wander by 1.5 % and never meet the target, so
-    they stop as before)."""
+    steady_short_window_s: float = 0.0
+    """With a length > 0, the run also stops on a window this long once W's error
+    there is below steady_target_rel_err (0: off, the default).  Replayed on the
+    default level (issue 29, validation/cost/stop_rule.md) 1.0 s stops the 90 and 30
+    deg runs at 0.71 and 0.75 of their steps with W moved by 0.00 and +0.01 %, and
+    never fires at 10 and 60 deg; but in a sweep it stopped the 60 deg case at 1.33 s
+    on a window blind to that flow's slow wander, W 1.9 % below the long run with an
+    error of 0.48 % claimed (validation/cost/README.md).  A rule whose stated error
+    can be three times too small is not a default."""
     steady_target_rel_err: float = 0.005
     """The error of W that makes the short window enough (the answer's 0.5 % budget)."""
     write_closures: bool = False
@@ -747,13 +749,16 @@ class RunControl:
     def __post_init__(self) -> None:
         for name in ("end_time_s", "write_interval_s", "steady_min_window_s",
                      "steady_min_window_developed_s", "steady_rel_err", "steady_drift_tol",
-                     "steady_short_window_s", "steady_target_rel_err"):
+                     "steady_target_rel_err"):
             _positive(name, getattr(self, name))
         if self.write_interval_s > self.end_time_s:
             raise SceneError(f"write_interval_s = {self.write_interval_s:g} s is longer than "
                              f"end_time_s = {self.end_time_s:g} s: the run would write no time "
                              "directory (no profiles, nothing to resume or reconstruct from); "
                              "choose write_interval_s <= end_time_s")
+        if not self.steady_short_window_s >= 0:
+            raise SceneError(f"steady_short_window_s = {self.steady_short_window_s!r}: must be "
+                             ">= 0 (0 switches the shorter stop off)")
         if not self.steady_window_taus >= 0:
             raise SceneError(f"steady_window_taus = {self.steady_window_taus!r}: must be >= 0 "
                              "(0 switches the correlation-time rule off)")
@@ -778,8 +783,9 @@ class RunControl:
         """This run's stop (hopperfoam.analysis.stop_window)."""
         from .analysis import StopRule  # (numpy and scipy: not for every scene import)
 
+        short = self.steady_short_window_s
         return StopRule(self.min_window_s, self.steady_rel_err,
-                        min(self.steady_short_window_s, self.min_window_s),
+                        min(short, self.min_window_s) if short > 0 else self.min_window_s,
                         self.steady_target_rel_err, self.steady_drift_tol,
                         self.steady_window_taus)
 
