@@ -24,7 +24,6 @@ apart, validation/stop_rule.py).
 
 from __future__ import annotations
 
-import json
 import math
 import shlex
 import sys
@@ -33,6 +32,8 @@ from pathlib import Path
 import numpy as np
 
 from hopperfoam import batch, records
+from hopperfoam.analysis import batch_means, cumulative
+from hopperfoam.folder import read_run
 from hopperfoam.layout import RUN_JSON, W_CSV
 from hopperfoam.scene import compose, parse_sets
 
@@ -54,16 +55,13 @@ def fixed_window(case: Path, t0: float, t1: float) -> tuple[np.ndarray, np.ndarr
     if t[-1] < t1 * (1 - 1e-6):
         return None
     grid = np.linspace(t0, t1, 2001)
-    # the mass discharged, differentiated on the grid: a rate averaged as the scale weighs
-    mass = np.concatenate([[0.0], np.cumsum(0.5 * (W[1:] + W[:-1]) * np.diff(t))])
-    m = np.interp(grid, t, mass)
-    return grid, m
+    # the mass discharged (each step's rate over its step, as analysis averages W)
+    return grid, np.interp(grid, t, cumulative(t, W))
 
 
 def batch_mean_and_error(grid: np.ndarray, mass: np.ndarray) -> tuple[float, float]:
     """The window's mean rate and the batch-means standard error of it."""
-    edges = np.linspace(0, len(grid) - 1, N_BATCHES + 1).astype(int)
-    rates = np.diff(mass[edges]) / np.diff(grid[edges])
+    rates = batch_means(grid, mass, float(grid[0]), float(grid[-1]), N_BATCHES)
     return float((mass[-1] - mass[0]) / (grid[-1] - grid[0])), float(
         rates.std(ddof=1) / math.sqrt(N_BATCHES))
 
@@ -81,9 +79,8 @@ def rows_of(cases: dict, levers: dict, t0: float, t1: float) -> list[dict]:
     rows = []
     for (alpha, lever), c in cases.items():
         base = cases[alpha, BASELINE]
-        run = json.loads((c.path / RUN_JSON).read_text()) if (c.path / RUN_JSON).exists() else {}
-        brun = (json.loads((base.path / RUN_JSON).read_text())
-                if (base.path / RUN_JSON).exists() else {})
+        run, brun = (read_run(x.path) if (x.path / RUN_JSON).exists() else {}
+                     for x in (c, base))
         mine, theirs = fixed_window(c.path, t0, t1), fixed_window(base.path, t0, t1)
         row = {"alpha_deg": alpha, "lever": lever, "sets": " ".join(levers.get(lever, [])),
                "cpu_s": run.get("cpu_time_s", math.nan), "steps": run.get("time_steps", ""),

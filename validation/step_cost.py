@@ -30,8 +30,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from hopperfoam import batch, foam, records
-from hopperfoam.folder import read_scene, time_dirs
-from hopperfoam.layout import CONSTANT_DIR, MESH_JSON, SCENE_DICT, SYSTEM_DIR
+from hopperfoam.folder import read_mesh, read_scene, time_dirs
+from hopperfoam.layout import CONSTANT_DIR, SCENE_DICT, SYSTEM_DIR
 
 HERE = Path(__file__).resolve().parent
 SKIP = 20
@@ -228,7 +228,7 @@ def main() -> int:
     ap.add_argument("--out", type=Path, default=HERE / "cost" / "step_cost.csv")
     args = ap.parse_args()
     read_scene(args.case)  # a hopperfoam case, or a clear error
-    cells = records.read_json(args.case / MESH_JSON)["cells"]
+    cells = read_mesh(args.case)["cells"]
     timed: dict[str, list[dict]] = {}
     for rep in range(args.repeat):  # rounds over all variants: a slow spell hits one round
         for v in VARIANTS:

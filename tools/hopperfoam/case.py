@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 
 from . import CASE_TEMPLATE, closures, mesh
-from .folder import has_mesh, read_scene
+from .folder import has_mesh, read_mesh, read_scene
 from .layout import (
     CONSTANT_DIR,
     MESH_JSON,
@@ -228,7 +228,8 @@ def write(scene: Scene, out: Path) -> mesh.MeshReport:
         (out / SCENE_JSON).write_text(json.dumps(scene.to_dict(), indent=2) + "\n")
         (out / f"{out.name}.foam").touch()  # ParaView opens the case through this file
         report = mesh.build(scene, out)
-        # again with the mesh's non-orthogonality known (numerics.sn_grad auto)
+        # again with the mesh's non-orthogonality known (numerics.sn_grad auto); the
+        # first write is for the mesh tools, whose controlDict includes sceneDict
         (out / CONSTANT_DIR / SCENE_DICT).write_text(
             scene_dict_text(scene, report.max_non_orthogonality_deg))
         write_json(out / WRITTEN_SCENE_JSON, scene.to_dict())
@@ -248,11 +249,9 @@ field, and the grain size (a level is cells per grain), re-meshes when edited.""
 
 def mesh_non_orthogonality_deg(case: Path) -> float | None:
     """The case's largest non-orthogonality from its mesh.json (None: no mesh yet)."""
-    path = Path(case) / MESH_JSON
-    if not path.exists():
+    if not (Path(case) / MESH_JSON).exists():
         return None
-    return read_json(path, "write the case again (`hopperfoam case --force`)").get(
-        "max_non_orthogonality_deg")
+    return read_mesh(case).get("max_non_orthogonality_deg")
 
 
 def scene_edits(case: Path) -> list[str]:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .layout import CONSTANT_DIR, RESULTS_JSON, RUN_JSON, SCENE_JSON, VERDICT_JSON
+from .layout import CONSTANT_DIR, MESH_JSON, RESULTS_JSON, RUN_JSON, SCENE_JSON, VERDICT_JSON
 from .records import CorruptRecord, read_json
 from .scene import Scene
 
@@ -60,6 +60,11 @@ def read_run(case: Path, fix: str = "run the case again") -> dict:
     if missing:
         raise CorruptRecord(f"{path}: no {', '.join(missing)}: not a run record; {fix}")
     return record
+
+
+def read_mesh(case: Path) -> dict:
+    """mesh.json (what `hopperfoam case` measured of its mesh: cells, checkMesh)."""
+    return read_json(Path(case) / MESH_JSON, "write the case again (`hopperfoam case --force`)")
 
 
 def read_results(case: Path) -> dict:

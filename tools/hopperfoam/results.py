@@ -23,10 +23,9 @@ from . import fill, outlet, records, series, uncertainty
 from .analysis import batch_means, cumulative, solids_balance, stop_window
 from .cap import case_cap_stats
 from .case import refuse_edits
-from .folder import read_run, read_scene
+from .folder import read_mesh, read_run, read_scene
 from .layout import (
     ALPHA_FIELD,
-    MESH_JSON,
     PARAMETERS_JSON,
     RESULTS_JSON,
     RUN_JSON,
@@ -85,7 +84,7 @@ def analyze(case: Path) -> dict:
                          "inside the window" + (f"; {window.reason}" if window.reason else ""))
     alpha = series.field_min_max(case, ALPHA_FIELD)
     speed = series.field_min_max(case, "mag(U.particles)")
-    mesh_report = json.loads((case / MESH_JSON).read_text())
+    mesh_report = read_mesh(case)
 
     results = {
         "case": str(case),
