@@ -261,9 +261,11 @@ def plot(rows: list[dict], path: Path, title: str) -> None:
                     f"(see {path.with_suffix('.md').name})",
                     transform=ax.transAxes, fontsize=7, color="0.3")
     for r in rows:
-        if r["status"] != "done":
+        if r["status"] != "done" or not math.isfinite(r["W_over_W90"]):
+            label = " failed" if r["status"] != "done" else " not steady: no W"
             ax.axvline(r["alpha_deg"], color="0.7", ls=":", lw=1)
-            ax.text(r["alpha_deg"], 0.5, " failed", rotation=90, fontsize=7, color="0.4")
+            ax.text(r["alpha_deg"], 0.5, label, rotation=90, fontsize=7, color="0.4",
+                    transform=ax.get_xaxis_transform())
     ax.set_xlabel("hopper half-angle alpha [deg from vertical]")
     ax.set_ylabel("W(alpha) / W(90)")
     ax.set_xlim(5, 95)
