@@ -29,7 +29,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from hopperfoam import batch, foam, records
+from hopperfoam import batch, foam, records, stop
 from hopperfoam.folder import read_mesh, read_scene, time_dirs
 from hopperfoam.layout import CONSTANT_DIR, SCENE_DICT, SYSTEM_DIR
 
@@ -149,8 +149,8 @@ def run_solver(case: Path, prefix: Path | None = None) -> str:
         env["PATH"] = f"{prefix / 'bin'}:{env['PATH']}"
         env["LD_LIBRARY_PATH"] = f"{prefix / 'lib'}:{prefix / 'lib-project'}:" \
                                  f"{env['LD_LIBRARY_PATH']}"
-    proc = subprocess.run(["twoPhaseEulerFoam"], cwd=case, env=env,
-                          capture_output=True, text=True)
+    proc = subprocess.run(["twoPhaseEulerFoam"], cwd=case, env=env, capture_output=True,
+                          text=True, preexec_fn=stop.preexec)
     (case / "log.twoPhaseEulerFoam").write_text(proc.stdout + proc.stderr)
     if proc.returncode:
         raise RuntimeError(f"{case}: twoPhaseEulerFoam failed:\n{proc.stdout[-800:]}")
@@ -179,7 +179,8 @@ def tutorial(work: Path, face_momentum: bool) -> dict:
     mesh_log = ""
     for tool in ("blockMesh", "setFields"):
         mesh_log += subprocess.run([tool], cwd=case, env=foam.foam_env(case),
-                                   capture_output=True, text=True, check=True).stdout
+                                   capture_output=True, text=True, check=True,
+                                   preexec_fn=stop.preexec).stdout
     cells = int(re.search(r"nCells:\s*(\d+)", mesh_log).group(1))
     log = run_solver(case)
     name = "tutorial, faceMomentum" if face_momentum else "tutorial"
@@ -227,6 +228,8 @@ def main() -> int:
                     help="rounds over the variants; each variant's fastest round is kept")
     ap.add_argument("--out", type=Path, default=HERE / "cost" / "step_cost.csv")
     args = ap.parse_args()
+    stop.install()  # SIGTERM or Ctrl-C: the running solver ends with this script (each
+    # variant is a fresh copy, so the same command starts over; nothing to resume)
     read_scene(args.case)  # a hopperfoam case, or a clear error
     cells = read_mesh(args.case)["cells"]
     timed: dict[str, list[dict]] = {}
@@ -264,4 +267,9 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except stop.Stopped as err:  # the solver it ran has ended with it
+        print(f"[step_cost] {err}: the running variant's solver ended too; run the same "
+              "command again to start over", file=sys.stderr)
+        sys.exit(err.exit_code)
