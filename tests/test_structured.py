@@ -57,7 +57,7 @@ def test_the_grid_fills_the_profile_without_folds(alpha):
     # profile area: tube + trapezoid of the cone + cylinder
     area = R * geo.tube_length_m + 0.5 * (R + Rs) * Hc + Rs * geo.cylinder_height_m
     assert g.signed_areas_m2().sum() == pytest.approx(area, rel=1e-9)
-    assert set(g.patches) == {"outlet", "tubeWall", "hopperWall", "siloWall", "top"}
+    assert set(g.patches) == {"outlet", "tubeWall", "hopperWall", "siloWall", "top", "axis"}
     assert all(len(e) > 0 for e in g.patches.values())
     # the patch edges' lengths add up to the profile's sides
     length = {n: float(np.sum(np.hypot(*np.diff(g.points[e], axis=1)[:, 0].T)))

@@ -14,7 +14,8 @@ from . import batch, box, calibrate, foam, pipeline, stability, stop, sweep, tab
 from . import case as case_mod
 from . import run as run_mod
 from .lock import owned
-from .scene import LEVELS, MESHERS, Layers, Numerics, load_parameter_set, parse_sets
+from .scene import (HOPPER_SHAPES, LEVELS, MESHERS, Geometry, Layers, Numerics,
+                    load_parameter_set, parse_sets)
 from .slurm import Slurm
 
 EPILOG = """examples:
@@ -29,6 +30,11 @@ LEVEL_HELP = ("mesh resolution: cell size at the orifice in particle diameters d
               + f" (default {Numerics().level}; the ladder steps by sqrt 2)")
 MESHER_HELP = ("profile mesh: structured (quad blocks, every cell scaled by the level; the "
                "default) or quads (unstructured quad-dominant; the 3D mesh's)")
+SHAPE_HELP = (f"hopper shape (default {Geometry().shape}): cone (axisymmetric, circular orifice "
+              "of radius --R), wedge (plane wedge, slot of half-width --R, depth "
+              "geometry.depth_m; --set geometry.front_back_walls=true for walls), pyramid "
+              "(rectangular orifice --R x geometry.R_y_m, half-angles --alpha and "
+              "geometry.alpha_y_deg; a 3D quarter)")
 RESUMABLE = ("run", "all", "sweep")  # a stopped one is continued by the same line with --resume
 
 
@@ -90,6 +96,7 @@ def _scene_args(p: argparse.ArgumentParser) -> None:
     g.add_argument("--alpha", type=float, default=90.0, metavar="DEG",
                    help="hopper half-angle from the vertical, 10..90 deg (90 = flat; default 90)")
     g.add_argument("--level", choices=list(LEVELS), default=Numerics().level, help=LEVEL_HELP)
+    g.add_argument("--shape", choices=list(HOPPER_SHAPES), default=None, help=SHAPE_HELP)
     g.add_argument("--mesher", choices=list(MESHERS), default=None, help=MESHER_HELP)
     g.add_argument("--3d", dest="mesh_3d", action="store_true",
                    help="full 3D mesh (quad profile revolved around a paved core) instead of "
@@ -121,6 +128,8 @@ def layers_from_args(args: argparse.Namespace) -> Layers:
         options["geometry"]["alpha_deg"] = args.alpha
     if isinstance(args.R, float):
         options["geometry"]["R_m"] = args.R
+    if getattr(args, "shape", None) is not None:
+        options["geometry"]["shape"] = args.shape
     if args.mesher is not None:
         options["numerics"]["mesher"] = args.mesher
     if getattr(args, "mesh_3d", False):
@@ -155,6 +164,7 @@ def _add_sweep(sub) -> None:
                    metavar="DEG", help="angles (default: 90 80 ... 10)")
     p.add_argument("--level", choices=list(LEVELS), default=Numerics().level, help=LEVEL_HELP)
     p.add_argument("--mesher", choices=list(MESHERS), default=Numerics().mesher, help=MESHER_HELP)
+    p.add_argument("--shape", choices=list(HOPPER_SHAPES), default=None, help=SHAPE_HELP)
     p.add_argument("--R", type=float, nargs="+", default=None, metavar="M",
                    help="orifice radii in m (several: the flat silo over R, Beverloo / Mankoc)")
     p.add_argument("-j", "--jobs", type=int, default=None, help="cases at once (cores / --np)")

@@ -193,9 +193,9 @@ def fill_phi(scene: Scene, z_m) -> np.ndarray:
 
 
 def fill_mass_kg(scene: Scene, shape: HopperShape, n: int = 20001) -> float:
-    """The fill's mass, whole hopper: rho_p integral phi(z) pi w(z)^2 dz."""
+    """The fill's mass, whole hopper: rho_p integral phi(z) A(z) dz (A the shape's section)."""
     z = np.linspace(0.0, scene.geometry.fill_m, n)
-    area = math.pi * shape.wall_radius_m(z) ** 2
+    area = shape.cross_section_m2(z)
     integrand = fill_phi(scene, z) * area
     return float(scene.material.rho_p_kg_m3 * np.sum(0.5 * (integrand[1:] + integrand[:-1])
                                                       * np.diff(z)))

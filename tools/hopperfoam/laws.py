@@ -13,8 +13,17 @@ plane limit) join here under their own names, and the analysis asks the shape.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
+
+BEVERLOO_C = 0.58
+"""Beverloo's constant of a circular orifice (seed 002; shared/reference)."""
+BEVERLOO_SLOT_C = 1.03
+"""The constant of the slot form, W = C rho_B sqrt(g) L (D_o - k d)^1.5, as
+Nedderman (1992, Statics and kinematics of granular materials, ch. 10) quotes it
+for long slots.  Not from the seeds (seed 001 fits only the exponent and the
+empty annulus alpha): a literature value to be read with that caveat."""
 
 
 def brown_richards_ratio(alpha_deg):
@@ -23,7 +32,7 @@ def brown_richards_ratio(alpha_deg):
     return (1.0 - np.cos(a) ** 1.5) / np.sin(a) ** 2.5
 
 
-def beverloo_kg_s(D_m: float, d_p_m: float, rho_bulk_kg_m3: float, C: float = 0.58,
+def beverloo_kg_s(D_m: float, d_p_m: float, rho_bulk_kg_m3: float, C: float = BEVERLOO_C,
                   k: float = 1.5, g_m_s2: float = 9.81) -> float:
     """Beverloo: W = C rho_B sqrt(g) (D - k d)^2.5 (D the diameter of a circular orifice)."""
     return C * rho_bulk_kg_m3 * math.sqrt(g_m_s2) * max(D_m - k * d_p_m, 0.0) ** 2.5
@@ -70,3 +79,113 @@ def carleton_air_ratio(D_m: float, d_p_m: float, rho_p_kg_m3: float, rho_air_kg_
         v = 0.5 * (lo + hi)
         lo, hi = (v, hi) if a * v * v + b * v ** (4 / 3) < g_m_s2 else (lo, v)
     return 0.5 * (lo + hi) / v_dry
+
+
+# ------------------------------------------------------------ plane hoppers (seeds 000, 001)
+
+def _sqrt_cos_integral(beta_rad):
+    """int_0^beta sqrt(cos t) dt (Gauss-Legendre, 40 points: an incomplete elliptic
+    integral, smooth on [0, pi/2])."""
+    x, w = np.polynomial.legendre.leggauss(40)
+    b = np.asarray(beta_rad, float)[..., None]
+    t = 0.5 * b * (x + 1.0)
+    return np.sum(0.5 * b * w * np.sqrt(np.cos(t)), axis=-1)
+
+
+def brown_plane_ratio(alpha_deg):
+    """W(alpha) / W(90) of a plane wedge by Brown's minimum-energy argument, derived
+    here as for the cone: on the arc r0 = R / sin(alpha) through the slot's edges
+    the flow is radial, v = A / r (continuity in a wedge), and the energy
+    v^2/2 + g r cos(theta) is stationary in r there, so v^2 = g r0 cos(theta).
+    The flux per unit depth 2 r0^1.5 sqrt(g) int_0^alpha sqrt(cos t) dt, over its
+    value at 90 deg:
+
+        sin(alpha)^-1.5 int_0^alpha sqrt(cos t) dt / int_0^(pi/2) sqrt(cos t) dt.
+
+    (The cone's same steps, v = A / r^2, give v^2 = g r0 cos(theta) / 2 and
+    Brown-Richards' (1 - cos^1.5 alpha) / sin^2.5 alpha: seed 000, ch. 2.)"""
+    a = np.radians(np.asarray(alpha_deg, dtype=float))
+    return _sqrt_cos_integral(a) / np.sin(a) ** 1.5 / _sqrt_cos_integral(math.pi / 2)
+
+
+def beverloo_slot_kg_s(D_o_m: float, L_m: float, d_p_m: float, rho_bulk_kg_m3: float,
+                       C: float = BEVERLOO_SLOT_C, k: float = 1.5,
+                       g_m_s2: float = 9.81) -> float:
+    """Beverloo's law of a slot of width D_o and length L >> D_o:
+    W = C rho_B sqrt(g) L (D_o - k d)^1.5 (the 2D form seed 001 fits, Fig. 12)."""
+    return C * rho_bulk_kg_m3 * math.sqrt(g_m_s2) * L_m * max(D_o_m - k * d_p_m, 0.0) ** 1.5
+
+
+def jenike_plane_mass_flow_limit_deg(wall_friction_angle_deg: float) -> float:
+    """Jenike's largest plane-hopper half-angle of mass flow as seed 000 (ch. 4)
+    quotes it: min(90 - delta_w, 60) deg, a limit for a hopper without a bin;
+    seed 000 measured that a vertical bin on top brings stagnant material at
+    smaller angles (its Table I: theta_w1 = 30, theta_w2 = 50 deg for glass beads)."""
+    if not 0.0 <= wall_friction_angle_deg < 90.0:
+        raise ValueError(f"wall_friction_angle_deg = {wall_friction_angle_deg}: must be in [0, 90)")
+    return min(90.0 - wall_friction_angle_deg, 60.0)
+
+
+def stress_ratio(internal_friction_angle_deg: float) -> float:
+    """k = sigma_thetatheta / sigma_rr = (1 + sin beta) / (1 - sin beta) (seed 001 Eq. 4)."""
+    s = math.sin(math.radians(internal_friction_angle_deg))
+    return (1.0 + s) / (1.0 - s)
+
+
+def _x_pow_minus_x_over(k: float, x):
+    """(x^(k-1) - x) / (k - 2), continuous through k = 2 (where it is x ln x)."""
+    x = np.asarray(x, float)
+    if abs(k - 2.0) < 1e-12:
+        return x * np.log(x)
+    return x * np.expm1((k - 2.0) * np.log(x)) / (k - 2.0)
+
+
+@dataclass(frozen=True)
+class RadialFlow:
+    """Savage's radial flow in a wedge with frictionless walls and radial gravity
+    (seed 001, Eqs. 3-5): v_r = -A / r, sigma_thetatheta = k sigma_rr, and
+
+        d sigma_rr/dr - (k - 1) sigma_rr / r = -rho g + rho A^2 / r^3,
+
+    integrated in closed form (derived here): with the integrating factor
+    r^(1-k),
+
+        sigma_rr(r) = rho [ g r / (k - 2) - A^2 / ((k + 1) r^2) + C r^(k-1) ],
+
+    and sigma_rr = 0 at the exit r1 and at the free surface r2 (x = r2 / r1)
+    give A^2 = (k + 1) g r1^3 X / (x^(k-1) - x^-2), X = (x^(k-1) - x) / (k - 2)
+    (x ln x at k = 2), and C = (A^2 / ((k + 1) r1^2) - g r1 / (k - 2)) r1^(1-k).
+    r measured from the wedge's apex; rho the bulk density."""
+
+    r1_m: float
+    r2_m: float
+    k: float
+    rho_kg_m3: float
+    g_m_s2: float = 9.81
+
+    def __post_init__(self) -> None:
+        if not (0 < self.r1_m < self.r2_m and self.k > 1 and self.rho_kg_m3 > 0):
+            raise ValueError(f"RadialFlow needs 0 < r1 < r2 and k > 1 (r1 = {self.r1_m}, "
+                             f"r2 = {self.r2_m}, k = {self.k})")
+
+    @property
+    def A_m2_s(self) -> float:
+        """The constant of v_r = -A / r."""
+        k, r1, x = self.k, self.r1_m, self.r2_m / self.r1_m
+        X = float(_x_pow_minus_x_over(k, x))
+        return math.sqrt((k + 1.0) * self.g_m_s2 * r1**3 * X / (x ** (k - 1.0) - x**-2))
+
+    def sigma_rr_Pa(self, r_m):
+        """The radial normal stress (compressive positive) at r."""
+        k, r1, g, A2 = self.k, self.r1_m, self.g_m_s2, self.A_m2_s**2
+        r = np.asarray(r_m, float)
+        a = A2 / (k + 1.0)
+        # g r/(k-2) + C r^(k-1) with C from sigma(r1) = 0, written continuously in k:
+        # g r1 [(r/r1) - (r/r1)^(k-1)]/(k-2) ... = -g r1 X(r/r1) + a/r1^2 (r/r1)^(k-1)
+        xr = r / r1
+        return self.rho_kg_m3 * (-g * r1 * _x_pow_minus_x_over(k, xr) - a / r**2
+                                 + a / r1**2 * xr ** (k - 1.0))
+
+    def W_kg_s(self, half_angle_deg: float, depth_m: float) -> float:
+        """The flux through an arc of the wedge: rho A 2 theta_w b."""
+        return self.rho_kg_m3 * self.A_m2_s * 2.0 * math.radians(half_angle_deg) * depth_m

@@ -41,6 +41,9 @@ PROFILE_PATCH_TYPES = {
 RECIPE_PATCH_TYPES = {
     "wedge": {"front": "wedge", "back": "wedge"},
     "revolution": {},
+    "planar": {"front": "empty", "back": "empty", "midPlane": "symmetryPlane"},
+    "slab": {"midDepth": "symmetryPlane", "frontWall": "wall", "midPlane": "symmetryPlane"},
+    "quarter": {"midPlaneX": "symmetryPlane", "midPlaneY": "symmetryPlane"},
 }
 """The patches each recipe adds (the wedge's two planes)."""
 PATCH_TYPES = {**PROFILE_PATCH_TYPES, **RECIPE_PATCH_TYPES["wedge"]}
@@ -79,6 +82,14 @@ def write_msh(scene: Scene, path: Path) -> None:
     recipe = shape.mesh_recipe
     if recipe.kind == "wedge" and scene.numerics.mesher == "structured":
         write_wedge_msh(structured.profile_grid(scene, shape), recipe.angle_deg, path)
+        return
+    if recipe.kind in structured.PLANE_PATCHES:
+        grid = structured.profile_grid(scene, shape)
+        write_hex_msh(structured.extrude(grid, structured.plane_layers(scene, shape), recipe.kind),
+                      path)
+        return
+    if recipe.kind == "quarter":
+        write_hex_msh(structured.pyramid_grid(scene, shape), path)
         return
     gmsh.initialize(["-noenv"], readConfigFiles=False)
     try:
@@ -288,6 +299,8 @@ def write_wedge_msh(grid: structured.ProfileGrid, wedge_angle_deg: float, path: 
         elements.append((3, physical["front"], [f[0], f[3], f[2], f[1]]))
         elements.append((3, physical["back"], list(b)))
     for name, edges in grid.patches.items():
+        if name == "axis":  # collapsed: the wedge's axis is no patch
+            continue
         for p, q in edges:
             if on_axis[p] or on_axis[q]:
                 a, o = (p, q) if on_axis[p] else (q, p)
@@ -303,6 +316,31 @@ def write_wedge_msh(grid: structured.ProfileGrid, wedge_angle_deg: float, path: 
     lines += ["$EndNodes", "$Elements", str(len(elements))]
     lines += [f"{k} {t} 2 {ph} {ph} {' '.join(str(int(v)) for v in ids)}"
               for k, (t, ph, ids) in enumerate(elements, start=1)]
+    lines += ["$EndElements"]
+    Path(path).write_text("\n".join(lines) + "\n")
+
+
+def write_hex_msh(grid: structured.HexGrid, path: Path) -> None:
+    """A hex mesh and its boundary quads as MSH 2.2 ASCII, one physical group a
+    patch (named) and "silo" the volume."""
+    names = [n for n, f in grid.patches.items() if len(f)]
+    physical = {n: i + 1 for i, n in enumerate(names)}
+    physical["silo"] = len(physical) + 1
+    lines = ["$MeshFormat", "2.2 0 8", "$EndMeshFormat", "$PhysicalNames", str(len(physical))]
+    lines += [f'{3 if k == "silo" else 2} {v} "{k}"' for k, v in physical.items()]
+    lines += ["$EndPhysicalNames", "$Nodes", str(len(grid.points))]
+    lines += [f"{i} {x:.12g} {y:.12g} {z:.12g}" for i, (x, y, z) in enumerate(grid.points, 1)]
+    count = len(grid.hexes) + sum(len(grid.patches[n]) for n in names)
+    lines += ["$EndNodes", "$Elements", str(count)]
+    k = 0
+    for h in grid.hexes + 1:
+        k += 1
+        lines.append(f"{k} 5 2 {physical['silo']} {physical['silo']} " + " ".join(map(str, h)))
+    for n in names:
+        ph = physical[n]
+        for f in grid.patches[n] + 1:
+            k += 1
+            lines.append(f"{k} 3 2 {ph} {ph} " + " ".join(map(str, f)))
     lines += ["$EndElements"]
     Path(path).write_text("\n".join(lines) + "\n")
 
@@ -350,7 +388,7 @@ def build(scene: Scene, case: Path) -> MeshReport:
     report = parse_check_mesh(log.read_text(), analytic_volume_m3=shape.mesh_volume_m3,
                               h0_m=scene.h0_m)
     report.write(case / MESH_JSON)
-    plot_profile(msh, case / MESH_PNG, scene.name)
+    plot_profile(msh, case / MESH_PNG, scene.name, shape)
     if not report.mesh_ok:
         raise foam.FoamError(f"checkMesh failed {report.failed_checks} checks: see {log}")
     if abs(report.volume_error) > 0.01:
@@ -368,10 +406,11 @@ _EDGES = {  # meshio's (VTK's) vertex order
 }
 
 
-def plot_profile(msh: Path, png: Path, title: str) -> int:
+def plot_profile(msh: Path, png: Path, title: str, shape: HopperShape | None = None) -> int:
     """A picture of the mesh in the (r, z) half-plane, read from the gmsh file with
-    meshio: every cell edge projected to (r, z), so a wedge shows its profile and a
-    3D mesh the profile of its revolved cells.  Returns the number of volume cells."""
+    meshio: every cell edge projected to (r, z) by the shape (``shape.to_plane``;
+    axisymmetric without one), so a wedge shows its profile and a 3D mesh the
+    profile of its revolved (or extruded) cells.  Returns the number of volume cells."""
     import matplotlib
     import meshio
     import numpy as np
@@ -381,7 +420,9 @@ def plot_profile(msh: Path, png: Path, title: str) -> int:
     from matplotlib.collections import LineCollection
 
     m = meshio.read(msh)
-    rz = np.c_[np.hypot(m.points[:, 0], m.points[:, 1]), m.points[:, 2]] * 1e3
+    r = (np.hypot(m.points[:, 0], m.points[:, 1]) if shape is None
+         else shape.to_plane(m.points, np.zeros_like(m.points))[0])
+    rz = np.c_[r, m.points[:, 2]] * 1e3
     segments, cells = [], 0
     for block in m.cells:
         if block.type in _EDGES:

@@ -35,14 +35,30 @@ def _positive(name: str, value: float) -> None:
         raise SceneError(f"{name} = {value!r}: must be a positive finite number")
 
 
+HOPPER_SHAPES = ("cone", "wedge", "pyramid")
+"""geometry.shape: the hopper's shape (its behaviour is hopperfoam.shape's)."""
+
+
 @dataclass(frozen=True)
 class Geometry:
-    """Cylindrical silo on a conical hopper, axisymmetric about z.
+    """A silo or bin on a converging hopper; z is measured up from the orifice
+    plane, and below the orifice a short free-fall tube ends in the ``outlet``
+    patch (see validation/model/README.md).  ``shape`` says which:
 
-    z is measured up from the orifice plane.  Below the orifice a short
-    free-fall tube of radius R ends in the ``outlet`` patch (see validation/model/README.md).
+    - "cone": a cylinder of radius Rs on a cone of half-angle alpha to a circular
+      orifice of radius R, axisymmetric about z (seed 002);
+    - "wedge": a plane wedge (seeds 000, 001): a rectangular bin of half-width
+      Rs on two walls at alpha to a slot of half-width R (width D_o = 2 R),
+      depth ``depth_m`` (b) normal to the plane of flow; infinitely deep (2D,
+      W per unit depth times b) or with front and back walls b apart
+      (``front_back_walls``);
+    - "pyramid": a rectangular bin on a hopper converging in x at alpha to the
+      orifice half-width R and in y at alpha_y to R_y (seed 003's space-wedged
+      hopper); both pairs of walls reach the bin at the same height.
     """
 
+    shape: str = "cone"
+    """The hopper's shape, one of HOPPER_SHAPES."""
     alpha_deg: float = 90.0
     """Hopper half-angle from the vertical: 90 = flat bottom, 10 = steep cone."""
     R_m: float = 0.010
@@ -61,8 +77,19 @@ class Geometry:
     """Free-fall tube below the orifice (empty at start), ends in the outlet patch."""
     wedge_angle_deg: float = 5.0
     """Opening angle of the axisymmetric wedge mesh."""
+    depth_m: float = 0.01
+    """Plane wedge: depth b normal to the plane of flow (the slot's length L)."""
+    front_back_walls: bool = False
+    """Plane wedge: walls at the front and back, depth_m apart (a 3D slab mesh,
+    half the depth with a symmetry plane), else infinitely deep (planar 2D)."""
+    alpha_y_deg: float | None = None
+    """Pyramid: half-angle of the walls converging in y (None: alpha_deg)."""
+    R_y_m: float | None = None
+    """Pyramid: orifice half-length in y (None: R_m, a square orifice)."""
 
     def __post_init__(self) -> None:
+        if self.shape not in HOPPER_SHAPES:
+            raise SceneError(f"shape = {self.shape!r}: choose one of {', '.join(HOPPER_SHAPES)}")
         a = self.alpha_deg
         if not (isinstance(a, (int, float)) and math.isfinite(a) and 10.0 <= a <= 90.0):
             raise SceneError(
@@ -82,6 +109,27 @@ class Geometry:
                 f"wedge_angle_deg = {self.wedge_angle_deg}: an axisymmetric wedge must be "
                 "thin (<= 10 deg, OpenFOAM's wedge condition assumes a small angle)"
             )
+        _positive("depth_m", self.depth_m)
+        if not isinstance(self.front_back_walls, bool):
+            raise SceneError(f"front_back_walls = {self.front_back_walls!r}: must be true or false")
+        if self.shape != "wedge" and self.front_back_walls:
+            raise SceneError(f"front_back_walls = true: only a plane wedge has front and back "
+                             f"walls (shape = {self.shape!r}; use shape = 'wedge')")
+        if self.shape != "pyramid" and (self.alpha_y_deg is not None or self.R_y_m is not None):
+            raise SceneError(f"alpha_y_deg / R_y_m: set only for shape = 'pyramid' (shape = "
+                             f"{self.shape!r}); leave them unset")
+        if self.shape == "pyramid":
+            ay = self.alpha_y
+            if not (isinstance(ay, (int, float)) and math.isfinite(ay) and 10.0 <= ay <= 90.0):
+                raise SceneError(f"alpha_y_deg = {ay!r}: the y half-angle must lie in [10, 90] deg")
+            if (ay >= 90.0) != (a >= 90.0):
+                raise SceneError(f"alpha_deg = {a:g}, alpha_y_deg = {ay:g}: a pyramid is flat in "
+                                 "both directions or in neither (both walls reach the bin at "
+                                 "one height); set both to 90 or both below 90")
+            _positive("R_y_m", self.R_y)
+            if self.R_y >= self.Rs_y_m:
+                raise SceneError(f"R_y_m = {self.R_y:g} >= the bin's y half-width "
+                                 f"{self.Rs_y_m:g} m: make the orifice smaller than the bin")
         if self.fill_height_m is not None:
             _positive("fill_height_m", self.fill_height_m)
             if self.fill_height_m <= self.hopper_height_m:
@@ -111,6 +159,24 @@ class Geometry:
     @property
     def top_height_m(self) -> float:
         return self.hopper_height_m + self.cylinder_height_m
+
+    @property
+    def alpha_y(self) -> float:
+        """Pyramid: the y half-angle (alpha_deg unless alpha_y_deg is set)."""
+        return self.alpha_deg if self.alpha_y_deg is None else self.alpha_y_deg
+
+    @property
+    def R_y(self) -> float:
+        """Pyramid: the orifice half-length in y (R_m unless R_y_m is set)."""
+        return self.R_m if self.R_y_m is None else self.R_y_m
+
+    @property
+    def Rs_y_m(self) -> float:
+        """Pyramid: the bin's half-width in y, where the y walls reach the hopper top
+        (R_y + Hc tan alpha_y; R_y + Rs - R for a flat bottom or equal angles)."""
+        if self.alpha_y == self.alpha_deg or self.alpha_deg >= 90.0:
+            return self.R_y + self.Rs_m - self.R_m
+        return self.R_y + self.hopper_height_m * math.tan(math.radians(self.alpha_y))
 
     @property
     def fill_m(self) -> float:
@@ -818,6 +884,13 @@ class Scene:
 
     def __post_init__(self) -> None:
         d, g = self.material.d_p_m, self.geometry
+        if g.shape != "cone" and (self.numerics.mesh_3d or self.numerics.mesher != "structured"):
+            raise SceneError(f"geometry.shape = {g.shape!r} is meshed by the structured mesher "
+                             "only (its own 3D form: --set geometry.front_back_walls=true for a "
+                             "wedge; a pyramid is always 3D): leave out --3d and --mesher quads")
+        if g.shape == "pyramid" and 2.0 * g.R_y < MIN_ORIFICE_GRAINS * d:
+            raise SceneError(f"geometry.R_y_m = {g.R_y:g} m: the orifice's y side is narrower than "
+                             f"{MIN_ORIFICE_GRAINS:g} grains; make it longer")
         if 2.0 * g.R_m < MIN_ORIFICE_GRAINS * d:
             raise SceneError(
                 f"geometry.R_m = {g.R_m:g} m: the orifice (D = 2R = {2 * g.R_m / d:.3g} grains of "
@@ -857,6 +930,8 @@ class Scene:
         """This scene's case folder name (:func:`case_name`)."""
         g, n = self.geometry, self.numerics
         mesh = "3d" if n.mesh_3d else ("quads" if n.mesher != Numerics().mesher else "")
+        if g.shape != Geometry().shape:  # the shape first: alpha30_R10mm_fine_wedge_walls
+            mesh = "_".join(filter(None, [g.shape, "walls" if g.front_back_walls else "", mesh]))
         return case_name(g.alpha_deg, n.level, g.R_m if with_radius else None, mesh, label)
 
     def to_dict(self) -> dict:

@@ -56,6 +56,8 @@ class HopperShape(Protocol):
 
     name: ClassVar[str]
     """Short name, recorded in results.json as ``hopper_shape``."""
+    scene_shape: ClassVar[str]
+    """Its name in the scene (geometry.shape, the CLI's --shape)."""
     discharge_law: ClassVar[str]
     """Name of the classical W(alpha)/W(90) law of this shape (figure labels)."""
 
@@ -75,6 +77,9 @@ class HopperShape(Protocol):
 
     def profile(self, h0_m: float, growth: float, h_max_m: float) -> Profile:
         """The (r, z) outline the mesher meshes: corner points and edge gradings."""
+
+    def cross_section_m2(self, z_m) -> np.ndarray:
+        """Area of the whole hopper's horizontal section at height z (arrays welcome)."""
 
     def full_volume_m3(self) -> float:
         """Volume of the whole domain (tube, hopper, bin)."""
@@ -120,9 +125,9 @@ class HopperShape(Protocol):
     def discharge_ratio(alpha_deg):
         """The classical W(alpha) / W(90) (arrays welcome)."""
 
-    def beverloo_kg_s(self, d_p_m: float, rho_bulk_kg_m3: float, C: float = 0.58,
+    def beverloo_kg_s(self, d_p_m: float, rho_bulk_kg_m3: float, C: float | None = None,
                       k: float = 1.5) -> float:
-        """Beverloo's discharge rate of this orifice."""
+        """Beverloo's discharge rate of this orifice (C: the shape's literature value)."""
 
     @staticmethod
     def mass_flow_limit_deg(wall_friction_angle_deg: float,
@@ -142,20 +147,17 @@ def axisymmetric_plane(centres_m: np.ndarray, U_m_s: np.ndarray
 
 
 @dataclass(frozen=True)
-class ConicalHopper:
-    """Axisymmetric: a cone of half-angle alpha from the orifice radius R to the
-    cylinder radius Rs (flat bottom at 90 deg), a free-fall tube of radius R below.
-    Meshed as a one-cell wedge of geometry.wedge_angle_deg, or in full 3D."""
+class _SlopedProfile:
+    """The profile every shape shares in its (r, z) -- or (x, z) -- plane: the wall
+    at R below the orifice, sloping at alpha from R to Rs over the hopper, then at
+    Rs up to the top (the cone's radius; the plane wedge's and the pyramid's
+    half-width in x)."""
 
     geometry: Geometry
     full_3d: bool = False
-    name: ClassVar[str] = "conical"
-    discharge_law: ClassVar[str] = "Brown-Richards"
 
-    # -- profile
     def wall_radius_m(self, z_m) -> np.ndarray:
-        """R in the free-fall tube (z < 0), the cone R + z tan(alpha) in the hopper,
-        Rs in the cylinder."""
+        """R in the free-fall tube (z < 0), R + z tan(alpha) in the hopper, Rs above."""
         geo = self.geometry
         z = np.asarray(z_m, float)
         if geo.alpha_deg >= 90.0:
@@ -174,7 +176,51 @@ class ConicalHopper:
     def profile(self, h0_m: float, growth: float, h_max_m: float) -> Profile:
         return profile(self.geometry, h0_m, growth, h_max_m)
 
+    @property
+    def mesh_volume_m3(self) -> float:
+        return self.full_volume_m3() * self.mesh_fraction  # type: ignore[attr-defined]
+
+    @property
+    def to_full(self) -> float:
+        return 1.0 / self.mesh_fraction  # type: ignore[attr-defined]
+
+    def full_volume_m3(self) -> float:
+        """The integral of the cross-section from the outlet to the top."""
+        geo = self.geometry
+        knots = [-geo.tube_length_m, 0.0, geo.hopper_height_m, geo.top_height_m]
+        return _integral(self.cross_section_m2, knots)  # type: ignore[attr-defined]
+
+    def fill_volume_m3(self) -> float:
+        geo = self.geometry
+        knots = [0.0, geo.hopper_height_m, geo.fill_m]
+        return _integral(self.cross_section_m2, knots)  # type: ignore[attr-defined]
+
+
+def _integral(f, knots: list[float], n: int = 8) -> float:
+    """The integral of f(z) between successive knots (Gauss-Legendre of n points
+    each: exact for the piecewise polynomials the shapes' sections are)."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    total = 0.0
+    for a, b in zip(knots[:-1], knots[1:]):
+        if b > a:
+            total += 0.5 * (b - a) * float(np.sum(w * f(0.5 * (b - a) * x + 0.5 * (a + b))))
+    return total
+
+
+@dataclass(frozen=True)
+class ConicalHopper(_SlopedProfile):
+    """Axisymmetric: a cone of half-angle alpha from the orifice radius R to the
+    cylinder radius Rs (flat bottom at 90 deg), a free-fall tube of radius R below.
+    Meshed as a one-cell wedge of geometry.wedge_angle_deg, or in full 3D."""
+
+    name: ClassVar[str] = "conical"
+    scene_shape: ClassVar[str] = "cone"
+    discharge_law: ClassVar[str] = "Brown-Richards"
+
     # -- volumes
+    def cross_section_m2(self, z_m) -> np.ndarray:
+        return math.pi * self.wall_radius_m(z_m) ** 2
+
     def full_volume_m3(self) -> float:
         """Tube + hopper frustum + cylinder, the full 360 deg."""
         geo = self.geometry
@@ -206,14 +252,6 @@ class ConicalHopper:
             return 1.0
         return math.sin(math.radians(self.geometry.wedge_angle_deg)) / (2.0 * math.pi)
 
-    @property
-    def to_full(self) -> float:
-        return 1.0 / self.mesh_fraction
-
-    @property
-    def mesh_volume_m3(self) -> float:
-        return self.full_volume_m3() * self.mesh_fraction
-
     # -- the profile plane and the orifice
     def to_plane(self, centres_m: np.ndarray, U_m_s: np.ndarray
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -244,10 +282,11 @@ class ConicalHopper:
         """Brown-Richards for a conical hopper: (1 - cos^1.5 alpha) / sin^2.5 alpha."""
         return laws.brown_richards_ratio(alpha_deg)
 
-    def beverloo_kg_s(self, d_p_m: float, rho_bulk_kg_m3: float, C: float = 0.58,
+    def beverloo_kg_s(self, d_p_m: float, rho_bulk_kg_m3: float, C: float | None = None,
                       k: float = 1.5) -> float:
-        """The circular orifice: C rho_B sqrt(g) (D - k d)^2.5 with D = 2 R."""
-        return laws.beverloo_kg_s(2.0 * self.geometry.R_m, d_p_m, rho_bulk_kg_m3, C, k)
+        """The circular orifice: C rho_B sqrt(g) (D - k d)^2.5 with D = 2 R (C 0.58)."""
+        return laws.beverloo_kg_s(2.0 * self.geometry.R_m, d_p_m, rho_bulk_kg_m3,
+                                  laws.BEVERLOO_C if C is None else C, k)
 
     @staticmethod
     def mass_flow_limit_deg(wall_friction_angle_deg: float,
@@ -257,15 +296,213 @@ class ConicalHopper:
                                                        internal_friction_angle_deg)
 
 
-SHAPES: dict[str, type[HopperShape]] = {ConicalHopper.name: ConicalHopper}
-"""Every shape by its name."""
+def planar_plane(centres_m: np.ndarray, U_m_s: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A plane hopper's (x, z) plane: r = |x| (the distance from the mid-plane), z,
+    and the velocity away from the mid-plane; the cells a depth apart (the slab's
+    layers, the pyramid's y columns) fall onto one point and are averaged there."""
+    x = centres_m[:, 0]
+    return np.abs(x), centres_m[:, 2], np.sign(x) * U_m_s[:, 0]
+
+
+def _slot_flux_kg_s(x_m, v_z_m_s, phi, rho_kg_m3: float, length_m: float) -> float:
+    """rho int phi |v_z| dx over -R..R (profiles sampled on 0..R) times the slot's length."""
+    x, v, p = (np.asarray(a, float) for a in (x_m, v_z_m_s, phi))
+    order = np.argsort(x)
+    f = (rho_kg_m3 * p * np.abs(v))[order]
+    return float(2.0 * length_m * np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(x[order])))
+
+
+def _slot_profile_integral(a: float, b: float) -> float:
+    """int_0^1 (1 - s^2)^(a + b) ds = sqrt(pi) Gamma(n + 1) / (2 Gamma(n + 3/2)), n = a + b."""
+    n = a + b
+    if not n > -1:
+        raise ValueError(f"a, b: need a + b > -1, got a = {a}, b = {b}")
+    return 0.5 * math.sqrt(math.pi) * math.exp(math.lgamma(n + 1.0) - math.lgamma(n + 1.5))
+
+
+@dataclass(frozen=True)
+class PlaneWedgeHopper(_SlopedProfile):
+    """A plane wedge (seeds 000, 001): walls at alpha from the vertical converging
+    from a bin of half-width Rs to a slot of half-width R (D_o = 2 R), depth b =
+    geometry.depth_m normal to the plane of flow; a free-fall channel of width 2 R
+    below.  The mesh holds x >= 0 (a symmetry plane at x = 0): one cell deep with
+    empty front and back for the infinitely deep wedge (planar 2D, W per unit depth
+    times b), or half the depth between a symmetry plane and a front wall when the
+    wedge has front and back walls (geometry.front_back_walls)."""
+
+    name: ClassVar[str] = "plane_wedge"
+    scene_shape: ClassVar[str] = "wedge"
+    discharge_law: ClassVar[str] = "Brown (plane)"
+
+    @property
+    def with_walls(self) -> bool:
+        return self.geometry.front_back_walls
+
+    def cross_section_m2(self, z_m) -> np.ndarray:
+        return 2.0 * self.wall_radius_m(z_m) * self.geometry.depth_m
+
+    @property
+    def mesh_recipe(self) -> MeshRecipe:
+        return MeshRecipe("slab" if self.with_walls else "planar", 0.0)
+
+    @property
+    def mesh_depth_m(self) -> float:
+        """The mesh's extent in y: the whole depth (planar), half of it (slab)."""
+        return 0.5 * self.geometry.depth_m if self.with_walls else self.geometry.depth_m
+
+    @property
+    def mesh_fraction(self) -> float:
+        """x >= 0 of the whole depth (planar), of half the depth (slab)."""
+        return 0.5 * self.mesh_depth_m / self.geometry.depth_m
+
+    def to_plane(self, centres_m: np.ndarray, U_m_s: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return planar_plane(centres_m, U_m_s)
+
+    def volume_weight(self, r_m: np.ndarray) -> np.ndarray:
+        """1 (the volume element b dx dz)."""
+        return np.ones_like(np.asarray(r_m, float))
+
+    def orifice_flux_kg_s(self, r_m, v_z_m_s, phi, rho_kg_m3: float) -> float:
+        """rho int phi |v_z| dx over the slot's width, times the depth b (with front
+        and back walls the profiles are the depth's means)."""
+        return _slot_flux_kg_s(r_m, v_z_m_s, phi, rho_kg_m3, self.geometry.depth_m)
+
+    def self_similar_flux_kg_s(self, rho_kg_m3: float, phi_c: float, v_c_m_s: float,
+                               a: float, b: float) -> float:
+        """2 R b rho phi_c v_c int_0^1 (1 - s^2)^(a+b) ds (profiles across the slot)."""
+        geo = self.geometry
+        return (2.0 * geo.R_m * geo.depth_m * rho_kg_m3 * phi_c * v_c_m_s
+                * _slot_profile_integral(a, b))
+
+    def eq7_W_kg_s(self, rho_kg_m3: float, gamma: float, phi_c: float, a: float,
+                   b: float) -> float:
+        """The self-similar flux with v_c = sqrt(2 g gamma R), seed 002's Eq. 7 across a slot."""
+        if not (math.isfinite(gamma) and gamma >= 0):
+            raise ValueError(f"gamma must be finite and >= 0, got {gamma}")
+        v_c = math.sqrt(2.0 * profiles.G * gamma * self.geometry.R_m)
+        return self.self_similar_flux_kg_s(rho_kg_m3, phi_c, v_c, a, b)
+
+    @staticmethod
+    def discharge_ratio(alpha_deg):
+        """Brown's minimum-energy ratio of a plane wedge (laws.brown_plane_ratio)."""
+        return laws.brown_plane_ratio(alpha_deg)
+
+    def beverloo_kg_s(self, d_p_m: float, rho_bulk_kg_m3: float, C: float | None = None,
+                      k: float = 1.5) -> float:
+        """The slot: C rho_B sqrt(g) L (D_o - k d)^1.5, L = b, D_o = 2 R (C 1.03)."""
+        geo = self.geometry
+        return laws.beverloo_slot_kg_s(2.0 * geo.R_m, geo.depth_m, d_p_m, rho_bulk_kg_m3,
+                                       laws.BEVERLOO_SLOT_C if C is None else C, k)
+
+    @staticmethod
+    def mass_flow_limit_deg(wall_friction_angle_deg: float,
+                            internal_friction_angle_deg: float) -> float:
+        """Jenike's plane limit min(90 - delta_w, 60) deg (seed 000, ch. 4)."""
+        return laws.jenike_plane_mass_flow_limit_deg(wall_friction_angle_deg)
+
+    def radial_flow(self, r2_m: float, k: float, rho_bulk_kg_m3: float) -> laws.RadialFlow:
+        """Savage's radial flow of this wedge (seed 001 Eqs. 3-5), the exit arc at
+        r1 = R / sin(alpha) from the apex and the free surface at r2."""
+        r1 = self.geometry.R_m / math.sin(math.radians(self.geometry.alpha_deg))
+        return laws.RadialFlow(r1, r2_m, k, rho_bulk_kg_m3)
+
+
+@dataclass(frozen=True)
+class PyramidalHopper(_SlopedProfile):
+    """A space-wedged (pyramidal) hopper (seed 003): a rectangular bin of half-widths
+    Rs (x) and Rs_y (y) on walls converging at alpha in x and alpha_y in y to a
+    rectangular orifice of half-sides R and R_y, both pairs reaching the bin at the
+    hopper top; a free-fall channel of the orifice's section below.  Meshed in full
+    3D, one quarter (symmetry planes x = 0 and y = 0).  Its profile plane is the
+    (x, z) plane: the y columns at one (x, z) are averaged there."""
+
+    name: ClassVar[str] = "pyramidal"
+    scene_shape: ClassVar[str] = "pyramid"
+    discharge_law: ClassVar[str] = "none accepted (seed 003)"
+
+    def wall_y_m(self, z_m) -> np.ndarray:
+        """The y walls' distance from the mid-plane y = 0 at height z."""
+        geo = self.geometry
+        z = np.asarray(z_m, float)
+        if geo.alpha_y >= 90.0:
+            above = np.full_like(z, geo.Rs_y_m)
+        else:
+            above = np.minimum(geo.R_y + np.maximum(z, 0.0) * math.tan(math.radians(geo.alpha_y)),
+                               geo.Rs_y_m)
+        return np.where(z < 0.0, geo.R_y, above)
+
+    def cross_section_m2(self, z_m) -> np.ndarray:
+        return 4.0 * self.wall_radius_m(z_m) * self.wall_y_m(z_m)
+
+    @property
+    def mesh_recipe(self) -> MeshRecipe:
+        return MeshRecipe("quarter", 0.0)
+
+    @property
+    def mesh_fraction(self) -> float:
+        return 0.25
+
+    def to_plane(self, centres_m: np.ndarray, U_m_s: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return planar_plane(centres_m, U_m_s)
+
+    def volume_weight(self, r_m: np.ndarray) -> np.ndarray:
+        return np.ones_like(np.asarray(r_m, float))
+
+    def orifice_flux_kg_s(self, r_m, v_z_m_s, phi, rho_kg_m3: float) -> float:
+        """rho int phi |v_z| dx across the orifice times its length 2 R_y (the
+        profiles are the means over y)."""
+        return _slot_flux_kg_s(r_m, v_z_m_s, phi, rho_kg_m3, 2.0 * self.geometry.R_y)
+
+    def self_similar_flux_kg_s(self, rho_kg_m3: float, phi_c: float, v_c_m_s: float,
+                               a: float, b: float) -> float:
+        geo = self.geometry
+        return (4.0 * geo.R_m * geo.R_y * rho_kg_m3 * phi_c * v_c_m_s
+                * _slot_profile_integral(a, b))
+
+    def eq7_W_kg_s(self, rho_kg_m3: float, gamma: float, phi_c: float, a: float,
+                   b: float) -> float:
+        if not (math.isfinite(gamma) and gamma >= 0):
+            raise ValueError(f"gamma must be finite and >= 0, got {gamma}")
+        v_c = math.sqrt(2.0 * profiles.G * gamma * self.geometry.R_m)
+        return self.self_similar_flux_kg_s(rho_kg_m3, phi_c, v_c, a, b)
+
+    @staticmethod
+    def discharge_ratio(alpha_deg):
+        """No accepted theory of a space-wedged hopper's rate exists (seed 003, Sect.
+        7): NaN, so a table shows the model's ratio beside no law."""
+        return np.full_like(np.asarray(alpha_deg, float), np.nan)
+
+    def beverloo_kg_s(self, d_p_m: float, rho_bulk_kg_m3: float, C: float | None = None,
+                      k: float = 1.5) -> float:
+        """The slot form for a rectangular orifice 2 R x 2 R_y, the short side as D_o and
+        the long side less k d as L (the form is a slot's; for a 2:1 orifice it is an
+        estimate, not a law)."""
+        geo = self.geometry
+        D_o, L = sorted((2.0 * geo.R_m, 2.0 * geo.R_y))
+        return laws.beverloo_slot_kg_s(D_o, max(L - k * d_p_m, 0.0), d_p_m, rho_bulk_kg_m3,
+                                       laws.BEVERLOO_SLOT_C if C is None else C, k)
+
+    @staticmethod
+    def mass_flow_limit_deg(wall_friction_angle_deg: float,
+                            internal_friction_angle_deg: float) -> float:
+        """None is accepted for a pyramid; the plane limit bounds its flat walls."""
+        return laws.jenike_plane_mass_flow_limit_deg(wall_friction_angle_deg)
+
+
+BY_SCENE: dict[str, type[HopperShape]] = {
+    c.scene_shape: c for c in (ConicalHopper, PlaneWedgeHopper, PyramidalHopper)}
+"""Every shape by its scene name (geometry.shape, --shape)."""
+SHAPES: dict[str, type[HopperShape]] = {c.name: c for c in BY_SCENE.values()}
+"""Every shape by its record name (results.json's hopper_shape)."""
 
 
 def shape_of(geo: Geometry, full_3d: bool = False) -> HopperShape:
-    """The shape of a scene's hopper, meshed in 3D or as the shape's thin slice
-    (pass ``scene.numerics.mesh_3d``).  Today's Geometry describes a cone on a
-    cylinder: always the ConicalHopper."""
-    return ConicalHopper(geo, full_3d)
+    """The shape of a scene's hopper (geometry.shape), meshed in 3D or as the shape's
+    thin slice (pass ``scene.numerics.mesh_3d``; the cone's choice only)."""
+    return BY_SCENE[geo.shape](geo, full_3d)  # type: ignore[call-arg]
 
 
 def shape_class(records: Iterable[dict]) -> type[HopperShape]:

@@ -304,4 +304,172 @@ def classify_boundary(points: np.ndarray, quads: np.ndarray, shape: HopperShape,
         raise ValueError(f"structured mesh: boundary edges at {mid[names == ''][:3]} belong "
                          "to no patch")
     return {n: boundary[names == n] for n in ("outlet", "tubeWall", "hopperWall", "siloWall",
-                                              "top")}
+                                              "top", "axis")}
+
+
+# ------------------------------------------------------------------ hexahedral meshes
+
+@dataclass
+class HexGrid:
+    """A hexahedral mesh: nodes, hexes (gmsh's node order: the bottom face
+    counter-clockwise seen from the top face, then the top face) and the boundary
+    quads by patch name."""
+
+    points: np.ndarray
+    """(N, 3) node coordinates in m."""
+    hexes: np.ndarray
+    """(M, 8) node indices."""
+    patches: dict[str, np.ndarray]
+    """(K, 4) node indices of the boundary faces, by patch."""
+    blocks: dict[str, tuple[int, ...]] = field(default_factory=dict)
+    topology: str = ""
+
+    @property
+    def cells(self) -> int:
+        return len(self.hexes)
+
+
+PLANE_PATCHES = {"planar": ("front", "back"), "slab": ("midDepth", "frontWall")}
+"""The faces at y = 0 and at the far y of an extruded plane profile, by recipe: the
+infinitely deep wedge's empty front and back, or the slab's symmetry plane at
+mid-depth and its front wall."""
+
+
+def extrude(grid: ProfileGrid, y_nodes_m: np.ndarray, recipe: str) -> HexGrid:
+    """The (x, z) profile grid extruded along y through ``y_nodes_m`` (the plane
+    wedge): every quad a column of hexes, every patch edge a strip of faces, the
+    profile's axis edges the symmetry plane ``midPlane`` (x = 0), the first and
+    last layers the faces of :data:`PLANE_PATCHES` [recipe]."""
+    y = np.asarray(y_nodes_m, float)
+    n, layers = len(grid.points), len(y) - 1
+    pts = np.concatenate([np.c_[grid.points[:, 0], np.full(n, yk), grid.points[:, 1]]
+                          for yk in y])
+    q = grid.quads
+    # (q0 q3 q2 q1) at y_k, then at y_k+1: counter-clockwise seen from +y
+    hexes = np.concatenate([np.c_[q[:, [0, 3, 2, 1]] + k * n, q[:, [0, 3, 2, 1]] + (k + 1) * n]
+                            for k in range(layers)])
+    patches: dict[str, np.ndarray] = {}
+    for name, edges in grid.patches.items():
+        if len(edges) == 0:
+            continue
+        strips = [np.c_[edges[:, 0] + k * n, edges[:, 1] + k * n, edges[:, 1] + (k + 1) * n,
+                        edges[:, 0] + (k + 1) * n] for k in range(layers)]
+        patches["midPlane" if name == "axis" else name] = np.concatenate(strips)
+    first, last = PLANE_PATCHES[recipe]
+    patches[first] = q.copy()
+    patches[last] = q[:, ::-1] + layers * n
+    return HexGrid(pts, hexes, patches, {"profile": (grid.cells,), "layers": (layers,)},
+                   grid.topology)
+
+
+def plane_layers(scene: Scene, shape) -> np.ndarray:
+    """The y nodes of a plane wedge's mesh: one layer over the whole depth (planar
+    2D, the depth is empty), or the level's cells over half of it from the
+    mid-depth symmetry plane to the front wall (slab): uniform, h at the orifice."""
+    depth = shape.mesh_depth_m
+    if shape.mesh_recipe.kind == "planar":
+        return np.array([0.0, depth])
+    _, size = sizes_of(scene)
+    return np.linspace(0.0, depth, max(2, round(depth / size.h_m)) + 1)
+
+
+def pyramid_grid(scene: Scene, shape) -> HexGrid:
+    """The structured hex mesh of a pyramidal hopper's quarter (x, y >= 0).
+
+    The free-fall channel below the orifice, then one block over the hopper and
+    the bin, in the profile mesh's two topologies (the larger half-angle decides):
+
+    - "column" (both <= 45 deg): x = xi a(z), y = eta b(z), z graded from the
+      orifice with a node at the hopper top: every horizontal layer the orifice's
+      uniform cells scaled with the walls a(z), b(z);
+    - "band" (above 45 deg, and the flat bin): the plan (x, y) nodes are the
+      orifice's uniform cells, then cells graded out along the walls from the
+      orifice's edges to the bin (the same fractions t in x and in y, so the
+      crease where the x and y walls meet runs through the nodes); each column of
+      nodes rises from the floor z_w = Hc max(t_x, t_y) to the top with the
+      orifice column's graded heights as fractions.
+    """
+    geo, num = scene.geometry, scene.numerics
+    n_r, size = sizes_of(scene)
+    h = size.h_m
+    R, Ry, Rs, Rsy = geo.R_m, geo.R_y, geo.Rs_m, geo.Rs_y_m
+    Lt, Hc, Ht = geo.tube_length_m, geo.hopper_height_m, geo.top_height_m
+    n_ry = max(2, round(Ry / h))
+    topology = topology_of(max(geo.alpha_deg, geo.alpha_y))
+    xi, eta = np.linspace(0.0, 1.0, n_r + 1), np.linspace(0.0, 1.0, n_ry + 1)
+    n_t = max(1, round(Lt / (h * num.tube_cell_aspect)))
+    z_tube = np.linspace(-Lt, 0.0, n_t + 1)
+    X, Y, Z = np.meshgrid(xi * R, eta * Ry, z_tube, indexing="ij")
+    blocks = {"tube": np.stack([X, Y, Z], axis=-1)}
+    if topology == "column":
+        z = np.concatenate([size.nodes(0.0, Hc), size.nodes(Hc, Ht)[1:]]) if Hc > 0 \
+            else size.nodes(0.0, Ht)
+        a, b = shape.wall_radius_m(z), shape.wall_y_m(z)
+        X, Y, Z = np.meshgrid(xi, eta, z, indexing="ij")
+        blocks["column"] = np.stack([X * a[None, None, :], Y * b[None, None, :], Z], axis=-1)
+    else:
+        zeta = size.nodes(0.0, Ht) / Ht
+        wall_len = math.hypot(Rs - R, Hc)
+        t = size.nodes(0.0, wall_len) / wall_len
+        x = np.concatenate([xi * R, R + t[1:] * (Rs - R)])
+        y = np.concatenate([eta * Ry, Ry + t[1:] * (Rsy - Ry)])
+        tx = np.concatenate([np.zeros(n_r + 1), t[1:]])
+        ty = np.concatenate([np.zeros(n_ry + 1), t[1:]])
+        zw = Hc * np.maximum(tx[:, None], ty[None, :])
+        Z = zw[..., None] + zeta[None, None, :] * (Ht - zw[..., None])
+        X = np.broadcast_to(x[:, None, None], Z.shape)
+        Y = np.broadcast_to(y[None, :, None], Z.shape)
+        blocks["band"] = np.stack([X, Y, Z], axis=-1)
+    return assemble_hex(blocks, geo, shape, topology)
+
+
+def assemble_hex(blocks: dict[str, np.ndarray], geo, shape, topology: str) -> HexGrid:
+    """One hex mesh from structured blocks (ni+1, nj+1, nk+1, 3) (shared nodes
+    merged), its boundary faces classified into the pyramid's patches."""
+    tol = 1e-9 * max(geo.Rs_m, geo.top_height_m)
+    coords, hexes, offset, shapes = [], [], 0, {}
+    for name, b in blocks.items():
+        ni, nj, nk = (d - 1 for d in b.shape[:3])
+        shapes[name] = (ni, nj, nk)
+        idx = np.arange((ni + 1) * (nj + 1) * (nk + 1)).reshape(ni + 1, nj + 1, nk + 1) + offset
+        c = [idx[:-1, :-1, :-1], idx[1:, :-1, :-1], idx[1:, 1:, :-1], idx[:-1, 1:, :-1]]
+        top = [idx[:-1, :-1, 1:], idx[1:, :-1, 1:], idx[1:, 1:, 1:], idx[:-1, 1:, 1:]]
+        hexes.append(np.stack(c + top, axis=-1).reshape(-1, 8))
+        coords.append(b.reshape(-1, 3))
+        offset += idx.size
+    allpts = np.concatenate(coords)
+    keys = np.round(allpts / tol).astype(np.int64)
+    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    order = np.argsort(first)
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    points = allpts[first[order]]
+    h = rank[inverse][np.concatenate(hexes)]
+    faces = np.concatenate([h[:, [0, 3, 2, 1]], h[:, 4:], h[:, [0, 1, 5, 4]], h[:, [1, 2, 6, 5]],
+                            h[:, [2, 3, 7, 6]], h[:, [3, 0, 4, 7]]])
+    key = np.sort(faces, axis=1)
+    _, inv, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    boundary = faces[counts[inv.reshape(-1)] == 1]
+    return HexGrid(points, h, classify_pyramid(points, boundary, geo, shape, tol), shapes,
+                   topology)
+
+
+def classify_pyramid(points: np.ndarray, faces: np.ndarray, geo, shape, tol: float
+                     ) -> dict[str, np.ndarray]:
+    """The pyramid's boundary faces by patch, from their centres."""
+    c = points[faces].mean(axis=1)
+    x, y, z = c[:, 0], c[:, 1], c[:, 2]
+    Lt, Ht, Hc = geo.tube_length_m, geo.top_height_m, geo.hopper_height_m
+    names = np.full(len(faces), "", dtype=object)
+    on = (lambda v, ref: np.abs(v - ref) < 1e3 * tol)
+    names[np.all(np.abs(points[faces][..., 0]) < tol, axis=1)] = "midPlaneX"
+    names[np.all(np.abs(points[faces][..., 1]) < tol, axis=1) & (names == "")] = "midPlaneY"
+    names[on(z, -Lt) & (names == "")] = "outlet"
+    names[on(z, Ht) & (names == "")] = "top"
+    names[(z < 0) & (names == "")] = "tubeWall"
+    silo = (on(x, geo.Rs_m) | on(y, geo.Rs_y_m)) & (z > Hc - 1e3 * tol)
+    names[silo & (names == "")] = "siloWall"
+    names[names == ""] = "hopperWall"
+    return {n: faces[names == n] for n in ("outlet", "tubeWall", "hopperWall", "siloWall",
+                                           "top", "midPlaneX", "midPlaneY")}
