@@ -14,8 +14,16 @@ from . import batch, box, calibrate, foam, pipeline, stability, stop, sweep, tab
 from . import case as case_mod
 from . import run as run_mod
 from .lock import owned
-from .scene import (HOPPER_SHAPES, LEVELS, MESHERS, Geometry, Layers, Numerics,
-                    load_parameter_set, parse_sets)
+from .scene import (
+    HOPPER_SHAPES,
+    LEVELS,
+    MESHERS,
+    Geometry,
+    Layers,
+    Numerics,
+    load_parameter_set,
+    parse_sets,
+)
 from .slurm import Slurm
 
 EPILOG = """examples:

@@ -41,7 +41,6 @@ constant/polyMesh/owner and neighbour), so any mesh takes it.
 
 from __future__ import annotations
 
-import math
 import re
 from pathlib import Path
 

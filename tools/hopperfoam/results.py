@@ -37,7 +37,7 @@ from .layout import (
 )
 from .monitor import VERDICT_JSON
 from .records import CorruptRecord, code_commit, read_json
-from .reference import measured_W_g_s
+from .reference import PHI_BULK, measured_W_g_s
 from .run import RunError
 from .scene import WALL_MODELS
 from .shape import shape_of
@@ -95,6 +95,10 @@ def analyze(case: Path) -> dict:
         "mesher": scene.numerics.mesher,
         "mesh_3d": scene.numerics.mesh_3d,
         "hopper_shape": shape.name,
+        "W_per_depth_kg_s_m": (window.W_kg_s / shape.plane_depth_m if shape.plane_depth_m
+                               else math.nan),
+        "W_beverloo_g_s": 1e3 * shape.beverloo_kg_s(scene.material.d_p_m,
+                                                    scene.material.rho_p_kg_m3 * PHI_BULK),
         "W_kg_s": window.W_kg_s,
         "W_err_kg_s": window.W_err_kg_s,
         "W_g_s": 1e3 * window.W_kg_s,

@@ -69,6 +69,10 @@ class HopperShape(Protocol):
     def full_3d(self) -> bool:
         """The mesh holds the whole hopper (else the thin slice of :attr:`mesh_recipe`)."""
 
+    @property
+    def plane_depth_m(self) -> float | None:
+        """A plane hopper's depth b, whose W per unit depth is W / b (None: not plane)."""
+
     def wall_radius_m(self, z_m) -> np.ndarray:
         """Distance of the wall from the axis at height z (arrays welcome)."""
 
@@ -155,6 +159,10 @@ class _SlopedProfile:
 
     geometry: Geometry
     full_3d: bool = False
+
+    @property
+    def plane_depth_m(self) -> float | None:
+        return None
 
     def wall_radius_m(self, z_m) -> np.ndarray:
         """R in the free-fall tube (z < 0), R + z tan(alpha) in the hopper, Rs above."""
@@ -338,6 +346,10 @@ class PlaneWedgeHopper(_SlopedProfile):
     @property
     def with_walls(self) -> bool:
         return self.geometry.front_back_walls
+
+    @property
+    def plane_depth_m(self) -> float | None:
+        return self.geometry.depth_m
 
     def cross_section_m2(self, z_m) -> np.ndarray:
         return 2.0 * self.wall_radius_m(z_m) * self.geometry.depth_m

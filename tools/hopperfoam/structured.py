@@ -427,7 +427,10 @@ def assemble_hex(blocks: dict[str, np.ndarray], geo, shape, topology: str) -> He
     """One hex mesh from structured blocks (ni+1, nj+1, nk+1, 3) (shared nodes
     merged), its boundary faces classified into the pyramid's patches."""
     tol = 1e-9 * max(geo.Rs_m, geo.top_height_m)
-    coords, hexes, offset, shapes = [], [], 0, {}
+    coords: list[np.ndarray] = []
+    hexes: list[np.ndarray] = []
+    offset = 0
+    shapes: dict[str, tuple[int, ...]] = {}
     for name, b in blocks.items():
         ni, nj, nk = (d - 1 for d in b.shape[:3])
         shapes[name] = (ni, nj, nk)
@@ -462,7 +465,9 @@ def classify_pyramid(points: np.ndarray, faces: np.ndarray, geo, shape, tol: flo
     x, y, z = c[:, 0], c[:, 1], c[:, 2]
     Lt, Ht, Hc = geo.tube_length_m, geo.top_height_m, geo.hopper_height_m
     names = np.full(len(faces), "", dtype=object)
-    on = (lambda v, ref: np.abs(v - ref) < 1e3 * tol)
+
+    def on(v, ref):
+        return np.abs(v - ref) < 1e3 * tol
     names[np.all(np.abs(points[faces][..., 0]) < tol, axis=1)] = "midPlaneX"
     names[np.all(np.abs(points[faces][..., 1]) < tol, axis=1) & (names == "")] = "midPlaneY"
     names[on(z, -Lt) & (names == "")] = "outlet"

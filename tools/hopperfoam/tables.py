@@ -17,11 +17,10 @@ from pathlib import Path
 from . import orifice, records
 from .batch import Case
 from .folder import read_results
-from .laws import jenike_conical_mass_flow_limit_deg
 from .layout import LOG_SUFFIX, RESULTS_JSON
 from .reference import W90_ERR_G_S
 from .scene import WALL_FRICTION_BAND_DEG, SceneError
-from .shape import shape_class
+from .shape import ConicalHopper, HopperShape, shape_class
 
 
 def report_command(work: Path, by: str, csv_path: Path | None, command_line: str,
@@ -105,7 +104,7 @@ def print_rows(rows: list[dict], out=None) -> None:
     out = out or sys.stdout
     for r in rows:
         print(f"  alpha {r['alpha_deg']:4g}: {r['status']:6s} W = {r['W_g_s']:7.1f} +- "
-              f"{r['W_err_g_s']:4.1f} g/s  W/W90 = {r['W_over_W90']:.3f} (Brown-Richards "
+              f"{r['W_err_g_s']:4.1f} g/s  W/W90 = {r['W_over_W90']:.3f} ({r['law']} "
               f"{r['brown_richards_ratio']:.3f})  a = {r['a']:.3f}  b = {r['b']:.3f}  "
               f"gamma = {r['gamma_integral']:.3f}  {r['flow_regime']}  CPU "
               f"{r['cpu_time_s']:.0f} s", file=out)
@@ -138,7 +137,8 @@ ERROR_FIELDS = ["W_err_stat_g_s", "W_err_num_g_s", "W_wall_band_g_s"]
 numerical (GCI of the ladder), input (wall friction band)."""
 FIELDS = ["alpha_deg", "status", "W_g_s", "W_err_g_s", *ERROR_FIELDS, "W_over_W90",
           "W_over_W90_err",
-          "brown_richards_ratio", *PROFILE_FIELDS, *EQ7_FACTORS, "level", "mesher", "cells",
+          "brown_richards_ratio", "law", "W_beverloo_g_s", *PROFILE_FIELDS, *EQ7_FACTORS,
+          "level", "mesher", "cells",
           "time_steps", "wall_time_s", "cpu_time_s", "case_wall_time_s", "commit", "reason"]
 
 
@@ -187,6 +187,8 @@ def table(cases: list[Case]) -> list[dict]:
             "W_over_W90_err": (abs(ratio) * math.hypot(W_err / W, W90_err / W90)
                                if c is not flat else 0.0),
             "brown_richards_ratio": float(law.discharge_ratio(c.alpha_deg)),
+            "law": law.discharge_law,
+            "W_beverloo_g_s": r.get("W_beverloo_g_s", math.nan),
             "hopper_shape": law.name,
             **{k: r.get(k, math.nan if k != "flow_regime" else "") for k in PROFILE_FIELDS},
             "level": r.get("level", ""), "mesher": r.get("mesher", ""), "cells": r.get("cells", ""),
@@ -202,22 +204,28 @@ INTERNAL_FRICTION_BAND_DEG = (25.0, 30.0)
 and seed 002 Table 2 (30 deg)."""
 
 
-def jenike_band_deg() -> tuple[float, float]:
-    """Jenike's conical mass-flow boundary over the measured wall friction
-    (WALL_FRICTION_BAND_DEG) and internal friction (INTERNAL_FRICTION_BAND_DEG):
-    (lowest, highest) half-angle below which mass flow is expected."""
-    limits = [jenike_conical_mass_flow_limit_deg(dw, de) for dw in WALL_FRICTION_BAND_DEG
+def jenike_band_deg(law: type[HopperShape] = ConicalHopper) -> tuple[float, float]:
+    """Jenike's mass-flow boundary of the shape (``law.mass_flow_limit_deg``: the
+    cone's by default) over the measured wall friction (WALL_FRICTION_BAND_DEG) and
+    internal friction (INTERNAL_FRICTION_BAND_DEG): (lowest, highest) half-angle
+    below which mass flow is expected."""
+    limits = [law.mass_flow_limit_deg(dw, de) for dw in WALL_FRICTION_BAND_DEG
               for de in INTERNAL_FRICTION_BAND_DEG]
     return min(limits), max(limits)
 
 
-def jenike_expectation(alpha_deg: float) -> str:
+def jenike_expectation(alpha_deg: float, law: type[HopperShape] = ConicalHopper) -> str:
     """mass flow / funnel flow / either (inside the band) by Jenike's boundary;
     the flat silo is funnel flow."""
-    lo, hi = jenike_band_deg()
+    lo, hi = jenike_band_deg(law)
     if alpha_deg >= 90.0 or alpha_deg > hi:
         return "funnel flow"
     return "mass flow" if alpha_deg < lo else "either (band)"
+
+
+def _first_line(f) -> str:
+    """The first sentence of a function's docstring (where a law comes from)."""
+    return " ".join((f.__doc__ or "").split()).split(". ")[0].rstrip(".")
 
 
 def write_csv(rows: list[dict], path: Path, fields: list[str] = FIELDS) -> None:
@@ -276,7 +284,8 @@ def plot(rows: list[dict], path: Path, title: str) -> None:
 
 def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: float) -> None:
     """The sweep's table with the command that made it."""
-    law_name = shape_class(rows).discharge_law
+    law = shape_class(rows)
+    law_name = law.discharge_law
     commit = ", ".join(sorted({r["commit"] for r in rows if r["commit"]})) or "unknown"
     lines = [
         f"# W(alpha) against {law_name}",
@@ -292,8 +301,9 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
         f"uncertainty (W90: {W90_ERR_G_S:g} g/s, seed 002) is the experiment's.",
         "",
         f"| alpha (deg) | status | W (g/s) | stat. (g/s) | num. (g/s) | wall band (g/s) | W/W90 "
-        f"| {law_name} | phi_b | level | cells | steps | wall time (s) | CPU (s) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        f"| {law_name} | Beverloo (g/s) | phi_b | level | cells | steps | wall time (s) "
+        "| CPU (s) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         num, band = r.get("W_err_num_g_s", math.nan), r.get("W_wall_band_g_s", math.nan)
@@ -302,7 +312,8 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
             + (f"{num:.2f} | " if math.isfinite(num) else "- | ")
             + (f"{band:+.2f} | " if math.isfinite(band) else "- | ")
             + f"{r['W_over_W90']:.3f} +- {r['W_over_W90_err']:.3f} | "
-            f"{r['brown_richards_ratio']:.3f} | {r.get('phi_bulk', math.nan):.3f} | "
+            f"{r['brown_richards_ratio']:.3f} | {r.get('W_beverloo_g_s', math.nan):.1f} | "
+            f"{r.get('phi_bulk', math.nan):.3f} | "
             f"{r['level']} | {r['cells']} | {r['time_steps']} | "
             f"{r['wall_time_s']:.0f} | {r.get('cpu_time_s', math.nan):.0f} |")
     # finished cases whose W is left out (not steady); failed ones are listed at the end
@@ -332,10 +343,11 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
             f"| {r['alpha_deg']:g} | {r['a']:.3f} +- {r['a_err']:.3f} | {r['b']:.3f} +- "
             f"{r['b_err']:.3f} | {r['phi_c']:.3f} | {r['v_c_m_s']:.3f} | {r['gamma_integral']:.3f} | "
             f"{r['gamma_vc']:.3f} | {r['W_eq7_over_measured']:.3f} | {r['flow_regime']} | "
-            f"{jenike_expectation(r['alpha_deg'])} |")
-    lo, hi = jenike_band_deg()
-    lines += ["", f"Jenike: the conical mass-flow boundary (laws.jenike_conical_mass_flow_limit_deg, "
-              f"Arnold & McLean's closed form) is {lo:.1f}-{hi:.1f} deg over wall friction "
+            f"{jenike_expectation(r['alpha_deg'], law)} |")
+    lo, hi = jenike_band_deg(law)
+    lines += ["", f"Jenike: the {law.name} hopper's mass-flow boundary "
+              f"({law.__name__}.mass_flow_limit_deg: {_first_line(law.mass_flow_limit_deg)}) "
+              f"is {lo:.1f}-{hi:.1f} deg over wall friction "
               f"{WALL_FRICTION_BAND_DEG[0]:g}-{WALL_FRICTION_BAND_DEG[1]:g} deg (seed 000 Table I) and "
               f"internal friction {INTERNAL_FRICTION_BAND_DEG[0]:g}-"
               f"{INTERNAL_FRICTION_BAND_DEG[1]:g} deg "
