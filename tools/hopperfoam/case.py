@@ -95,6 +95,8 @@ def scene_entries(scene: Scene, non_orthogonality_deg: float | None = None
         ("specularity", f"{gran.specularity:g}", "Johnson-Jackson specularity coefficient"),
         ("wallFrictionAngle", f"{gran.wall_friction_angle_deg:g}",
          "angle of wall friction delta_w of the Johnson-Jackson wall, deg"),
+        ("frontWallFrictionAngle", f"{gran.front_wall_friction_deg:g}",
+         "delta_w of a plane wedge's front and back walls (frontWall), deg"),
         ("eWall", f"{gran.e_wall:g}", "particle-wall restitution coefficient"),
         ("thetaEquilibrium", "off" if gran.theta_model == "transport" else "on",
          "on: algebraic Theta; off: the Theta transport equation"),

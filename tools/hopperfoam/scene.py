@@ -325,6 +325,11 @@ class Granular:
     for which no value is measured; 15.3 deg (Lucite, the other smooth glassy
     polymer) is taken, and the prediction is reported as the band 15.3-17.7 deg
     (WALL_FRICTION_BAND_DEG)."""
+    front_wall_friction_angle_deg: float | None = None
+    """A plane wedge's front and back walls (geometry.front_back_walls): their own
+    angle of wall friction, deg (None: wall_friction_angle_deg).  Seed 001's
+    quasi-2D hopper has glass front and back walls on other side walls (its
+    calibrated DEM: mu 0.15 on glass, 0.5 on the side walls)."""
     e_wall: float = 0.8
     """Particle-wall restitution (the JohnsonJacksonBalance wall's temperature only)."""
     wall_model: str = "JohnsonJackson"
@@ -385,6 +390,10 @@ class Granular:
     def __post_init__(self) -> None:
         for name in ("Fr_Pa", "Fr_eta", "Fr_p", "alpha_delta_min", "max_nut_m2_s"):
             _positive(name, getattr(self, name))
+        if self.front_wall_friction_angle_deg is not None and not (
+                0.0 <= self.front_wall_friction_angle_deg < 90.0):
+            raise SceneError(f"front_wall_friction_angle_deg = "
+                             f"{self.front_wall_friction_angle_deg}: must be in [0, 90) deg")
         if not 0.0 <= self.wall_friction_angle_deg < 90.0:
             raise SceneError(
                 f"wall_friction_angle_deg = {self.wall_friction_angle_deg}: must be in [0, 90) "
@@ -518,6 +527,13 @@ class Granular:
                 f"drag = {self.drag!r}: choose one of {', '.join(sorted(DRAG_MODELS))}"
             )
 
+
+    @property
+    def front_wall_friction_deg(self) -> float:
+        """The front and back walls' delta_w (front_wall_friction_angle_deg, else the walls')."""
+        if self.front_wall_friction_angle_deg is None:
+            return self.wall_friction_angle_deg
+        return self.front_wall_friction_angle_deg
 
     @property
     def phi_jam(self) -> float:
