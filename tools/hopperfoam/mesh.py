@@ -323,24 +323,23 @@ def write_wedge_msh(grid: structured.ProfileGrid, wedge_angle_deg: float, path: 
 def write_hex_msh(grid: structured.HexGrid, path: Path) -> None:
     """A hex mesh and its boundary quads as MSH 2.2 ASCII, one physical group a
     patch (named) and "silo" the volume."""
-    names = [n for n, f in grid.patches.items() if len(f)]
+    names = [n for n in {**grid.patches, **grid.tri_patches}
+             if len(grid.patches.get(n, ())) or len(grid.tri_patches.get(n, ()))]
     physical = {n: i + 1 for i, n in enumerate(names)}
     physical["silo"] = len(physical) + 1
     lines = ["$MeshFormat", "2.2 0 8", "$EndMeshFormat", "$PhysicalNames", str(len(physical))]
     lines += [f'{3 if k == "silo" else 2} {v} "{k}"' for k, v in physical.items()]
     lines += ["$EndPhysicalNames", "$Nodes", str(len(grid.points))]
     lines += [f"{i} {x:.12g} {y:.12g} {z:.12g}" for i, (x, y, z) in enumerate(grid.points, 1)]
-    count = len(grid.hexes) + sum(len(grid.patches[n]) for n in names)
-    lines += ["$EndNodes", "$Elements", str(count)]
-    k = 0
-    for h in grid.hexes + 1:
-        k += 1
-        lines.append(f"{k} 5 2 {physical['silo']} {physical['silo']} " + " ".join(map(str, h)))
+    # gmsh element types: 5 hexahedron, 6 prism, 3 quadrangle, 2 triangle
+    elements = [(5, physical["silo"], grid.hexes), (6, physical["silo"], grid.prisms)]
     for n in names:
-        ph = physical[n]
-        for f in grid.patches[n] + 1:
-            k += 1
-            lines.append(f"{k} 3 2 {ph} {ph} " + " ".join(map(str, f)))
+        elements += [(3, physical[n], grid.patches.get(n, np.zeros((0, 4), int))),
+                     (2, physical[n], grid.tri_patches.get(n, np.zeros((0, 3), int)))]
+    body = [f"{kind} 2 {ph} {ph} " + " ".join(map(str, ids))
+            for kind, ph, block in elements for ids in block + 1]
+    lines += ["$EndNodes", "$Elements", str(len(body))]
+    lines += [f"{k} {line}" for k, line in enumerate(body, start=1)]
     lines += ["$EndElements"]
     Path(path).write_text("\n".join(lines) + "\n")
 

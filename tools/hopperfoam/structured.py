@@ -320,13 +320,18 @@ class HexGrid:
     hexes: np.ndarray
     """(M, 8) node indices."""
     patches: dict[str, np.ndarray]
-    """(K, 4) node indices of the boundary faces, by patch."""
+    """(K, 4) node indices of the boundary quads, by patch."""
     blocks: dict[str, tuple[int, ...]] = field(default_factory=dict)
     topology: str = ""
+    prisms: np.ndarray = field(default_factory=lambda: np.zeros((0, 6), dtype=np.int64))
+    """(P, 6) node indices of triangular prisms: the bottom triangle counter-clockwise
+    seen from the top one, then the top."""
+    tri_patches: dict[str, np.ndarray] = field(default_factory=dict)
+    """(T, 3) node indices of boundary triangles, by patch."""
 
     @property
     def cells(self) -> int:
-        return len(self.hexes)
+        return len(self.hexes) + len(self.prisms)
 
 
 PLANE_PATCHES = {"planar": ("front", "back"), "slab": ("midDepth", "frontWall")}
@@ -385,9 +390,13 @@ def pyramid_grid(scene: Scene, shape) -> HexGrid:
     - "band" (above 45 deg, and the flat bin): the plan (x, y) nodes are the
       orifice's uniform cells, then cells graded out along the walls from the
       orifice's edges to the bin (the same fractions t in x and in y, so the
-      crease where the x and y walls meet runs through the nodes); each column of
-      nodes rises from the floor z_w = Hc max(t_x, t_y) to the top with the
-      orifice column's graded heights as fractions.
+      crease where the x and y walls meet runs through the nodes (i, i) of the
+      band); each column of nodes rises from the floor z_w = Hc max(t_x, t_y) to
+      the top with the orifice column's graded heights as fractions.  A plan cell
+      on the crease would have a floor bent along its diagonal (warped by
+      cot(alpha) / sqrt 2 of its size: open and inverted cells in checkMesh at 50
+      and 60 deg): its column is two triangular prisms split along the crease,
+      whose faces are plane.
     """
     geo, num = scene.geometry, scene.numerics
     n_r, size = sizes_of(scene)
@@ -420,15 +429,24 @@ def pyramid_grid(scene: Scene, shape) -> HexGrid:
         X = np.broadcast_to(x[:, None, None], Z.shape)
         Y = np.broadcast_to(y[None, :, None], Z.shape)
         blocks["band"] = np.stack([X, Y, Z], axis=-1)
+        if Hc > 0:
+            n_band = len(t) - 1
+            crease = [(n_r + k, n_ry + k) for k in range(n_band)]
+            return assemble_hex(blocks, geo, shape, topology, {"band": crease})
     return assemble_hex(blocks, geo, shape, topology)
 
 
-def assemble_hex(blocks: dict[str, np.ndarray], geo, shape, topology: str) -> HexGrid:
+def assemble_hex(blocks: dict[str, np.ndarray], geo, shape, topology: str,
+                 split: dict[str, list[tuple[int, int]]] | None = None) -> HexGrid:
     """One hex mesh from structured blocks (ni+1, nj+1, nk+1, 3) (shared nodes
-    merged), its boundary faces classified into the pyramid's patches."""
+    merged), its boundary faces classified into the pyramid's patches.  The
+    columns (i, j) of ``split`` [block] become two prisms a cell, split along the
+    plan diagonal from node (i, j) to (i + 1, j + 1)."""
+    split = split or {}
     tol = 1e-9 * max(geo.Rs_m, geo.top_height_m)
     coords: list[np.ndarray] = []
     hexes: list[np.ndarray] = []
+    prisms: list[np.ndarray] = [np.zeros((0, 6), dtype=np.int64)]
     offset = 0
     shapes: dict[str, tuple[int, ...]] = {}
     for name, b in blocks.items():
@@ -437,7 +455,14 @@ def assemble_hex(blocks: dict[str, np.ndarray], geo, shape, topology: str) -> He
         idx = np.arange((ni + 1) * (nj + 1) * (nk + 1)).reshape(ni + 1, nj + 1, nk + 1) + offset
         c = [idx[:-1, :-1, :-1], idx[1:, :-1, :-1], idx[1:, 1:, :-1], idx[:-1, 1:, :-1]]
         top = [idx[:-1, :-1, 1:], idx[1:, :-1, 1:], idx[1:, 1:, 1:], idx[:-1, 1:, 1:]]
-        hexes.append(np.stack(c + top, axis=-1).reshape(-1, 8))
+        cells = np.stack(c + top, axis=-1)  # (ni, nj, nk, 8)
+        keep = np.ones((ni, nj), bool)
+        for i, j in split.get(name, []):
+            keep[i, j] = False
+            col = cells[i, j]  # (nk, 8): b0 b1 b2 b3 t0 t1 t2 t3
+            prisms.append(col[:, [0, 1, 2, 4, 5, 6]])
+            prisms.append(col[:, [0, 2, 3, 4, 6, 7]])
+        hexes.append(cells[keep].reshape(-1, 8))
         coords.append(b.reshape(-1, 3))
         offset += idx.size
     allpts = np.concatenate(coords)
@@ -449,13 +474,19 @@ def assemble_hex(blocks: dict[str, np.ndarray], geo, shape, topology: str) -> He
     rank[order] = np.arange(len(order))
     points = allpts[first[order]]
     h = rank[inverse][np.concatenate(hexes)]
-    faces = np.concatenate([h[:, [0, 3, 2, 1]], h[:, 4:], h[:, [0, 1, 5, 4]], h[:, [1, 2, 6, 5]],
-                            h[:, [2, 3, 7, 6]], h[:, [3, 0, 4, 7]]])
+    w = rank[inverse][np.concatenate(prisms)]
+    quads = np.concatenate([h[:, [0, 3, 2, 1]], h[:, 4:], h[:, [0, 1, 5, 4]], h[:, [1, 2, 6, 5]],
+                            h[:, [2, 3, 7, 6]], h[:, [3, 0, 4, 7]],
+                            w[:, [0, 1, 4, 3]], w[:, [1, 2, 5, 4]], w[:, [2, 0, 3, 5]]])
+    tris = np.concatenate([w[:, [0, 2, 1]], w[:, 3:]])
+    # a face is a boundary face when one cell only has it (quads and triangles apart)
+    faces = np.concatenate([quads, np.c_[tris, np.full(len(tris), -1)]])
     key = np.sort(faces, axis=1)
     _, inv, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-    boundary = faces[counts[inv.reshape(-1)] == 1]
-    return HexGrid(points, h, classify_pyramid(points, boundary, geo, shape, tol), shapes,
-                   topology)
+    once = counts[inv.reshape(-1)] == 1
+    bq, bt = quads[once[:len(quads)]], tris[once[len(quads):]]
+    return HexGrid(points, h, classify_pyramid(points, bq, geo, shape, tol), shapes, topology,
+                   prisms=w, tri_patches=classify_pyramid(points, bt, geo, shape, tol))
 
 
 def classify_pyramid(points: np.ndarray, faces: np.ndarray, geo, shape, tol: float
