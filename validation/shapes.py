@@ -1,0 +1,540 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Copyright (C) 2026 the hopperfoam authors
+"""The plane-wedge and pyramidal hoppers against what their seeds measured (issue 31).
+
+Five checks, each a set of runs of today's model (the scene defaults) with the
+seed's geometry and grains, and the numbers side by side in
+validation/model/shapes.{md,csv,png}:
+
+1. seed 001's DEM wedge (theta_w = 15 deg, 1 mm glass beads, rho_p 2500, e 0.88,
+   mu_p 0.5, frictionless walls, free surface at r2 ~ 12 cm from the apex): the
+   centreline stresses sigma_rr, sigma_thetatheta from the model's particle
+   pressure and viscous stress (below), the peak sigma_rr, the stress ratio k,
+   the exit stress, v_r r, and mu = (s_tt - s_rr)/(s_tt + s_rr) against I, beside
+   Savage's radial flow in closed form (hopperfoam.laws.RadialFlow);
+2. the same wedge over the orifice width, with a bin on top so that W is steady:
+   W^(2/3) linear in r1 = R / sin(theta_w) gives alpha of A ~ (r1 - alpha d)^1.5
+   (the DEM: 1.6);
+3. seed 001's quasi-2D experiment (theta_w = 20 deg, 1.86 mm glass beads, rho_p
+   2470, e 0.9, 1.2 cm deep; glass front and back walls mu 0.15, side walls 0.5):
+   the Beverloo fit's alpha of (m/rho_p)^(2/3)/d against D_o/d, with the walls
+   (slab) and without (infinitely deep);
+4. seed 003's ranking: plane-wedged (22 deg), space-wedged (22/28 deg, 2:1 orifice)
+   and flat-bottomed, the same orifice D x B (scaled to 20 x 10 mm for 1 mm
+   beads: seed 003's D = 8.6 d and B = 4.3 d are below the 5 d this suite
+   meshes), L = 3.3 D, H = 2.88 D; W, the time W reaches its plateau, and W over
+   the discharge (independent of the fill height?);
+5. seed 000's flow types of plane wedges under a vertical bin, glass beads on
+   Lucite (delta_w 15.3 deg): the model's verdict (a stagnant point on the wall
+   = funnel flow) at 20-70 deg against Table I (mass flow below 30 deg, stagnant
+   material always above 50) and Jenike's plane limit min(90 - delta_w, 60).
+
+The centreline stress (check 1): sigma = p I - tau, compressive positive, with p
+the Lun kinetic-collisional pressure of the run's phi and Theta (the model's
+restitution, Chialvo-Sundaresan g0) plus the Johnson-Jackson frictional pressure
+(hopperfoam.closures), tau = 2 rho_p phi nu (D - tr(D) I / 3), nu the run's
+nut.particles (kinetic + frictional), D from the window-mean velocity on the
+centreline (dv_z/dz, and dv_x/dx = v_x(x)/x of the first column); the bulk
+viscosity is left out.  r is the distance from the wedge's apex, R / tan(theta_w)
+below the orifice plane.
+
+    .venv/bin/python validation/shapes.py [-j 2] [--work runs/shapes31] [--checks 1 2 3 4 5]
+        [--level fine] [--report-only]
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from hopperfoam import batch, closures, records, sampling, tables
+from hopperfoam.folder import read_scene
+from hopperfoam.laws import RadialFlow, stress_ratio
+from hopperfoam.layout import RESULTS_JSON
+from hopperfoam.reference import PHI_BULK
+from hopperfoam.scene import compose
+from hopperfoam.shape import shape_of
+
+HERE = Path(__file__).resolve().parent
+OUT = HERE / "model" / "shapes.csv"
+
+# ---------------------------------------------------------------- the seeds' numbers
+DEM001 = {"peak_sigma_Pa": 500.0, "k": 2.1, "exit_over_peak": (0.10, 0.15), "mu_s": 0.365,
+          "mu_slope": 0.827, "I_min": 0.02, "alpha_d": 1.6, "r2_m": 0.12}
+"""Seed 001, Sect. 2 (Figs. 2-4, 7): 5000 dyn/cm2, k ~ 2.1, exit 10-15 % of the peak,
+mu = 0.365 + 0.827 I (I > 0.02), A ~ (r1 - 1.6 d)^1.5, free surface r ~ 12 cm."""
+EXP001 = {"alpha_d_walls": 0.78}
+"""Seed 001, Sect. 3 (Fig. 12): the quasi-2D experiment's Beverloo alpha, with the walls."""
+TABLE_I_000 = {"theta_w1_deg": 30.0, "theta_w2_deg": 50.0, "delta_w_deg": 15.3}
+"""Seed 000, Table I (glass beads): mass flow below theta_w1 whatever H/W, stagnant
+material always above theta_w2; wall friction on Lucite."""
+
+# ---------------------------------------------------------------- the runs
+
+DEM_MATERIAL = {"material": {"d_p_m": 0.001, "rho_p_kg_m3": 2500.0, "e_n": 0.88,
+                             "friction_angle_deg": math.degrees(math.atan(0.5))},
+                "granular": {"specularity": 0.0, "wall_friction_angle_deg": 0.0}}
+"""Seed 001's DEM grains (e 0.88, mu_p 0.5) on frictionless walls (no wall shear)."""
+EXP_MATERIAL = {"material": {"d_p_m": 0.00186, "rho_p_kg_m3": 2470.0, "e_n": 0.9,
+                             "friction_angle_deg": math.degrees(math.atan(0.5))},
+                "granular": {"wall_friction_angle_deg": math.degrees(math.atan(0.5)),
+                             "front_wall_friction_angle_deg": math.degrees(math.atan(0.15))}}
+"""Seed 001's 1.86 mm glass beads, side walls mu 0.5, glass front and back walls 0.15
+(its calibrated DEM's friction coefficients)."""
+
+CHECK1_DO_M = (0.010, 0.020)
+CHECK2_DO_M = (0.010, 0.015, 0.020, 0.025)
+CHECK3_DO_M = (0.015, 0.020, 0.025, 0.030)
+CHECK5_ALPHAS = (20.0, 30.0, 40.0, 50.0, 60.0, 70.0)
+DRAIN_RUN = {"stop_when_steady": False, "write_interval_s": 0.05,
+             "steady_min_window_s": 0.1}
+"""A run that drains its fill: to a fixed end time, fields every 0.05 s."""
+
+
+def merged(*layers: dict) -> dict:
+    out: dict[str, dict] = {}
+    for layer in layers:
+        for group, values in layer.items():
+            out.setdefault(group, {}).update(values)
+    return out
+
+
+def check1_scene(D_o: float, level: str) -> dict:
+    """Seed 001's DEM wedge filled to r2 = 12 cm from the apex (a shallow bin above
+    the hopper's top at 5 mm below the surface): the stresses of the draining
+    fill over 0.15-0.35 s."""
+    R, th = D_o / 2, math.radians(15.0)
+    fill = DEM001["r2_m"] - R / math.tan(th)
+    Hc = fill - 0.005
+    return merged(DEM_MATERIAL, {
+        "geometry": {"shape": "wedge", "alpha_deg": 15.0, "R_m": R, "Rs_m": R + Hc * math.tan(th),
+                     "fill_height_m": fill, "cylinder_height_m": 0.03, "depth_m": 0.01},
+        "numerics": {"level": level},
+        "run": {**DRAIN_RUN, "end_time_s": 0.4}})
+
+
+def check2_scene(D_o: float, level: str) -> dict:
+    """The DEM wedge over D_o with a bin (half-width 4 cm, head 6 cm): a steady W."""
+    return merged(DEM_MATERIAL, {
+        "geometry": {"shape": "wedge", "alpha_deg": 15.0, "R_m": D_o / 2, "Rs_m": 0.04,
+                     "cylinder_height_m": 0.10, "fill_head_m": 0.06, "depth_m": 0.01},
+        "numerics": {"level": level}, "run": {"end_time_s": 3.0}})
+
+
+def check3_scene(D_o: float, walls: bool, level: str) -> dict:
+    """Seed 001's quasi-2D hopper: 20 deg, 1.2 cm deep, bin half-width 6 cm, head 8 cm."""
+    return merged(EXP_MATERIAL, {
+        "geometry": {"shape": "wedge", "alpha_deg": 20.0, "R_m": D_o / 2, "Rs_m": 0.06,
+                     "cylinder_height_m": 0.12, "fill_head_m": 0.08, "depth_m": 0.012,
+                     "front_back_walls": walls},
+        "numerics": {"level": level}, "run": {"end_time_s": 3.0}})
+
+
+SEED003_D_M, SEED003_B_M = 0.020, 0.010
+"""The orifice of check 4 (seed 003's D x B, 2:1, scaled to 20 d x 10 d)."""
+
+
+def check4_scene(kind: str, level: str) -> dict:
+    """Seed 003's three hoppers on one orifice D x B: L = 3.3 D at the top, H = 2.88 D."""
+    D, B = SEED003_D_M, SEED003_B_M
+    H, L = 2.88 * D, 3.3 * D
+    run = {**DRAIN_RUN, "end_time_s": 0.6}
+    if kind == "plane":  # x walls at 22 deg, vertical y walls B apart: a wedge with walls
+        geo = {"shape": "wedge", "alpha_deg": 22.0, "R_m": D / 2,
+               "Rs_m": D / 2 + H * math.tan(math.radians(22.0)), "depth_m": B,
+               "front_back_walls": True}
+    elif kind == "space":  # x walls at 22, y walls at 28 deg
+        geo = {"shape": "pyramid", "alpha_deg": 22.0, "alpha_y_deg": 28.0, "R_m": D / 2,
+               "R_y_m": B / 2, "Rs_m": D / 2 + H * math.tan(math.radians(22.0))}
+    else:  # flat-bottomed: vertical walls, the slot D x B in a floor L x B
+        geo = {"shape": "wedge", "alpha_deg": 90.0, "R_m": D / 2, "Rs_m": L / 2, "depth_m": B,
+               "front_back_walls": True}
+    Hc = 0.0 if kind == "flat" else H
+    fill = max(H, Hc + 0.002)
+    geo.update(fill_height_m=fill, cylinder_height_m=fill - Hc + 0.02)
+    return {"geometry": geo, "numerics": {"level": level}, "run": run}
+
+
+def check5_scene(alpha: float, level: str) -> dict:
+    """Seed 000's plane wedge under a vertical bin: slot 2 cm, bin 18 cm wide (W), head
+    above the hopper H_bin = W (H/W > 1 with the hopper's), glass on Lucite."""
+    return {"geometry": {"shape": "wedge", "alpha_deg": alpha, "R_m": 0.01, "Rs_m": 0.09,
+                         "cylinder_height_m": 0.24, "fill_head_m": 0.18, "depth_m": 0.01},
+            "numerics": {"level": level}, "run": {"end_time_s": 3.0}}
+
+
+def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
+    """Every run of the checks asked for, by folder name."""
+    out: dict[str, dict] = {}
+    if 1 in checks:
+        out |= {f"c1_Do{D * 1e3:g}mm": check1_scene(D, level) for D in CHECK1_DO_M}
+    if 4 in checks:
+        out |= {f"c4_{k}": check4_scene(k, level) for k in ("plane", "space", "flat")}
+    if 2 in checks:
+        out |= {f"c2_Do{D * 1e3:g}mm": check2_scene(D, level) for D in CHECK2_DO_M}
+    if 3 in checks:
+        out |= {f"c3_Do{D * 1e3:g}mm_{'walls' if w else 'deep'}": check3_scene(D, w, level)
+                for D in CHECK3_DO_M for w in (True, False)}
+    if 5 in checks:
+        out |= {f"c5_alpha{a:g}": check5_scene(a, level5) for a in CHECK5_ALPHAS}
+    return out
+
+
+def results_of(work: Path, name: str) -> dict:
+    path = work / name / RESULTS_JSON
+    return json.loads(path.read_text()) if path.exists() else {}
+
+
+# ---------------------------------------------------------------- check 1: the stresses
+
+def centreline_stress(case: Path, t0: float, t1: float) -> dict[str, np.ndarray]:
+    """sigma_rr, sigma_tt, v_r, I along the centreline of a plane wedge over [t0, t1]
+    (see the module text), r from the apex."""
+    scene = read_scene(case)
+    geo, gran, mat = scene.geometry, scene.granular, scene.material
+    shape = shape_of(geo)
+    names = ("alpha.particlesMean", "U.particlesMean", "Theta.particles", "nut.particles")
+    fields, _, _ = sampling.window_mean(case, t0, t1, names,
+                                        interval_s=scene.run.write_interval_s)
+    centres = sampling.cell_centres(case)
+    x, z, v_x = shape.to_plane(centres, fields["U.particlesMean"])
+    cols = {"phi": fields["alpha.particlesMean"], "theta": fields["Theta.particles"],
+            "nut": fields["nut.particles"], "v_z": fields["U.particlesMean"][:, 2],
+            "v_r": v_x}
+    key = np.round(np.c_[x, z], 6)
+    uniq, inv = np.unique(key, axis=0, return_inverse=True)
+    inv = inv.ravel()
+    n = np.bincount(inv)
+    pooled = {k: np.bincount(inv, weights=v) / n for k, v in cols.items()}
+    plane = sampling.PlaneField(uniq[:, 0], uniq[:, 1], pooled, odd=("v_r",),
+                                inside=shape.inside)
+    apex = -geo.R_m / math.tan(math.radians(geo.alpha_deg))
+    h = scene.h0_m
+    z = np.linspace(0.5 * h, geo.fill_m, 400)
+    on = {k: plane(k, np.zeros_like(z), z) for k in pooled}
+    dx = 0.5 * h  # v_x is odd in x: dv_x/dx at the axis from the first column
+    dvx_dx = plane("v_r", np.full_like(z, dx), z) / dx
+    dvz_dz = np.gradient(on["v_z"], z)
+    tr = dvx_dx + dvz_dz
+    phi = on["phi"]
+    g0 = closures.g0_chialvo_sundaresan(phi, gran.phi_jam, gran.alpha_delta_jam)
+    p_kc = closures.granular_pressure_lun(phi, on["theta"], g0, mat.rho_p_kg_m3, mat.e_n)
+    p_f = closures.pf_johnson_jackson_fr_phi(phi, gran.Fr0_Pa, gran.phi_min, gran.phi_max)
+    mu = mat.rho_p_kg_m3 * phi * on["nut"]
+    s_rr = p_kc + p_f - 2.0 * mu * (dvz_dz - tr / 3.0)
+    s_tt = p_kc + p_f - 2.0 * mu * (dvx_dx - tr / 3.0)
+    gamma_dot = np.abs(dvz_dz - dvx_dx)
+    P = 0.5 * (s_rr + s_tt)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        I = gamma_dot * mat.d_p_m * np.sqrt(mat.rho_p_kg_m3 / P)
+        mu_eff = (s_tt - s_rr) / (s_tt + s_rr)
+    return {"r_m": z - apex, "z_m": z, "phi": phi, "sigma_rr_Pa": s_rr, "sigma_tt_Pa": s_tt,
+            "p_f_Pa": p_f, "p_kc_Pa": p_kc, "v_r_m_s": on["v_z"], "I": I, "mu": mu_eff}
+
+
+def check1_rows(work: Path, window: tuple[float, float]) -> tuple[list[dict], dict]:
+    rows, profiles = [], {}
+    for D in CHECK1_DO_M:
+        name = f"c1_Do{D * 1e3:g}mm"
+        res = results_of(work, name)
+        if not res:
+            rows.append({"check": 1, "case": name, "status": "not run"})
+            continue
+        prof = centreline_stress(work / name, *window)
+        profiles[name] = prof
+        r, s = prof["r_m"], prof["sigma_rr_Pa"]
+        r1 = r[0] - prof["z_m"][0]  # the exit's distance from the apex: R / sin
+        scene = read_scene(work / name)
+        r1 = scene.geometry.R_m / math.sin(math.radians(scene.geometry.alpha_deg))
+        surface = float(res.get("bed_surface_m", math.nan))
+        mid = (r > r1 + 0.25 * (DEM001["r2_m"] - r1)) & (r < r1 + 0.75 * (DEM001["r2_m"] - r1))
+        ok = np.isfinite(s)
+        k_mid = np.nanmedian((prof["sigma_tt_Pa"] / s)[mid])
+        vr_r = np.abs(prof["v_r_m_s"]) * r
+        exit_s = float(np.interp(0.0, prof["z_m"][ok], s[ok]))
+        high_I = mid & (prof["I"] > DEM001["I_min"])
+        mu_dem = DEM001["mu_s"] + DEM001["mu_slope"] * prof["I"]
+        savage = RadialFlow(r1, DEM001["r2_m"], DEM001["k"], scene.material.rho_p_kg_m3 * PHI_BULK)
+        rr = np.linspace(r1, DEM001["r2_m"], 400)
+        rows.append({
+            "check": 1, "case": name, "status": "done", "D_o_m": D, "r1_m": r1,
+            "bed_surface_z_m": surface,
+            "peak_sigma_rr_Pa": float(np.nanmax(s)), "peak_at_r_m": float(r[np.nanargmax(s)]),
+            "k_mid": float(k_mid), "exit_sigma_rr_Pa": exit_s,
+            "exit_over_peak": exit_s / float(np.nanmax(s)),
+            "vr_r_mid_m2_s": float(np.nanmean(vr_r[mid])),
+            "vr_r_mid_cv": float(np.nanstd(vr_r[mid]) / np.nanmean(vr_r[mid])),
+            "mu_minus_dem_mid": float(np.nanmean((prof["mu"] - mu_dem)[high_I]))
+            if high_I.any() else math.nan,
+            "I_mid_range": f"{np.nanmin(prof['I'][mid]):.3g}-{np.nanmax(prof['I'][mid]):.3g}",
+            "savage_peak_Pa": float(np.max(savage.sigma_rr_Pa(rr))),
+            "savage_A_m2_s": savage.A_m2_s,
+            "W_per_depth_kg_s_m": res.get("W_per_depth_kg_s_m", math.nan)})
+    return rows, profiles
+
+
+# ---------------------------------------------------------------- checks 2 and 3: Beverloo
+
+def beverloo_alpha(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
+    """y = c (x - alpha) fitted by least squares: alpha, its standard error, c."""
+    A = np.c_[x, np.ones_like(x)]
+    coef, res, *_ = np.linalg.lstsq(A, y, rcond=None)
+    c, b = coef
+    n = len(x)
+    if n > 2:
+        s2 = float(np.sum((A @ coef - y) ** 2)) / (n - 2)
+        cov = s2 * np.linalg.inv(A.T @ A)
+        # alpha = -b / c; delta method
+        g = np.array([b / c**2, -1.0 / c])
+        err = float(math.sqrt(g @ cov @ g))
+    else:
+        err = math.nan
+    return -b / c, err, c
+
+
+def check2_rows(work: Path) -> list[dict]:
+    pts = []
+    rows = []
+    for D in CHECK2_DO_M:
+        name = f"c2_Do{D * 1e3:g}mm"
+        res = results_of(work, name)
+        r1 = D / 2 / math.sin(math.radians(15.0))
+        W = res.get("W_per_depth_kg_s_m", math.nan) if res.get("steady") else math.nan
+        rows.append({"check": 2, "case": name, "status": "done" if res else "not run",
+                     "D_o_m": D, "r1_m": r1, "W_per_depth_kg_s_m": W,
+                     "W_err_g_s": res.get("W_err_g_s", math.nan)})
+        if math.isfinite(W):
+            pts.append((r1, W))
+    if len(pts) >= 2:
+        x, W = np.array(pts).T
+        a, err, _ = beverloo_alpha(x / 1e-3, W ** (2.0 / 3.0))  # r1 in d (1 mm)
+        rows.append({"check": 2, "case": "fit", "status": "done", "alpha_d": a, "alpha_d_err": err,
+                     "dem_alpha_d": DEM001["alpha_d"], "points": len(pts)})
+    return rows
+
+
+def check3_rows(work: Path) -> list[dict]:
+    rows = []
+    d, rho_p = EXP_MATERIAL["material"]["d_p_m"], EXP_MATERIAL["material"]["rho_p_kg_m3"]
+    for walls in (True, False):
+        pts = []
+        for D in CHECK3_DO_M:
+            name = f"c3_Do{D * 1e3:g}mm_{'walls' if walls else 'deep'}"
+            res = results_of(work, name)
+            W = res.get("W_kg_s", math.nan) if res.get("steady") else math.nan
+            rows.append({"check": 3, "case": name, "status": "done" if res else "not run",
+                         "D_o_m": D, "walls": walls, "W_g_s": 1e3 * W,
+                         "W_err_g_s": res.get("W_err_g_s", math.nan)})
+            if math.isfinite(W):
+                pts.append((D / d, (W / rho_p) ** (2.0 / 3.0) / d))
+        if len(pts) >= 2:
+            x, y = np.array(pts).T
+            a, err, _ = beverloo_alpha(x, y)
+            rows.append({"check": 3, "case": f"fit_{'walls' if walls else 'deep'}",
+                         "status": "done", "walls": walls, "alpha_d": a, "alpha_d_err": err,
+                         "exp_alpha_d": EXP001["alpha_d_walls"] if walls else math.nan,
+                         "points": len(pts)})
+    return rows
+
+
+# ---------------------------------------------------------------- check 4: seed 003's ranking
+
+def plateau(case: Path) -> dict:
+    """From W(t): the plateau W (median over the discharge of 20-80 % of the fill), the
+    first time W reaches 90 % of it, and W's relative change from 30 % to 70 %
+    discharged (a rate independent of the fill height changes little)."""
+    data = np.genfromtxt(case / "W_t.csv", delimiter=",", names=True)
+    t, W, m = data["t_s"], data["W_kg_s"], data["discharged_kg"]
+    res = json.loads((case / RESULTS_JSON).read_text())
+    M = res.get("mass_initial_kg", math.nan)
+    frac = m / M
+    mid = (frac > 0.2) & (frac < 0.8)
+    if not mid.any():
+        return {"W_plateau_g_s": math.nan, "t90_s": math.nan, "W_change_30_70": math.nan,
+                "discharged_fraction": float(frac[-1])}
+    Wp = float(np.median(W[mid]))
+    reach = np.flatnonzero(W >= 0.9 * Wp)
+    # W over the discharge: a straight line of W against the discharged fraction
+    sel = (frac > 0.3) & (frac < 0.7)
+    slope = np.polyfit(frac[sel], W[sel], 1)[0] if sel.sum() > 3 else math.nan
+    return {"W_plateau_g_s": 1e3 * Wp, "t90_s": float(t[reach[0]]) if len(reach) else math.nan,
+            "W_change_30_70": 0.4 * slope / Wp, "discharged_fraction": float(frac[-1]),
+            "fill_kg": M}
+
+
+def check4_rows(work: Path) -> list[dict]:
+    rows = []
+    for kind in ("plane", "space", "flat"):
+        name = f"c4_{kind}"
+        if not results_of(work, name):
+            rows.append({"check": 4, "case": name, "status": "not run"})
+            continue
+        p = plateau(work / name)
+        scale = math.sqrt(9.81 / SEED003_D_M)
+        rows.append({"check": 4, "case": name, "status": "done", **p,
+                     "t90_scaled": p["t90_s"] * scale,
+                     "fraction_rate_1_s": 1e-3 * p["W_plateau_g_s"] / p.get("fill_kg", math.nan)})
+    done = [r for r in rows if r["status"] == "done"]
+    order = [r["case"].removeprefix("c4_") for r in sorted(done, key=lambda r: -r["W_plateau_g_s"])]
+    rows.append({"check": 4, "case": "ranking", "status": "done" if len(done) == 3 else "partial",
+                 "ranking": " > ".join(order), "seed_ranking": "plane > space > flat",
+                 "reproduced": order == ["plane", "space", "flat"]})
+    return rows
+
+
+# ---------------------------------------------------------------- check 5: flow types
+
+def check5_rows(work: Path) -> list[dict]:
+    rows = []
+    for a in CHECK5_ALPHAS:
+        res = results_of(work, f"c5_alpha{a:g}")
+        t1, t2 = TABLE_I_000["theta_w1_deg"], TABLE_I_000["theta_w2_deg"]
+        seed = ("mass flow" if a < t1 else "stagnant material" if a > t2 else
+                "mass flow or funnel flow (by H/W)")
+        jenike = 60.0 if TABLE_I_000["delta_w_deg"] < 30 else 90.0 - TABLE_I_000["delta_w_deg"]
+        rows.append({"check": 5, "case": f"c5_alpha{a:g}", "status": "done" if res else "not run",
+                     "alpha_deg": a, "model_flow": res.get("flow_regime", ""),
+                     "stagnant_fraction": res.get("stagnant_fraction_of_wall_cells", math.nan),
+                     "seed000": seed,
+                     "jenike": "mass flow" if a < jenike else "funnel flow",
+                     "W_per_depth_kg_s_m": res.get("W_per_depth_kg_s_m", math.nan)})
+    return rows
+
+
+# ---------------------------------------------------------------- report
+
+FIELDS = ["check", "case", "status", "D_o_m", "r1_m", "walls", "alpha_deg", "W_g_s",
+          "W_err_g_s", "W_per_depth_kg_s_m", "peak_sigma_rr_Pa", "peak_at_r_m", "k_mid",
+          "exit_sigma_rr_Pa", "exit_over_peak", "vr_r_mid_m2_s", "vr_r_mid_cv",
+          "mu_minus_dem_mid", "I_mid_range", "savage_peak_Pa", "savage_A_m2_s",
+          "bed_surface_z_m", "alpha_d", "alpha_d_err", "dem_alpha_d", "exp_alpha_d", "points",
+          "W_plateau_g_s", "t90_s", "t90_scaled", "W_change_30_70", "discharged_fraction",
+          "fill_kg", "fraction_rate_1_s", "ranking", "seed_ranking", "reproduced",
+          "model_flow", "stagnant_fraction", "seed000", "jenike"]
+
+
+def plot(profiles: dict, rows: list[dict], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 4, figsize=(15, 3.8))
+    for name, p in profiles.items():
+        r = p["r_m"] * 100
+        axes[0].plot(r, p["sigma_rr_Pa"], label=f"{name} sigma_rr")
+        axes[1].plot(r, p["sigma_tt_Pa"] / p["sigma_rr_Pa"], label=name)
+        axes[2].plot(r, np.abs(p["v_r_m_s"]) * p["r_m"] * 1e4, label=name)
+        axes[3].plot(p["I"], p["mu"], ".", ms=2, label=name)
+    row = next((r for r in rows if r.get("check") == 1 and r.get("status") == "done"), None)
+    if row:
+        sav = RadialFlow(row["r1_m"], DEM001["r2_m"], DEM001["k"], 2500.0 * PHI_BULK)
+        rr = np.linspace(row["r1_m"], DEM001["r2_m"], 200)
+        axes[0].plot(rr * 100, sav.sigma_rr_Pa(rr), "k--", lw=1, label="Savage, k = 2.1")
+    axes[0].axhline(DEM001["peak_sigma_Pa"], color="gray", lw=0.8, ls=":", label="DEM peak ~500 Pa")
+    axes[1].axhline(DEM001["k"], color="gray", lw=0.8, ls=":", label="DEM k ~ 2.1")
+    I = np.linspace(0.0, 0.3, 50)
+    axes[3].plot(I, DEM001["mu_s"] + DEM001["mu_slope"] * I, "k-", lw=1, label="DEM fit")
+    axes[0].set(xlabel="r from apex (cm)", ylabel="sigma_rr (Pa)", title="check 1: sigma_rr")
+    axes[1].set(xlabel="r (cm)", ylabel="k = s_tt / s_rr", ylim=(0, 5), title="stress ratio")
+    axes[2].set(xlabel="r (cm)", ylabel="|v_r| r (cm2/s)", title="v_r r (const. in radial flow)")
+    axes[3].set(xlabel="I", ylabel="mu", xlim=(0, 0.3), ylim=(0, 1), title="mu(I)")
+    for ax in axes:
+        ax.legend(fontsize=6)
+    records.save_figure(fig, path)
+
+
+def cell(v, fmt="{:.3g}") -> str:
+    if isinstance(v, float) and not math.isfinite(v):
+        return "-"
+    return fmt.format(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else str(v)
+
+
+def write_md(rows: list[dict], path: Path, command: str, window: tuple[float, float]) -> None:
+    by = {c: [r for r in rows if r.get("check") == c] for c in range(1, 6)}
+    L = ["# The plane-wedge and pyramidal hoppers against their seeds (issue 31)", "",
+         f"Made by `{command}`; the runs' commit is in each results.json.  The model is "
+         "the scene defaults (the rheology issue's: kinetic theory, Johnson-Jackson "
+         "frictional pressure, mu(I) frictional viscosity) with each seed's grains and "
+         "geometry; see validation/shapes.py for every input.", ""]
+    L += ["## 1. Seed 001's DEM wedge (15 deg, frictionless walls, r2 ~ 12 cm)", "",
+          f"Centreline stresses of the model over {window[0]:g}-{window[1]:g} s of the "
+          "draining fill (the DEM averaged short windows of 30 fill-cut-flow cycles).", "",
+          "| case | peak sigma_rr (Pa) | DEM | Savage (k 2.1) | k (mid hopper) | DEM | exit / peak "
+          "| DEM | v_r r CV | mu - DEM fit (I > 0.02) | I range |",
+          "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in by[1]:
+        if r["status"] != "done":
+            L.append(f"| {r['case']} | {r['status']} |||||||||")
+            continue
+        L.append(f"| {r['case']} | {cell(r['peak_sigma_rr_Pa'], '{:.0f}')} | ~500 | "
+                 f"{cell(r['savage_peak_Pa'], '{:.0f}')} | {cell(r['k_mid'], '{:.2f}')} | ~2.1 | "
+                 f"{cell(r['exit_over_peak'], '{:.2f}')} | 0.10-0.15 | "
+                 f"{cell(r['vr_r_mid_cv'], '{:.2f}')} | {cell(r['mu_minus_dem_mid'], '{:+.3f}')} | "
+                 f"{r['I_mid_range']} |")
+    L += ["", "## 2. The DEM wedge over the orifice: A ~ (r1 - alpha d)^1.5", "",
+          "| case | r1 (cm) | W per depth (kg/s/m) |", "|---|---|---|"]
+    for r in by[2]:
+        if r["case"] == "fit":
+            L += ["", f"alpha = {r['alpha_d']:.2f} +- {r['alpha_d_err']:.2f} d from "
+                  f"{r['points']} orifices (W^(2/3) linear in r1); the DEM: {r['dem_alpha_d']:g} d."]
+        else:
+            L.append(f"| {r['case']} | {100 * r['r1_m']:.2f} | {cell(r['W_per_depth_kg_s_m'], '{:.3f}')} |")
+    L += ["", "## 3. Seed 001's quasi-2D experiment: Beverloo's alpha with and without the walls",
+          "", "| case | W (g/s) |", "|---|---|"]
+    for r in by[3]:
+        if r["case"].startswith("fit"):
+            L.append(f"| **{r['case']}**: alpha = {r['alpha_d']:.2f} +- {r['alpha_d_err']:.2f} d "
+                     f"(experiment with walls: {cell(r['exp_alpha_d'])}) | |")
+        else:
+            L.append(f"| {r['case']} | {cell(r['W_g_s'], '{:.1f}')} |")
+    L += ["", "## 4. Seed 003's ranking (orifice 20 x 10 mm, L = 3.3 D, H = 2.88 D)", "",
+          "| case | W plateau (g/s) | t to 90 % (s) | t sqrt(g/D) | W change 30-70 % discharged "
+          "| fraction rate (1/s) |", "|---|---|---|---|---|---|"]
+    for r in by[4]:
+        if r["case"] == "ranking":
+            L += ["", f"Model: {r['ranking']}; seed 003: {r['seed_ranking']}; reproduced: "
+                  f"{r['reproduced']}."]
+        elif r["status"] == "done":
+            L.append(f"| {r['case']} | {r['W_plateau_g_s']:.1f} | {cell(r['t90_s'])} | "
+                     f"{cell(r['t90_scaled'])} | {100 * r['W_change_30_70']:+.1f} % | "
+                     f"{cell(r['fraction_rate_1_s'])} |")
+    L += ["", "## 5. Seed 000's flow types of plane wedges under a bin (glass on Lucite)", "",
+          "| alpha (deg) | model | stagnant wall cells | seed 000 Table I | Jenike plane limit |",
+          "|---|---|---|---|---|"]
+    for r in by[5]:
+        L.append(f"| {r['alpha_deg']:g} | {r['model_flow'] or r['status']} | "
+                 f"{cell(r['stagnant_fraction'], '{:.2f}')} | {r['seed000']} | {r['jenike']} |")
+    path.with_suffix(".md").write_text("\n".join(L) + "\n")
+
+
+def main() -> int:
+    ap = batch.driver_parser(__doc__, work="runs/shapes31")
+    ap.add_argument("--checks", type=int, nargs="+", default=[1, 2, 3, 4, 5])
+    ap.add_argument("--level", default="fine", help="checks 1-4 (fine: 1 d)")
+    ap.add_argument("--level5", default="coarse", help="check 5's wide bins (coarse)")
+    ap.add_argument("--window", type=float, nargs=2, default=(0.15, 0.35), metavar="S",
+                    help="check 1's averaging window")
+    ap.add_argument("--out", type=Path, default=OUT)
+    args = ap.parse_args()
+    if not args.report_only:
+        cases = [batch.case_of(args.work, name, *compose(sets=sets))
+                 for name, sets in runs(args.checks, args.level, args.level5).items()]
+        batch.run_cases(batch.unfinished(cases), args.jobs, resume=True)
+    rows1, profiles = check1_rows(args.work, tuple(args.window))
+    rows = rows1 + check2_rows(args.work) + check3_rows(args.work) + check4_rows(args.work) \
+        + check5_rows(args.work)
+    tables.write_csv(rows, args.out, FIELDS)
+    command = " ".join([".venv/bin/python validation/shapes.py", *sys.argv[1:]])
+    write_md(rows, args.out, command, tuple(args.window))
+    plot(profiles, rows, args.out.with_suffix(".png"))
+    print(f"wrote {args.out}, {args.out.with_suffix('.md')}, {args.out.with_suffix('.png')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
