@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import needs_openfoam
 
 from hopperfoam import batch, laws, profiles, shape, tables
 from hopperfoam.scene import Geometry
@@ -105,7 +106,7 @@ def test_records_name_their_shape():
     assert shape_class([{}, {"alpha_deg": 30.0}]) is ConicalHopper  # records before issue 19
     assert shape_class([{}, {"hopper_shape": "conical"}]) is ConicalHopper
     with pytest.raises(ValueError, match="unknown"):
-        shape_class([{"hopper_shape": "pyramid"}])
+        shape_class([{"hopper_shape": "hexagonal"}])
 
 
 def test_a_sweep_table_asks_the_shape_of_its_records(tmp_path):
@@ -123,3 +124,115 @@ def test_a_sweep_table_asks_the_shape_of_its_records(tmp_path):
         assert rows[0]["brown_richards_ratio"] == float(laws.brown_richards_ratio(30.0))
     tables.write_markdown(new, tmp_path / "W.md", "test", 1.0)
     assert (tmp_path / "W.md").read_text().startswith("# W(alpha) against Brown-Richards\n")
+
+
+# ---------------------------------------------------------------- issue 31: more shapes
+
+def test_every_scene_shape_has_its_class_and_each_class_answers_the_protocol():
+    from hopperfoam.scene import HOPPER_SHAPES
+
+    assert set(shape.BY_SCENE) == set(HOPPER_SHAPES)
+    members = [m for m in vars(shape.HopperShape) if not m.startswith("_")]
+    members += list(shape.HopperShape.__annotations__)
+    for name in HOPPER_SHAPES:
+        s = shape_of(Geometry(shape=name))
+        assert s.scene_shape == name and shape.SHAPES[s.name] is type(s)
+        assert not [m for m in members if not hasattr(s, m)], name
+
+
+def test_plane_wedge_volumes_and_mesh_share():
+    g = Geometry(shape="wedge", alpha_deg=30, R_m=0.01, Rs_m=0.05, cylinder_height_m=0.1,
+                 fill_head_m=0.05, depth_m=0.02)
+    w = shape_of(g)
+    Hc = 0.04 / math.tan(math.radians(30))
+    full = 0.02 * 2 * (0.01 * 0.02 + 0.5 * (0.01 + 0.05) * Hc + 0.05 * 0.1)
+    assert w.full_volume_m3() == pytest.approx(full, rel=1e-12)
+    assert w.fill_volume_m3() == pytest.approx(0.02 * 2 * (0.5 * 0.06 * Hc + 0.05 * 0.05))
+    assert w.mesh_recipe == MeshRecipe("planar", 0.0) and w.mesh_fraction == 0.5
+    slab = shape_of(Geometry(shape="wedge", front_back_walls=True, depth_m=0.02))
+    assert slab.mesh_recipe.kind == "slab" and slab.mesh_fraction == 0.25
+    assert slab.mesh_depth_m == 0.01 and slab.plane_depth_m == 0.02
+
+
+def test_pyramid_section_volume_and_its_y_walls():
+    g = Geometry(shape="pyramid", alpha_deg=22, alpha_y_deg=28, R_m=0.01, R_y_m=0.005,
+                 Rs_m=0.04)
+    p = shape_of(g)
+    Hc = g.hopper_height_m
+    assert g.Rs_y_m == pytest.approx(0.005 + Hc * math.tan(math.radians(28)))
+    assert float(p.wall_y_m(Hc)) == pytest.approx(g.Rs_y_m)
+    assert float(p.wall_y_m(-0.01)) == 0.005 and float(p.wall_y_m(1.0)) == g.Rs_y_m
+    # the frustum of two linear sides: the prismatoid formula
+    a0, a1, b0, b1 = 0.01, 0.04, 0.005, g.Rs_y_m
+    frustum = 4 * Hc / 6 * (a0 * b0 + 4 * (a0 + a1) * (b0 + b1) / 4 + a1 * b1)
+    full = 4 * a0 * b0 * g.tube_length_m + frustum + 4 * a1 * b1 * g.cylinder_height_m
+    assert p.full_volume_m3() == pytest.approx(full, rel=1e-12)
+    assert p.mesh_fraction == 0.25 and p.mesh_recipe.kind == "quarter"
+    assert np.isnan(p.discharge_ratio(30.0))  # no accepted theory (seed 003)
+
+
+def test_slot_integrals_of_the_plane_wedge():
+    w = shape_of(Geometry(shape="wedge", R_m=0.01, depth_m=0.02))
+    x = np.linspace(0, 0.01, 2001)
+    # uniform profiles: rho phi v over the slot 2 R times the depth
+    assert w.orifice_flux_kg_s(x, -np.ones_like(x), 0.6 * np.ones_like(x), 2500.0) == \
+        pytest.approx(2500 * 0.6 * 1.0 * 0.02 * 0.02)
+    a, b = 0.35, 0.1
+    u = 1 - (x / 0.01) ** 2
+    numeric = w.orifice_flux_kg_s(x, 1.2 * u**a, 0.55 * u**b, 2500.0)
+    assert w.self_similar_flux_kg_s(2500.0, 0.55, 1.2, a, b) == pytest.approx(numeric, rel=2e-3)
+    assert shape._slot_profile_integral(0.0, 0.0) == pytest.approx(1.0)
+    assert shape._slot_profile_integral(1.0, 0.0) == pytest.approx(2 / 3)
+
+
+def test_planar_plane_folds_x_and_keeps_the_velocity_away_from_the_midplane():
+    c = np.array([[0.01, 0.003, 0.2], [-0.01, 0.007, 0.2]])
+    U = np.array([[-0.1, 0.0, -1.0], [0.1, 0.0, -1.0]])
+    r, z, v_r = shape.planar_plane(c, U)
+    assert list(r) == [0.01, 0.01] and list(v_r) == [-0.1, -0.1] and list(z) == [0.2, 0.2]
+
+
+def test_plane_and_pyramid_laws():
+    w = shape_of(Geometry(shape="wedge", R_m=0.01, depth_m=0.02))
+    assert w.discharge_law == "Brown (plane)"
+    assert w.discharge_ratio(90.0) == pytest.approx(1.0)
+    assert w.beverloo_kg_s(1e-3, 1550.0) == pytest.approx(
+        laws.BEVERLOO_SLOT_C * 1550 * math.sqrt(9.81) * 0.02 * (0.02 - 1.5e-3) ** 1.5)
+    assert w.mass_flow_limit_deg(15.3, 30.0) == 60.0
+    p = shape_of(Geometry(shape="pyramid", R_m=0.01, R_y_m=0.005))
+    # the slot form with the short side as the width, the long side less k d as the length
+    assert p.beverloo_kg_s(1e-3, 1550.0) == pytest.approx(laws.beverloo_slot_kg_s(
+        0.01, 0.02 - 1.5e-3, 1e-3, 1550.0))
+
+
+SMALL = ["geometry.Rs_m=0.04", "geometry.cylinder_height_m=0.1", "geometry.fill_head_m=0.05",
+         "run.end_time_s=0.3", "run.stop_when_steady=false", "run.steady_min_window_s=0.1"]
+"""A small bin and 0.3 s: a smoke run of a shape in CI."""
+
+
+@needs_openfoam
+@pytest.mark.parametrize("shape_name,alpha,sets", [
+    ("wedge", 30, []),
+    ("wedge", 20, ["geometry.front_back_walls=true", "geometry.depth_m=0.012",
+                   "granular.front_wall_friction_angle_deg=8.5"]),
+    ("pyramid", 60, ["geometry.R_y_m=0.006", "geometry.Rs_m=0.03", "run.end_time_s=0.15",
+                     "run.steady_min_window_s=0.05", "run.write_interval_s=0.05"]),  # band, prisms
+])
+def test_each_shape_meshes_runs_and_is_analysed(tmp_path, shape_name, alpha, sets):
+    import json
+
+    from hopperfoam.cli import main
+
+    out = tmp_path / shape_name
+    argv = ["all", "--shape", shape_name, "--alpha", str(alpha), "--level", "smoke",
+            "--calibration", "none", "--out", str(out)]
+    for s in SMALL + sets:
+        argv += ["--set", s]
+    assert main(argv) in (0, 1)  # 1: a W that is not steady in 0.3 s
+    r = json.loads((out / "results.json").read_text())
+    m = json.loads((out / "mesh.json").read_text())
+    assert m["mesh_ok"] and abs(m["volume_error"]) < 1e-6
+    assert r["hopper_shape"] == shape.BY_SCENE[shape_name].name
+    assert r["W_g_s"] > 0 and abs(r["mass_balance_error"]) < 1e-3
+    assert math.isfinite(r["W_beverloo_g_s"])
+    assert math.isfinite(r["W_per_depth_kg_s_m"]) == (shape_name == "wedge")

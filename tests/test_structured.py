@@ -108,3 +108,79 @@ def test_inverted_blocks_are_refused():
     assert np.allclose(grid[1, 1], [1.0, 1.0])
     with pytest.raises(ValueError, match="do not meet"):
         structured.coons(bottom, top, left, right + 0.5)
+
+
+# ---------------------------------------------------------------- issue 31: hex meshes
+
+def _hex_scene(shape_name: str, alpha: float, level: str = "smoke", **geo):
+    from hopperfoam.scene import Scene
+
+    scene = Scene().with_overrides(geometry={"shape": shape_name, "alpha_deg": alpha, **geo},
+                                   numerics={"level": level})
+    return scene, shape_of(scene.geometry)
+
+
+def _cell_volumes(points: np.ndarray, cells: np.ndarray, faces: list[list[int]]) -> np.ndarray:
+    """Volumes from the faces' triangles about the cell's and the faces' centres
+    (positive for the gmsh orientation of the hexes and prisms written)."""
+    P = points[cells]
+    c = P.mean(axis=1)
+    V = np.zeros(len(P))
+    for f in faces:
+        fc = P[:, f].mean(axis=1)
+        for k in range(len(f)):
+            a, b = P[:, f[k]], P[:, f[(k + 1) % len(f)]]
+            V += np.einsum("ij,ij->i", a - c, np.cross(b - c, fc - c)) / 6
+    return V
+
+
+HEX_FACES = [[0, 3, 2, 1], [4, 5, 6, 7], [0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7]]
+PRISM_FACES = [[0, 2, 1], [3, 4, 5], [0, 1, 4, 3], [1, 2, 5, 4], [2, 0, 3, 5]]
+
+
+def _corner_jacobians(points: np.ndarray, hexes: np.ndarray) -> np.ndarray:
+    corners = [(0, 1, 3, 4), (1, 2, 0, 5), (2, 3, 1, 6), (3, 0, 2, 7), (4, 7, 5, 0),
+               (5, 4, 6, 1), (6, 5, 7, 2), (7, 6, 4, 3)]
+    P = points[hexes]
+    return np.stack([np.einsum("ij,ij->i", P[:, a] - P[:, o],
+                               np.cross(P[:, b] - P[:, o], P[:, c] - P[:, o]))
+                     for o, a, b, c in corners], axis=1)
+
+
+@pytest.mark.parametrize("shape_name,geo", [("wedge", {}), ("wedge", {"front_back_walls": True}),
+                                            ("pyramid", {}),
+                                            ("pyramid", {"alpha_y_deg": None, "R_y_m": 0.006})])
+@pytest.mark.parametrize("alpha", [10, 30, 45, 50, 60, 80, 90])
+def test_hex_meshes_fill_their_shape_with_positive_cells(shape_name, geo, alpha):
+    scene, shape = _hex_scene(shape_name, alpha, **geo)
+    if shape.mesh_recipe.kind == "quarter":
+        grid = structured.pyramid_grid(scene, shape)
+    else:
+        grid = structured.extrude(structured.profile_grid(scene, shape),
+                                  structured.plane_layers(scene, shape), shape.mesh_recipe.kind)
+    assert _corner_jacobians(grid.points, grid.hexes).min() > 0
+    volume = _cell_volumes(grid.points, grid.hexes, HEX_FACES).sum()
+    if len(grid.prisms):
+        assert _cell_volumes(grid.points, grid.prisms, PRISM_FACES).min() > 0
+        volume += _cell_volumes(grid.points, grid.prisms, PRISM_FACES).sum()
+    # exact for plane walls; the pyramid's crease prisms keep it exact too
+    assert volume == pytest.approx(shape.mesh_volume_m3, rel=1e-9)
+    patches = ({n for n, f in grid.patches.items() if len(f)}
+               | {n for n, f in grid.tri_patches.items() if len(f)})
+    from hopperfoam.mesh import patch_types
+
+    assert patches == set(patch_types(shape))
+
+
+def test_the_pyramid_crease_is_split_into_prisms_only_where_its_walls_meet():
+    scene, shape = _hex_scene("pyramid", 60)
+    grid = structured.pyramid_grid(scene, shape)
+    assert grid.topology == "band" and len(grid.prisms) > 0
+    P = grid.points[grid.prisms]
+    geo = scene.geometry
+    # every prism's nodes lie on the crease's vertical plane or on one side of it,
+    # and its bottom triangle touches the crease line x - R = (y - R_y) (Rs - R)/(Rs_y - R_y)
+    s = (P[..., 0] - geo.R_m) / (geo.Rs_m - geo.R_m) - (P[..., 1] - geo.R_y) / (geo.Rs_y_m - geo.R_y)
+    assert np.all(np.isclose(s, 0, atol=1e-9).sum(axis=1) >= 4)
+    column = structured.pyramid_grid(*_hex_scene("pyramid", 30))
+    assert column.topology == "column" and len(column.prisms) == 0

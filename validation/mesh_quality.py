@@ -10,6 +10,8 @@ level's target).  Writes validation/archive/mesh_quality.{csv,md}.  Usage:
     .venv/bin/python validation/mesh_quality.py                       # wedges, all levels
     .venv/bin/python validation/mesh_quality.py --3d --levels smoke coarse medium \
         --alphas 10 30 60 90
+    .venv/bin/python validation/mesh_quality.py --shape pyramid --levels smoke coarse
+        # the plane wedge (--shape wedge [--walls]) and pyramid: validation/build/
 
 Stated limits (the test suite and this table hold the meshes to them):
 checkMesh passes with no failed check, max non-orthogonality < 50 deg (checkMesh
@@ -29,7 +31,7 @@ import time
 from pathlib import Path
 
 from hopperfoam import mesh
-from hopperfoam.scene import LEVELS, Scene
+from hopperfoam.scene import HOPPER_SHAPES, LEVELS, Scene
 
 HERE = Path(__file__).resolve().parent
 LIMITS = {"non_orthogonality_deg": 50.0, "skewness": 2.0, "volume_error": 0.01}
@@ -44,17 +46,26 @@ def main() -> int:
     ap.add_argument("--levels", nargs="+", default=["smoke", "coarse", "medium"],
                     choices=list(LEVELS))
     ap.add_argument("--3d", dest="full_3d", action="store_true", help="full 3D meshes")
+    ap.add_argument("--shape", choices=HOPPER_SHAPES, default="cone", help="hopper shape")
+    ap.add_argument("--walls", action="store_true", help="a plane wedge's front and back walls")
     ap.add_argument("--out", type=Path, default=None,
                     help="table (default validation/mesh_quality[_3d].csv, .md beside it)")
     args = ap.parse_args()
-    out = args.out or HERE / "archive" / ("mesh_quality_3d.csv" if args.full_3d else "mesh_quality.csv")
+    kind = ("3d" if args.full_3d else "wedge") if args.shape == "cone" else \
+        args.shape + ("_walls" if args.walls else "")
+    out = args.out or (HERE / "archive" / ("mesh_quality_3d.csv" if args.full_3d else
+                                           "mesh_quality.csv") if args.shape == "cone"
+                       else HERE / "build" / f"mesh_quality_{kind}.csv")
 
     rows = []
     work = Path(tempfile.mkdtemp(prefix="hopperfoam-meshq-"))
     try:
         for level in args.levels:
             for alpha in args.alphas:
-                scene = Scene().with_overrides(geometry={"alpha_deg": alpha},
+                geo = {"alpha_deg": alpha, "shape": args.shape}
+                if args.walls:
+                    geo["front_back_walls"] = True
+                scene = Scene().with_overrides(geometry=geo,
                                                numerics={"level": level, "mesh_3d": args.full_3d})
                 t0 = time.monotonic()
                 case = work / f"a{alpha:g}_{level}"
@@ -62,7 +73,7 @@ def main() -> int:
                     rep = mesh.build(scene, case)
                 except Exception as err:  # a failing mesh is a row, not a crash
                     rows.append({"alpha_deg": alpha, "level": level,
-                                 "mesh": "3d" if args.full_3d else "wedge", "cells": "",
+                                 "mesh": kind, "cells": "",
                                  "h0_over_R": "",
                                  "mesh_ok": False, "failed_checks": str(err).splitlines()[0][:120],
                                  "max_non_orthogonality_deg": "", "max_skewness": "",
@@ -75,7 +86,7 @@ def main() -> int:
                           and rep.max_skewness < LIMITS["skewness"]
                           and abs(rep.volume_error) < LIMITS["volume_error"])
                 rows.append({"alpha_deg": alpha, "level": level,
-                             "mesh": "3d" if args.full_3d else "wedge", "cells": rep.cells,
+                             "mesh": kind, "cells": rep.cells,
                              "h0_over_R": rep.h0_m / scene.geometry.R_m,
                              "mesh_ok": rep.mesh_ok, "failed_checks": rep.failed_checks,
                              "max_non_orthogonality_deg": rep.max_non_orthogonality_deg,
@@ -94,7 +105,7 @@ def main() -> int:
         w.writeheader()
         for r in rows:
             w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
-    lines = [f"# Mesh quality ({'full 3D' if args.full_3d else 'wedge'})", "",
+    lines = [f"# Mesh quality ({kind})", "",
              f"Made by `.venv/bin/python validation/mesh_quality.py {' '.join(sys.argv[1:])}`. "
              f"Limits: checkMesh passes with no failed check, non-orthogonality < "
              f"{LIMITS['non_orthogonality_deg']:g} deg, skewness < {LIMITS['skewness']:g}, "

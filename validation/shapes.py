@@ -51,9 +51,9 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import batch, closures, records, sampling, tables
-from hopperfoam.folder import read_scene
-from hopperfoam.laws import RadialFlow, stress_ratio
+from hopperfoam import batch, closures, records, sampling, series, tables
+from hopperfoam.folder import read_scene, time_dirs
+from hopperfoam.laws import RadialFlow
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.reference import PHI_BULK
 from hopperfoam.scene import compose
@@ -103,18 +103,45 @@ def merged(*layers: dict) -> dict:
     return out
 
 
+CHECK1_R2_START_M = 0.16
+"""Check 1's fill: to 16 cm from the apex, so that the flow is developed when the
+draining surface passes r2 = 12 cm, where the stresses are averaged."""
+CHECK1_SURFACE_BAND_M = (0.115, 0.125)
+"""The averaging window: while the surface is within 12 +- 0.5 cm of the apex."""
+
+
 def check1_scene(D_o: float, level: str) -> dict:
-    """Seed 001's DEM wedge filled to r2 = 12 cm from the apex (a shallow bin above
-    the hopper's top at 5 mm below the surface): the stresses of the draining
-    fill over 0.15-0.35 s."""
+    """Seed 001's DEM wedge filled to 16 cm from the apex (a shallow bin above the
+    hopper's top, 5 mm below the surface), fields every 0.01 s: the stresses are
+    averaged while the draining surface passes r2 = 12 cm (CHECK1_SURFACE_BAND_M),
+    the DEM's fill-cut-flow state (it kept r2 by short windows of 30 cycles)."""
     R, th = D_o / 2, math.radians(15.0)
-    fill = DEM001["r2_m"] - R / math.tan(th)
+    fill = CHECK1_R2_START_M - R / math.tan(th)
     Hc = fill - 0.005
     return merged(DEM_MATERIAL, {
         "geometry": {"shape": "wedge", "alpha_deg": 15.0, "R_m": R, "Rs_m": R + Hc * math.tan(th),
                      "fill_height_m": fill, "cylinder_height_m": 0.03, "depth_m": 0.01},
         "numerics": {"level": level},
-        "run": {**DRAIN_RUN, "end_time_s": 0.4}})
+        "run": {**DRAIN_RUN, "write_interval_s": 0.01, "end_time_s": 0.6}})
+
+
+def surface_window(case: Path, band_m: tuple[float, float]) -> tuple[float, float]:
+    """The times the draining surface of check 1's wedge is within ``band_m`` of the
+    apex: the wedge's fill between the exit arc r1 and the surface r_s is
+    proportional to r_s^2 - r1^2, so r_s = sqrt(r1^2 + f (r_0^2 - r1^2)) with f the
+    fraction still in the hopper and r_0 the initial surface."""
+    scene = read_scene(case)
+    geo = scene.geometry
+    r1 = geo.R_m / math.sin(math.radians(geo.alpha_deg))
+    r0 = geo.fill_m + geo.R_m / math.tan(math.radians(geo.alpha_deg))
+    data = np.genfromtxt(case / "W_t.csv", delimiter=",", names=True)
+    res = json.loads((case / RESULTS_JSON).read_text())
+    f = 1.0 - data["discharged_kg"] / res["mass_initial_kg"]
+    r_s = np.sqrt(r1**2 + np.clip(f, 0, 1) * (r0**2 - r1**2))
+    inside = np.flatnonzero((r_s <= band_m[1]) & (r_s >= band_m[0]))
+    if not len(inside):
+        raise ValueError(f"{case}: the surface never passed {band_m} m from the apex")
+    return float(data["t_s"][inside[0]]), float(data["t_s"][inside[-1]])
 
 
 def check2_scene(D_o: float, level: str) -> dict:
@@ -191,6 +218,17 @@ def results_of(work: Path, name: str) -> dict:
 
 # ---------------------------------------------------------------- check 1: the stresses
 
+def cell_window_mean(case: Path, t0: float, t1: float, names: tuple[str, ...],
+                     interval_s: float) -> dict[str, np.ndarray]:
+    """Cell values over the window: the interval means (U, alpha) as the analysis
+    weights them (sampling.window_weights), the instantaneous fields (Theta, nut)
+    as the same weighted mean of their snapshots at the write times."""
+    dirs = [d for d in time_dirs(case) if float(d.name) > 0 and (d / names[0]).exists()]
+    w = sampling.window_weights([float(d.name) for d in dirs], t0, t1, interval_s)
+    return {n: sum(wk * series.read_field(case, d.name, n) for d, wk in zip(dirs, w) if wk > 0)
+            for n in names}
+
+
 def centreline_stress(case: Path, t0: float, t1: float) -> dict[str, np.ndarray]:
     """sigma_rr, sigma_tt, v_r, I along the centreline of a plane wedge over [t0, t1]
     (see the module text), r from the apex."""
@@ -198,9 +236,9 @@ def centreline_stress(case: Path, t0: float, t1: float) -> dict[str, np.ndarray]
     geo, gran, mat = scene.geometry, scene.granular, scene.material
     shape = shape_of(geo)
     names = ("alpha.particlesMean", "U.particlesMean", "Theta.particles", "nut.particles")
-    fields, _, _ = sampling.window_mean(case, t0, t1, names,
-                                        interval_s=scene.run.write_interval_s)
-    centres = sampling.cell_centres(case)
+    fields = cell_window_mean(case, t0, t1, names, scene.run.write_interval_s)
+    sampling.cell_centres(case)  # writes 0/C once
+    centres = series.read_field(case, "0", "C")
     x, z, v_x = shape.to_plane(centres, fields["U.particlesMean"])
     cols = {"phi": fields["alpha.particlesMean"], "theta": fields["Theta.particles"],
             "nut": fields["nut.particles"], "v_z": fields["U.particlesMean"][:, 2],
@@ -236,7 +274,7 @@ def centreline_stress(case: Path, t0: float, t1: float) -> dict[str, np.ndarray]
             "p_f_Pa": p_f, "p_kc_Pa": p_kc, "v_r_m_s": on["v_z"], "I": I, "mu": mu_eff}
 
 
-def check1_rows(work: Path, window: tuple[float, float]) -> tuple[list[dict], dict]:
+def check1_rows(work: Path) -> tuple[list[dict], dict]:
     rows, profiles = [], {}
     for D in CHECK1_DO_M:
         name = f"c1_Do{D * 1e3:g}mm"
@@ -244,10 +282,10 @@ def check1_rows(work: Path, window: tuple[float, float]) -> tuple[list[dict], di
         if not res:
             rows.append({"check": 1, "case": name, "status": "not run"})
             continue
+        window = surface_window(work / name, CHECK1_SURFACE_BAND_M)
         prof = centreline_stress(work / name, *window)
         profiles[name] = prof
         r, s = prof["r_m"], prof["sigma_rr_Pa"]
-        r1 = r[0] - prof["z_m"][0]  # the exit's distance from the apex: R / sin
         scene = read_scene(work / name)
         r1 = scene.geometry.R_m / math.sin(math.radians(scene.geometry.alpha_deg))
         surface = float(res.get("bed_surface_m", math.nan))
@@ -262,12 +300,15 @@ def check1_rows(work: Path, window: tuple[float, float]) -> tuple[list[dict], di
         rr = np.linspace(r1, DEM001["r2_m"], 400)
         rows.append({
             "check": 1, "case": name, "status": "done", "D_o_m": D, "r1_m": r1,
+            "window_s": f"{window[0]:.3f}-{window[1]:.3f}",
             "bed_surface_z_m": surface,
             "peak_sigma_rr_Pa": float(np.nanmax(s)), "peak_at_r_m": float(r[np.nanargmax(s)]),
             "k_mid": float(k_mid), "exit_sigma_rr_Pa": exit_s,
             "exit_over_peak": exit_s / float(np.nanmax(s)),
             "vr_r_mid_m2_s": float(np.nanmean(vr_r[mid])),
             "vr_r_mid_cv": float(np.nanstd(vr_r[mid]) / np.nanmean(vr_r[mid])),
+            "pf_share_mid": float(np.nanmean(
+                (prof["p_f_Pa"] / (prof["p_f_Pa"] + prof["p_kc_Pa"]))[mid])),
             "mu_minus_dem_mid": float(np.nanmean((prof["mu"] - mu_dem)[high_I]))
             if high_I.any() else math.nan,
             "I_mid_range": f"{np.nanmin(prof['I'][mid]):.3g}-{np.nanmax(prof['I'][mid]):.3g}",
@@ -407,10 +448,10 @@ def check5_rows(work: Path) -> list[dict]:
 
 # ---------------------------------------------------------------- report
 
-FIELDS = ["check", "case", "status", "D_o_m", "r1_m", "walls", "alpha_deg", "W_g_s",
+FIELDS = ["check", "case", "status", "D_o_m", "r1_m", "window_s", "walls", "alpha_deg", "W_g_s",
           "W_err_g_s", "W_per_depth_kg_s_m", "peak_sigma_rr_Pa", "peak_at_r_m", "k_mid",
           "exit_sigma_rr_Pa", "exit_over_peak", "vr_r_mid_m2_s", "vr_r_mid_cv",
-          "mu_minus_dem_mid", "I_mid_range", "savage_peak_Pa", "savage_A_m2_s",
+          "pf_share_mid", "mu_minus_dem_mid", "I_mid_range", "savage_peak_Pa", "savage_A_m2_s",
           "bed_surface_z_m", "alpha_d", "alpha_d_err", "dem_alpha_d", "exp_alpha_d", "points",
           "W_plateau_g_s", "t90_s", "t90_scaled", "W_change_30_70", "discharged_fraction",
           "fill_kg", "fraction_rate_1_s", "ranking", "seed_ranking", "reproduced",
@@ -454,7 +495,7 @@ def cell(v, fmt="{:.3g}") -> str:
     return fmt.format(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else str(v)
 
 
-def write_md(rows: list[dict], path: Path, command: str, window: tuple[float, float]) -> None:
+def write_md(rows: list[dict], path: Path, command: str) -> None:
     by = {c: [r for r in rows if r.get("check") == c] for c in range(1, 6)}
     L = ["# The plane-wedge and pyramidal hoppers against their seeds (issue 31)", "",
          f"Made by `{command}`; the runs' commit is in each results.json.  The model is "
@@ -462,16 +503,18 @@ def write_md(rows: list[dict], path: Path, command: str, window: tuple[float, fl
          "frictional pressure, mu(I) frictional viscosity) with each seed's grains and "
          "geometry; see validation/shapes.py for every input.", ""]
     L += ["## 1. Seed 001's DEM wedge (15 deg, frictionless walls, r2 ~ 12 cm)", "",
-          f"Centreline stresses of the model over {window[0]:g}-{window[1]:g} s of the "
-          "draining fill (the DEM averaged short windows of 30 fill-cut-flow cycles).", "",
-          "| case | peak sigma_rr (Pa) | DEM | Savage (k 2.1) | k (mid hopper) | DEM | exit / peak "
-          "| DEM | v_r r CV | mu - DEM fit (I > 0.02) | I range |",
-          "|---|---|---|---|---|---|---|---|---|---|---|"]
+          "Centreline stresses of the model while the draining surface passes "
+          f"{100 * CHECK1_SURFACE_BAND_M[0]:g}-{100 * CHECK1_SURFACE_BAND_M[1]:g} cm from the "
+          f"apex (filled to {100 * CHECK1_R2_START_M:g} cm; the DEM averaged short windows of "
+          "30 fill-cut-flow cycles at r2 ~ 12 cm).", "",
+          "| case | window (s) | peak sigma_rr (Pa) | DEM | Savage (k 2.1) | k (mid hopper) "
+          "| DEM | exit / peak | DEM | v_r r CV | mu - DEM fit (I > 0.02) | I range |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in by[1]:
         if r["status"] != "done":
             L.append(f"| {r['case']} | {r['status']} |||||||||")
             continue
-        L.append(f"| {r['case']} | {cell(r['peak_sigma_rr_Pa'], '{:.0f}')} | ~500 | "
+        L.append(f"| {r['case']} | {r['window_s']} | {cell(r['peak_sigma_rr_Pa'], '{:.0f}')} | ~500 | "
                  f"{cell(r['savage_peak_Pa'], '{:.0f}')} | {cell(r['k_mid'], '{:.2f}')} | ~2.1 | "
                  f"{cell(r['exit_over_peak'], '{:.2f}')} | 0.10-0.15 | "
                  f"{cell(r['vr_r_mid_cv'], '{:.2f}')} | {cell(r['mu_minus_dem_mid'], '{:+.3f}')} | "
@@ -483,7 +526,8 @@ def write_md(rows: list[dict], path: Path, command: str, window: tuple[float, fl
             L += ["", f"alpha = {r['alpha_d']:.2f} +- {r['alpha_d_err']:.2f} d from "
                   f"{r['points']} orifices (W^(2/3) linear in r1); the DEM: {r['dem_alpha_d']:g} d."]
         else:
-            L.append(f"| {r['case']} | {100 * r['r1_m']:.2f} | {cell(r['W_per_depth_kg_s_m'], '{:.3f}')} |")
+            L.append(f"| {r['case']} | {100 * r['r1_m']:.2f} | "
+                     f"{cell(r['W_per_depth_kg_s_m'], '{:.3f}')} |")
     L += ["", "## 3. Seed 001's quasi-2D experiment: Beverloo's alpha with and without the walls",
           "", "| case | W (g/s) |", "|---|---|"]
     for r in by[3]:
@@ -517,20 +561,18 @@ def main() -> int:
     ap.add_argument("--checks", type=int, nargs="+", default=[1, 2, 3, 4, 5])
     ap.add_argument("--level", default="fine", help="checks 1-4 (fine: 1 d)")
     ap.add_argument("--level5", default="coarse", help="check 5's wide bins (coarse)")
-    ap.add_argument("--window", type=float, nargs=2, default=(0.15, 0.35), metavar="S",
-                    help="check 1's averaging window")
     ap.add_argument("--out", type=Path, default=OUT)
     args = ap.parse_args()
     if not args.report_only:
         cases = [batch.case_of(args.work, name, *compose(sets=sets))
                  for name, sets in runs(args.checks, args.level, args.level5).items()]
         batch.run_cases(batch.unfinished(cases), args.jobs, resume=True)
-    rows1, profiles = check1_rows(args.work, tuple(args.window))
+    rows1, profiles = check1_rows(args.work)
     rows = rows1 + check2_rows(args.work) + check3_rows(args.work) + check4_rows(args.work) \
         + check5_rows(args.work)
     tables.write_csv(rows, args.out, FIELDS)
     command = " ".join([".venv/bin/python validation/shapes.py", *sys.argv[1:]])
-    write_md(rows, args.out, command, tuple(args.window))
+    write_md(rows, args.out, command)
     plot(profiles, rows, args.out.with_suffix(".png"))
     print(f"wrote {args.out}, {args.out.with_suffix('.md')}, {args.out.with_suffix('.png')}")
     return 0

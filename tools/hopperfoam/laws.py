@@ -1,13 +1,14 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Copyright (C) 2026 the hopperfoam authors
-"""Classical discharge laws (seed 002; shared/reference/README.md), plain functions.
+"""Classical discharge laws (seeds 000-002; shared/reference/README.md), plain functions.
 
 Angles in degrees from the vertical (90 = flat bottom).  Each law holds for one
-hopper shape: these are the conical hopper's with its circular orifice.  The
-shape says which law applies (:mod:`hopperfoam.shape`: ConicalHopper's
-discharge_ratio, beverloo_kg_s, mass_flow_limit_deg), so a plane-wedge hopper's
-own forms (Brown-Richards' plane hopper, the 2D Beverloo of a slot, Jenike's
-plane limit) join here under their own names, and the analysis asks the shape.
+hopper shape, and the shape says which applies (:mod:`hopperfoam.shape`:
+discharge_ratio, beverloo_kg_s, mass_flow_limit_deg): the conical hopper's
+Brown-Richards, Beverloo of a circular orifice and Jenike's conical limit; the
+plane wedge's Brown ratio (derived here the way Brown's cone is), the slot form
+of Beverloo, Jenike's plane limit and Savage's radial flow (seed 001 Eqs. 3-5,
+integrated in closed form).  No accepted law exists for a pyramid (seed 003).
 """
 
 from __future__ import annotations
@@ -84,12 +85,15 @@ def carleton_air_ratio(D_m: float, d_p_m: float, rho_p_kg_m3: float, rho_air_kg_
 # ------------------------------------------------------------ plane hoppers (seeds 000, 001)
 
 def _sqrt_cos_integral(beta_rad):
-    """int_0^beta sqrt(cos t) dt (Gauss-Legendre, 40 points: an incomplete elliptic
-    integral, smooth on [0, pi/2])."""
+    """int_0^beta sqrt(cos t) dt, an incomplete elliptic integral: with t = beta - s^2
+    the integrand 2 s sqrt(cos(beta - s^2)) is smooth up to beta = pi/2 (where
+    sqrt(cos t) has an infinite slope), so 40 Gauss-Legendre points in s give it to
+    round-off."""
     x, w = np.polynomial.legendre.leggauss(40)
     b = np.asarray(beta_rad, float)[..., None]
-    t = 0.5 * b * (x + 1.0)
-    return np.sum(0.5 * b * w * np.sqrt(np.cos(t)), axis=-1)
+    top = np.sqrt(b)
+    sq = 0.5 * top * (x + 1.0)
+    return np.sum(0.5 * top * w * 2.0 * sq * np.sqrt(np.maximum(np.cos(b - sq**2), 0.0)), axis=-1)
 
 
 def brown_plane_ratio(alpha_deg):

@@ -62,9 +62,9 @@ class Geometry:
     alpha_deg: float = 90.0
     """Hopper half-angle from the vertical: 90 = flat bottom, 10 = steep cone."""
     R_m: float = 0.010
-    """Orifice (outlet) radius."""
+    """Orifice (outlet) radius; a slot's half-width, the pyramid's orifice half-side in x."""
     Rs_m: float = 0.0865
-    """Silo (cylinder) inner radius, seed 002."""
+    """Silo (cylinder) inner radius, seed 002; a plane or pyramidal bin's half-width in x."""
     cylinder_height_m: float = 0.36
     """Height of the cylindrical part above the top of the hopper."""
     fill_height_m: float | None = None

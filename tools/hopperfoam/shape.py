@@ -16,12 +16,16 @@ Whatever depends on the form of the hopper asks its :class:`HopperShape`:
 - the classical laws that hold for it (W(alpha)/W(90), Beverloo's orifice,
   the mass-flow limit).
 
-:class:`ConicalHopper` is the first implementation: axisymmetric, a cone of
-half-angle alpha on a cylinder, flat-bottomed at 90 deg.  Another shape (the
-plane-wedge, quasi-2D hopper of seed 001; a pyramid) implements the same
-protocol and :func:`shape_of` returns it; the analysis modules only talk to the
-protocol.  A results record names its shape (``hopper_shape``), so tables made
-from records find the laws again (:func:`shape_class`).
+:class:`ConicalHopper` (axisymmetric, a cone of half-angle alpha on a
+cylinder, flat-bottomed at 90 deg), :class:`PlaneWedgeHopper` (a plane wedge with
+a slot orifice, infinitely deep or between front and back walls; seeds 000, 001)
+and :class:`PyramidalHopper` (a space-wedged hopper to a rectangular orifice, a 3D
+quarter; seed 003) implement the protocol; :func:`shape_of` returns the scene's
+(``geometry.shape``) and the analysis modules only talk to the protocol.  The
+three share the profile of :class:`_SlopedProfile`: the cone's radius, the
+wedge's and the pyramid's half-width in x.  A results record names its shape
+(``hopper_shape``), so tables made from records find the laws again
+(:func:`shape_class`).
 """
 
 from __future__ import annotations
