@@ -87,6 +87,14 @@ EXP_MATERIAL = {"material": {"d_p_m": 0.00186, "rho_p_kg_m3": 2470.0, "e_n": 0.9
 (its calibrated DEM's friction coefficients)."""
 
 CHECK1_DO_M = (0.010, 0.020)
+PHI_HOPPER = 0.583
+"""The solid fraction on check 1's centreline, mid-hopper (c1_Do10mm, 4-8 cm from the apex)."""
+CHECK1_DIAGNOSTIC = {"granular": {"mu_s": DEM001["mu_s"] / PHI_HOPPER,
+                                  "mu_I_slope": DEM001["mu_slope"] / PHI_HOPPER}}
+"""A diagnostic, not the model: the frictional viscosity is mu(I) p_f / (rho_p gammaDot)
+and the phase momentum carries phi rho_p nu, so the model's shear stress is
+phi mu(I) p_f (measured: mu_eff = phi mu(I) to 1 %); with mu(I) divided by the
+hopper's phi the shear is the DEM fit's mu(I) p_f."""
 CHECK2_DO_M = (0.010, 0.015, 0.020, 0.025)
 CHECK3_DO_M = (0.015, 0.020, 0.025, 0.030)
 CHECK5_ALPHAS = (20.0, 30.0, 40.0, 50.0, 60.0, 70.0)
@@ -145,20 +153,22 @@ def surface_window(case: Path, band_m: tuple[float, float]) -> tuple[float, floa
 
 
 def check2_scene(D_o: float, level: str) -> dict:
-    """The DEM wedge over D_o with a bin (half-width 4 cm, head 6 cm): a steady W."""
+    """The DEM wedge over D_o under a bin (half-width 4 cm, head 22 cm): W is the
+    plateau while the surface is in the bin (:func:`plateau`)."""
     return merged(DEM_MATERIAL, {
         "geometry": {"shape": "wedge", "alpha_deg": 15.0, "R_m": D_o / 2, "Rs_m": 0.04,
-                     "cylinder_height_m": 0.10, "fill_head_m": 0.06, "depth_m": 0.01},
-        "numerics": {"level": level}, "run": {"end_time_s": 3.0}})
+                     "cylinder_height_m": 0.30, "fill_head_m": 0.22, "depth_m": 0.01},
+        "numerics": {"level": level}, "run": {"end_time_s": 2.0}})
 
 
 def check3_scene(D_o: float, walls: bool, level: str) -> dict:
-    """Seed 001's quasi-2D hopper: 20 deg, 1.2 cm deep, bin half-width 6 cm, head 8 cm."""
+    """Seed 001's quasi-2D hopper: 20 deg, 1.2 cm deep, bin half-width 5 cm, head 12 cm;
+    W the plateau while the surface is in the bin."""
     return merged(EXP_MATERIAL, {
-        "geometry": {"shape": "wedge", "alpha_deg": 20.0, "R_m": D_o / 2, "Rs_m": 0.06,
-                     "cylinder_height_m": 0.12, "fill_head_m": 0.08, "depth_m": 0.012,
+        "geometry": {"shape": "wedge", "alpha_deg": 20.0, "R_m": D_o / 2, "Rs_m": 0.05,
+                     "cylinder_height_m": 0.18, "fill_head_m": 0.12, "depth_m": 0.012,
                      "front_back_walls": walls},
-        "numerics": {"level": level}, "run": {"end_time_s": 3.0}})
+        "numerics": {"level": level}, "run": {"end_time_s": 1.2}})
 
 
 SEED003_D_M, SEED003_B_M = 0.020, 0.010
@@ -199,6 +209,7 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
     out: dict[str, dict] = {}
     if 1 in checks:
         out |= {f"c1_Do{D * 1e3:g}mm": check1_scene(D, level) for D in CHECK1_DO_M}
+        out["c1_Do10mm_muphi"] = merged(check1_scene(0.010, level), CHECK1_DIAGNOSTIC)
     if 4 in checks:
         out |= {f"c4_{k}": check4_scene(k, level) for k in ("plane", "space", "flat")}
     if 2 in checks:
@@ -218,43 +229,26 @@ def results_of(work: Path, name: str) -> dict:
 
 # ---------------------------------------------------------------- check 1: the stresses
 
-def cell_window_mean(case: Path, t0: float, t1: float, names: tuple[str, ...],
-                     interval_s: float) -> dict[str, np.ndarray]:
-    """Cell values over the window: the interval means (U, alpha) as the analysis
-    weights them (sampling.window_weights), the instantaneous fields (Theta, nut)
-    as the same weighted mean of their snapshots at the write times."""
-    dirs = [d for d in time_dirs(case) if float(d.name) > 0 and (d / names[0]).exists()]
-    w = sampling.window_weights([float(d.name) for d in dirs], t0, t1, interval_s)
-    return {n: sum(wk * series.read_field(case, d.name, n) for d, wk in zip(dirs, w) if wk > 0)
-            for n in names}
-
-
-def centreline_stress(case: Path, t0: float, t1: float) -> dict[str, np.ndarray]:
-    """sigma_rr, sigma_tt, v_r, I along the centreline of a plane wedge over [t0, t1]
-    (see the module text), r from the apex."""
-    scene = read_scene(case)
-    geo, gran, mat = scene.geometry, scene.granular, scene.material
-    shape = shape_of(geo)
-    names = ("alpha.particlesMean", "U.particlesMean", "Theta.particles", "nut.particles")
-    fields = cell_window_mean(case, t0, t1, names, scene.run.write_interval_s)
-    sampling.cell_centres(case)  # writes 0/C once
-    centres = series.read_field(case, "0", "C")
-    x, z, v_x = shape.to_plane(centres, fields["U.particlesMean"])
-    cols = {"phi": fields["alpha.particlesMean"], "theta": fields["Theta.particles"],
-            "nut": fields["nut.particles"], "v_z": fields["U.particlesMean"][:, 2],
-            "v_r": v_x}
-    key = np.round(np.c_[x, z], 6)
+def snapshot_stress(case: Path, time: str, scene, shape, centres: np.ndarray,
+                    z: np.ndarray) -> dict[str, np.ndarray]:
+    """The centreline stresses of one written time (see the module text): the
+    instantaneous phi, U, Theta and nut, so that the viscous stress is the time's
+    nu times the time's strain rate (a mean nu times a mean strain would not be)."""
+    gran, mat = scene.granular, scene.material
+    cols_in = {n: series.read_field(case, time, n) for n in
+               ("alpha.particles", "U.particles", "Theta.particles", "nut.particles")}
+    x, zc, v_x = shape.to_plane(centres, cols_in["U.particles"])
+    cols = {"phi": cols_in["alpha.particles"], "theta": cols_in["Theta.particles"],
+            "nut": cols_in["nut.particles"], "v_z": cols_in["U.particles"][:, 2], "v_r": v_x}
+    key = np.round(np.c_[x, zc], 6)
     uniq, inv = np.unique(key, axis=0, return_inverse=True)
     inv = inv.ravel()
     n = np.bincount(inv)
     pooled = {k: np.bincount(inv, weights=v) / n for k, v in cols.items()}
     plane = sampling.PlaneField(uniq[:, 0], uniq[:, 1], pooled, odd=("v_r",),
                                 inside=shape.inside)
-    apex = -geo.R_m / math.tan(math.radians(geo.alpha_deg))
-    h = scene.h0_m
-    z = np.linspace(0.5 * h, geo.fill_m, 400)
     on = {k: plane(k, np.zeros_like(z), z) for k in pooled}
-    dx = 0.5 * h  # v_x is odd in x: dv_x/dx at the axis from the first column
+    dx = 0.25 * scene.h0_m  # v_x is odd in x: dv_x/dx at the axis
     dvx_dx = plane("v_r", np.full_like(z, dx), z) / dx
     dvz_dz = np.gradient(on["v_z"], z)
     tr = dvx_dx + dvz_dz
@@ -263,21 +257,38 @@ def centreline_stress(case: Path, t0: float, t1: float) -> dict[str, np.ndarray]
     p_kc = closures.granular_pressure_lun(phi, on["theta"], g0, mat.rho_p_kg_m3, mat.e_n)
     p_f = closures.pf_johnson_jackson_fr_phi(phi, gran.Fr0_Pa, gran.phi_min, gran.phi_max)
     mu = mat.rho_p_kg_m3 * phi * on["nut"]
-    s_rr = p_kc + p_f - 2.0 * mu * (dvz_dz - tr / 3.0)
-    s_tt = p_kc + p_f - 2.0 * mu * (dvx_dx - tr / 3.0)
-    gamma_dot = np.abs(dvz_dz - dvx_dx)
+    return {"phi": phi, "p_f_Pa": p_f, "p_kc_Pa": p_kc, "v_r_m_s": on["v_z"],
+            "sigma_rr_Pa": p_kc + p_f - 2.0 * mu * (dvz_dz - tr / 3.0),
+            "sigma_tt_Pa": p_kc + p_f - 2.0 * mu * (dvx_dx - tr / 3.0),
+            "gamma_dot_1_s": np.abs(dvz_dz - dvx_dx)}
+
+
+def centreline_stress(case: Path, t0: float, t1: float) -> dict[str, np.ndarray]:
+    """sigma_rr, sigma_tt, v_r, I and mu along the centreline of a plane wedge: the
+    mean of the written times in [t0, t1] (r from the apex)."""
+    scene = read_scene(case)
+    geo, mat = scene.geometry, scene.material
+    shape = shape_of(geo)
+    sampling.cell_centres(case)  # writes 0/C once
+    centres = series.read_field(case, "0", "C")
+    z = np.linspace(0.5 * scene.h0_m, geo.fill_m, 400)
+    times = [d.name for d in time_dirs(case) if t0 - 1e-9 <= float(d.name) <= t1 + 1e-9]
+    if not times:
+        raise ValueError(f"{case}: no written time in {t0:g}-{t1:g} s")
+    snaps = [snapshot_stress(case, t, scene, shape, centres, z) for t in times]
+    mean = {k: np.mean([sn[k] for sn in snaps], axis=0) for k in snaps[0]}
+    s_rr, s_tt = mean["sigma_rr_Pa"], mean["sigma_tt_Pa"]
     P = 0.5 * (s_rr + s_tt)
     with np.errstate(invalid="ignore", divide="ignore"):
-        I = gamma_dot * mat.d_p_m * np.sqrt(mat.rho_p_kg_m3 / P)
+        I = mean["gamma_dot_1_s"] * mat.d_p_m * np.sqrt(mat.rho_p_kg_m3 / P)
         mu_eff = (s_tt - s_rr) / (s_tt + s_rr)
-    return {"r_m": z - apex, "z_m": z, "phi": phi, "sigma_rr_Pa": s_rr, "sigma_tt_Pa": s_tt,
-            "p_f_Pa": p_f, "p_kc_Pa": p_kc, "v_r_m_s": on["v_z"], "I": I, "mu": mu_eff}
+    apex = -geo.R_m / math.tan(math.radians(geo.alpha_deg))
+    return {**mean, "r_m": z - apex, "z_m": z, "I": I, "mu": mu_eff, "snapshots": len(snaps)}
 
 
 def check1_rows(work: Path) -> tuple[list[dict], dict]:
     rows, profiles = [], {}
-    for D in CHECK1_DO_M:
-        name = f"c1_Do{D * 1e3:g}mm"
+    for D, name in [(D, f"c1_Do{D * 1e3:g}mm") for D in CHECK1_DO_M] + [(0.010, "c1_Do10mm_muphi")]:
         res = results_of(work, name)
         if not res:
             rows.append({"check": 1, "case": name, "status": "not run"})
@@ -337,6 +348,11 @@ def beverloo_alpha(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
     return -b / c, err, c
 
 
+IN_BIN = (0.05, 0.35)
+"""Checks 2 and 3: W is the median over 5-35 % of the fill discharged, the surface
+still in the bin (the head there changes W by little, Beverloo)."""
+
+
 def check2_rows(work: Path) -> list[dict]:
     pts = []
     rows = []
@@ -344,10 +360,12 @@ def check2_rows(work: Path) -> list[dict]:
         name = f"c2_Do{D * 1e3:g}mm"
         res = results_of(work, name)
         r1 = D / 2 / math.sin(math.radians(15.0))
-        W = res.get("W_per_depth_kg_s_m", math.nan) if res.get("steady") else math.nan
+        p = plateau(work / name, IN_BIN) if res else {}
+        W = p.get("W_plateau_g_s", math.nan) * 1e-3 / 0.01  # per unit depth (b = 1 cm)
         rows.append({"check": 2, "case": name, "status": "done" if res else "not run",
                      "D_o_m": D, "r1_m": r1, "W_per_depth_kg_s_m": W,
-                     "W_err_g_s": res.get("W_err_g_s", math.nan)})
+                     "W_g_s": p.get("W_plateau_g_s", math.nan),
+                     "W_err_g_s": p.get("W_plateau_spread_g_s", math.nan)})
         if math.isfinite(W):
             pts.append((r1, W))
     if len(pts) >= 2:
@@ -366,10 +384,11 @@ def check3_rows(work: Path) -> list[dict]:
         for D in CHECK3_DO_M:
             name = f"c3_Do{D * 1e3:g}mm_{'walls' if walls else 'deep'}"
             res = results_of(work, name)
-            W = res.get("W_kg_s", math.nan) if res.get("steady") else math.nan
+            p = plateau(work / name, IN_BIN) if res else {}
+            W = p.get("W_plateau_g_s", math.nan) * 1e-3
             rows.append({"check": 3, "case": name, "status": "done" if res else "not run",
                          "D_o_m": D, "walls": walls, "W_g_s": 1e3 * W,
-                         "W_err_g_s": res.get("W_err_g_s", math.nan)})
+                         "W_err_g_s": p.get("W_plateau_spread_g_s", math.nan)})
             if math.isfinite(W):
                 pts.append((D / d, (W / rho_p) ** (2.0 / 3.0) / d))
         if len(pts) >= 2:
@@ -384,16 +403,17 @@ def check3_rows(work: Path) -> list[dict]:
 
 # ---------------------------------------------------------------- check 4: seed 003's ranking
 
-def plateau(case: Path) -> dict:
-    """From W(t): the plateau W (median over the discharge of 20-80 % of the fill), the
-    first time W reaches 90 % of it, and W's relative change from 30 % to 70 %
-    discharged (a rate independent of the fill height changes little)."""
+def plateau(case: Path, between: tuple[float, float] = (0.2, 0.8)) -> dict:
+    """From W(t): the plateau W (the median while the discharged fraction of the fill
+    is ``between``), the first time W reaches 90 % of it, and W's relative change
+    from 30 % to 70 % discharged (a rate independent of the fill height changes
+    little)."""
     data = np.genfromtxt(case / "W_t.csv", delimiter=",", names=True)
     t, W, m = data["t_s"], data["W_kg_s"], data["discharged_kg"]
     res = json.loads((case / RESULTS_JSON).read_text())
     M = res.get("mass_initial_kg", math.nan)
     frac = m / M
-    mid = (frac > 0.2) & (frac < 0.8)
+    mid = (frac > between[0]) & (frac < between[1])
     if not mid.any():
         return {"W_plateau_g_s": math.nan, "t90_s": math.nan, "W_change_30_70": math.nan,
                 "discharged_fraction": float(frac[-1])}
@@ -402,7 +422,9 @@ def plateau(case: Path) -> dict:
     # W over the discharge: a straight line of W against the discharged fraction
     sel = (frac > 0.3) & (frac < 0.7)
     slope = np.polyfit(frac[sel], W[sel], 1)[0] if sel.sum() > 3 else math.nan
-    return {"W_plateau_g_s": 1e3 * Wp, "t90_s": float(t[reach[0]]) if len(reach) else math.nan,
+    spread = float(np.percentile(W[mid], 84) - np.percentile(W[mid], 16)) / 2
+    return {"W_plateau_g_s": 1e3 * Wp, "W_plateau_spread_g_s": 1e3 * spread,
+            "t90_s": float(t[reach[0]]) if len(reach) else math.nan,
             "W_change_30_70": 0.4 * slope / Wp, "discharged_fraction": float(frac[-1]),
             "fill_kg": M}
 
@@ -453,7 +475,8 @@ FIELDS = ["check", "case", "status", "D_o_m", "r1_m", "window_s", "walls", "alph
           "exit_sigma_rr_Pa", "exit_over_peak", "vr_r_mid_m2_s", "vr_r_mid_cv",
           "pf_share_mid", "mu_minus_dem_mid", "I_mid_range", "savage_peak_Pa", "savage_A_m2_s",
           "bed_surface_z_m", "alpha_d", "alpha_d_err", "dem_alpha_d", "exp_alpha_d", "points",
-          "W_plateau_g_s", "t90_s", "t90_scaled", "W_change_30_70", "discharged_fraction",
+          "W_plateau_g_s", "W_plateau_spread_g_s", "t90_s", "t90_scaled", "W_change_30_70",
+          "discharged_fraction",
           "fill_kg", "fraction_rate_1_s", "ranking", "seed_ranking", "reproduced",
           "model_flow", "stagnant_fraction", "seed000", "jenike"]
 
