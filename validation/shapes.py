@@ -209,7 +209,8 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
     out: dict[str, dict] = {}
     if 1 in checks:
         out |= {f"c1_Do{D * 1e3:g}mm": check1_scene(D, level) for D in CHECK1_DO_M}
-        out["c1_Do10mm_muphi"] = merged(check1_scene(0.010, level), CHECK1_DIAGNOSTIC)
+        out["c1_Do10mm_muphi"] = merged(check1_scene(0.010, level), CHECK1_DIAGNOSTIC,
+                                        {"run": {"end_time_s": 1.5}})  # it starts slowly
     if 4 in checks:
         out |= {f"c4_{k}": check4_scene(k, level) for k in ("plane", "space", "flat")}
     if 2 in checks:
@@ -405,7 +406,7 @@ def check3_rows(work: Path) -> list[dict]:
 
 def plateau(case: Path, between: tuple[float, float] = (0.2, 0.8)) -> dict:
     """From W(t): the plateau W (the median while the discharged fraction of the fill
-    is ``between``), the first time W reaches 90 % of it, and W's relative change
+    is ``between``), the time from which W stays within 10 % of it, and W's relative change
     from 30 % to 70 % discharged (a rate independent of the fill height changes
     little)."""
     data = np.genfromtxt(case / "W_t.csv", delimiter=",", names=True)
@@ -415,16 +416,20 @@ def plateau(case: Path, between: tuple[float, float] = (0.2, 0.8)) -> dict:
     frac = m / M
     mid = (frac > between[0]) & (frac < between[1])
     if not mid.any():
-        return {"W_plateau_g_s": math.nan, "t90_s": math.nan, "W_change_30_70": math.nan,
+        return {"W_plateau_g_s": math.nan, "t_settled_s": math.nan, "W_change_30_70": math.nan,
                 "discharged_fraction": float(frac[-1])}
     Wp = float(np.median(W[mid]))
-    reach = np.flatnonzero(W >= 0.9 * Wp)
+    # settled: the first time from which W stays within 10 % of the plateau until the
+    # end of the plateau's window
+    end = np.flatnonzero(mid)[-1]
+    off = np.flatnonzero(np.abs(W[:end + 1] - Wp) > 0.1 * Wp)
+    reach = [off[-1] + 1] if len(off) else [0]
     # W over the discharge: a straight line of W against the discharged fraction
     sel = (frac > 0.3) & (frac < 0.7)
     slope = np.polyfit(frac[sel], W[sel], 1)[0] if sel.sum() > 3 else math.nan
     spread = float(np.percentile(W[mid], 84) - np.percentile(W[mid], 16)) / 2
     return {"W_plateau_g_s": 1e3 * Wp, "W_plateau_spread_g_s": 1e3 * spread,
-            "t90_s": float(t[reach[0]]) if len(reach) else math.nan,
+            "t_settled_s": float(t[reach[0]]) if len(reach) else math.nan,
             "W_change_30_70": 0.4 * slope / Wp, "discharged_fraction": float(frac[-1]),
             "fill_kg": M}
 
@@ -439,8 +444,7 @@ def check4_rows(work: Path) -> list[dict]:
         p = plateau(work / name)
         scale = math.sqrt(9.81 / SEED003_D_M)
         rows.append({"check": 4, "case": name, "status": "done", **p,
-                     "t90_scaled": p["t90_s"] * scale,
-                     "fraction_rate_1_s": 1e-3 * p["W_plateau_g_s"] / p.get("fill_kg", math.nan)})
+                     "t_settled_scaled": p["t_settled_s"] * scale})
     done = [r for r in rows if r["status"] == "done"]
     order = [r["case"].removeprefix("c4_") for r in sorted(done, key=lambda r: -r["W_plateau_g_s"])]
     rows.append({"check": 4, "case": "ranking", "status": "done" if len(done) == 3 else "partial",
@@ -475,9 +479,9 @@ FIELDS = ["check", "case", "status", "D_o_m", "r1_m", "window_s", "walls", "alph
           "exit_sigma_rr_Pa", "exit_over_peak", "vr_r_mid_m2_s", "vr_r_mid_cv",
           "pf_share_mid", "mu_minus_dem_mid", "I_mid_range", "savage_peak_Pa", "savage_A_m2_s",
           "bed_surface_z_m", "alpha_d", "alpha_d_err", "dem_alpha_d", "exp_alpha_d", "points",
-          "W_plateau_g_s", "W_plateau_spread_g_s", "t90_s", "t90_scaled", "W_change_30_70",
+          "W_plateau_g_s", "W_plateau_spread_g_s", "t_settled_s", "t_settled_scaled", "W_change_30_70",
           "discharged_fraction",
-          "fill_kg", "fraction_rate_1_s", "ranking", "seed_ranking", "reproduced",
+          "fill_kg", "ranking", "seed_ranking", "reproduced",
           "model_flow", "stagnant_fraction", "seed000", "jenike"]
 
 
@@ -560,16 +564,18 @@ def write_md(rows: list[dict], path: Path, command: str) -> None:
         else:
             L.append(f"| {r['case']} | {cell(r['W_g_s'], '{:.1f}')} |")
     L += ["", "## 4. Seed 003's ranking (orifice 20 x 10 mm, L = 3.3 D, H = 2.88 D)", "",
-          "| case | W plateau (g/s) | t to 90 % (s) | t sqrt(g/D) | W change 30-70 % discharged "
-          "| fraction rate (1/s) |", "|---|---|---|---|---|---|"]
+          "| case | fill (g) | W plateau (g/s) | spread (g/s) | settled within 10 % at (s) "
+          "| t sqrt(g/D) | W change 30-70 % discharged | discharged at the end |",
+          "|---|---|---|---|---|---|---|---|"]
     for r in by[4]:
         if r["case"] == "ranking":
             L += ["", f"Model: {r['ranking']}; seed 003: {r['seed_ranking']}; reproduced: "
                   f"{r['reproduced']}."]
         elif r["status"] == "done":
-            L.append(f"| {r['case']} | {r['W_plateau_g_s']:.1f} | {cell(r['t90_s'])} | "
-                     f"{cell(r['t90_scaled'])} | {100 * r['W_change_30_70']:+.1f} % | "
-                     f"{cell(r['fraction_rate_1_s'])} |")
+            L.append(f"| {r['case']} | {1e3 * r['fill_kg']:.0f} | {r['W_plateau_g_s']:.1f} | "
+                     f"{r['W_plateau_spread_g_s']:.1f} | {cell(r['t_settled_s'])} | "
+                     f"{cell(r['t_settled_scaled'])} | {100 * r['W_change_30_70']:+.1f} % | "
+                     f"{100 * r['discharged_fraction']:.0f} % |")
     L += ["", "## 5. Seed 000's flow types of plane wedges under a bin (glass on Lucite)", "",
           "| alpha (deg) | model | stagnant wall cells | seed 000 Table I | Jenike plane limit |",
           "|---|---|---|---|---|"]
