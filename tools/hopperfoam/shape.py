@@ -334,7 +334,46 @@ def _slot_profile_integral(a: float, b: float) -> float:
 
 
 @dataclass(frozen=True)
-class PlaneWedgeHopper(_SlopedProfile):
+class _PlaneProfile(_SlopedProfile):
+    """What the plane wedge and the pyramid share: the (x, z) plane as the profile
+    plane, a slot of width 2 R and length ``slot_length_m`` across which the outlet
+    profiles are integrated, and seed 002's Eq. 7 across that slot."""
+
+    @property
+    def slot_length_m(self) -> float:
+        """The orifice's extent normal to the profile plane."""
+        raise NotImplementedError
+
+    def to_plane(self, centres_m: np.ndarray, U_m_s: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return planar_plane(centres_m, U_m_s)
+
+    def volume_weight(self, r_m: np.ndarray) -> np.ndarray:
+        """1 (the volume element L dx dz)."""
+        return np.ones_like(np.asarray(r_m, float))
+
+    def orifice_flux_kg_s(self, r_m, v_z_m_s, phi, rho_kg_m3: float) -> float:
+        """rho int phi |v_z| dx over the slot's width, times its length (where the
+        mesh has cells along it, the profiles are their means)."""
+        return _slot_flux_kg_s(r_m, v_z_m_s, phi, rho_kg_m3, self.slot_length_m)
+
+    def self_similar_flux_kg_s(self, rho_kg_m3: float, phi_c: float, v_c_m_s: float,
+                               a: float, b: float) -> float:
+        """2 R L rho phi_c v_c int_0^1 (1 - s^2)^(a+b) ds (profiles across the slot)."""
+        return (2.0 * self.geometry.R_m * self.slot_length_m * rho_kg_m3 * phi_c * v_c_m_s
+                * _slot_profile_integral(a, b))
+
+    def eq7_W_kg_s(self, rho_kg_m3: float, gamma: float, phi_c: float, a: float,
+                   b: float) -> float:
+        """The self-similar flux with v_c = sqrt(2 g gamma R), seed 002's Eq. 7 across a slot."""
+        if not (math.isfinite(gamma) and gamma >= 0):
+            raise ValueError(f"gamma must be finite and >= 0, got {gamma}")
+        v_c = math.sqrt(2.0 * profiles.G * gamma * self.geometry.R_m)
+        return self.self_similar_flux_kg_s(rho_kg_m3, phi_c, v_c, a, b)
+
+
+@dataclass(frozen=True)
+class PlaneWedgeHopper(_PlaneProfile):
     """A plane wedge (seeds 000, 001): walls at alpha from the vertical converging
     from a bin of half-width Rs to a slot of half-width R (D_o = 2 R), depth b =
     geometry.depth_m normal to the plane of flow; a free-fall channel of width 2 R
@@ -372,33 +411,10 @@ class PlaneWedgeHopper(_SlopedProfile):
         """x >= 0 of the whole depth (planar), of half the depth (slab)."""
         return 0.5 * self.mesh_depth_m / self.geometry.depth_m
 
-    def to_plane(self, centres_m: np.ndarray, U_m_s: np.ndarray
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return planar_plane(centres_m, U_m_s)
-
-    def volume_weight(self, r_m: np.ndarray) -> np.ndarray:
-        """1 (the volume element b dx dz)."""
-        return np.ones_like(np.asarray(r_m, float))
-
-    def orifice_flux_kg_s(self, r_m, v_z_m_s, phi, rho_kg_m3: float) -> float:
-        """rho int phi |v_z| dx over the slot's width, times the depth b (with front
-        and back walls the profiles are the depth's means)."""
-        return _slot_flux_kg_s(r_m, v_z_m_s, phi, rho_kg_m3, self.geometry.depth_m)
-
-    def self_similar_flux_kg_s(self, rho_kg_m3: float, phi_c: float, v_c_m_s: float,
-                               a: float, b: float) -> float:
-        """2 R b rho phi_c v_c int_0^1 (1 - s^2)^(a+b) ds (profiles across the slot)."""
-        geo = self.geometry
-        return (2.0 * geo.R_m * geo.depth_m * rho_kg_m3 * phi_c * v_c_m_s
-                * _slot_profile_integral(a, b))
-
-    def eq7_W_kg_s(self, rho_kg_m3: float, gamma: float, phi_c: float, a: float,
-                   b: float) -> float:
-        """The self-similar flux with v_c = sqrt(2 g gamma R), seed 002's Eq. 7 across a slot."""
-        if not (math.isfinite(gamma) and gamma >= 0):
-            raise ValueError(f"gamma must be finite and >= 0, got {gamma}")
-        v_c = math.sqrt(2.0 * profiles.G * gamma * self.geometry.R_m)
-        return self.self_similar_flux_kg_s(rho_kg_m3, phi_c, v_c, a, b)
+    @property
+    def slot_length_m(self) -> float:
+        """The slot's length: the depth b."""
+        return self.geometry.depth_m
 
     @staticmethod
     def discharge_ratio(alpha_deg):
@@ -426,7 +442,7 @@ class PlaneWedgeHopper(_SlopedProfile):
 
 
 @dataclass(frozen=True)
-class PyramidalHopper(_SlopedProfile):
+class PyramidalHopper(_PlaneProfile):
     """A space-wedged (pyramidal) hopper (seed 003): a rectangular bin of half-widths
     Rs (x) and Rs_y (y) on walls converging at alpha in x and alpha_y in y to a
     rectangular orifice of half-sides R and R_y, both pairs reaching the bin at the
@@ -460,30 +476,10 @@ class PyramidalHopper(_SlopedProfile):
     def mesh_fraction(self) -> float:
         return 0.25
 
-    def to_plane(self, centres_m: np.ndarray, U_m_s: np.ndarray
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return planar_plane(centres_m, U_m_s)
-
-    def volume_weight(self, r_m: np.ndarray) -> np.ndarray:
-        return np.ones_like(np.asarray(r_m, float))
-
-    def orifice_flux_kg_s(self, r_m, v_z_m_s, phi, rho_kg_m3: float) -> float:
-        """rho int phi |v_z| dx across the orifice times its length 2 R_y (the
-        profiles are the means over y)."""
-        return _slot_flux_kg_s(r_m, v_z_m_s, phi, rho_kg_m3, 2.0 * self.geometry.R_y)
-
-    def self_similar_flux_kg_s(self, rho_kg_m3: float, phi_c: float, v_c_m_s: float,
-                               a: float, b: float) -> float:
-        geo = self.geometry
-        return (4.0 * geo.R_m * geo.R_y * rho_kg_m3 * phi_c * v_c_m_s
-                * _slot_profile_integral(a, b))
-
-    def eq7_W_kg_s(self, rho_kg_m3: float, gamma: float, phi_c: float, a: float,
-                   b: float) -> float:
-        if not (math.isfinite(gamma) and gamma >= 0):
-            raise ValueError(f"gamma must be finite and >= 0, got {gamma}")
-        v_c = math.sqrt(2.0 * profiles.G * gamma * self.geometry.R_m)
-        return self.self_similar_flux_kg_s(rho_kg_m3, phi_c, v_c, a, b)
+    @property
+    def slot_length_m(self) -> float:
+        """The orifice's y side 2 R_y (the profiles are the means over y)."""
+        return 2.0 * self.geometry.R_y
 
     @staticmethod
     def discharge_ratio(alpha_deg):
