@@ -154,6 +154,17 @@ def axisymmetric_plane(centres_m: np.ndarray, U_m_s: np.ndarray
     return r, z, v_r
 
 
+def sloped_wall_m(z_m, R_m: float, Rs_m: float, alpha_deg: float) -> np.ndarray:
+    """A wall's distance from the axis or mid-plane: R below the orifice (z < 0),
+    R + z tan(alpha) over the hopper, Rs above it (Rs at once for a flat bottom)."""
+    z = np.asarray(z_m, float)
+    if alpha_deg >= 90.0:
+        above = np.full_like(z, Rs_m)
+    else:
+        above = np.minimum(R_m + np.maximum(z, 0.0) * math.tan(math.radians(alpha_deg)), Rs_m)
+    return np.where(z < 0.0, R_m, above)
+
+
 @dataclass(frozen=True)
 class _SlopedProfile:
     """The profile every shape shares in its (r, z) -- or (x, z) -- plane: the wall
@@ -171,13 +182,7 @@ class _SlopedProfile:
     def wall_radius_m(self, z_m) -> np.ndarray:
         """R in the free-fall tube (z < 0), R + z tan(alpha) in the hopper, Rs above."""
         geo = self.geometry
-        z = np.asarray(z_m, float)
-        if geo.alpha_deg >= 90.0:
-            above = np.full_like(z, geo.Rs_m)
-        else:
-            above = np.minimum(geo.R_m + np.maximum(z, 0.0) * math.tan(math.radians(geo.alpha_deg)),
-                               geo.Rs_m)
-        return np.where(z < 0.0, geo.R_m, above)
+        return sloped_wall_m(z_m, geo.R_m, geo.Rs_m, geo.alpha_deg)
 
     def inside(self, r_m, z_m) -> np.ndarray:
         r, z = np.asarray(r_m, float), np.asarray(z_m, float)
@@ -457,13 +462,7 @@ class PyramidalHopper(_PlaneProfile):
     def wall_y_m(self, z_m) -> np.ndarray:
         """The y walls' distance from the mid-plane y = 0 at height z."""
         geo = self.geometry
-        z = np.asarray(z_m, float)
-        if geo.alpha_y >= 90.0:
-            above = np.full_like(z, geo.Rs_y_m)
-        else:
-            above = np.minimum(geo.R_y + np.maximum(z, 0.0) * math.tan(math.radians(geo.alpha_y)),
-                               geo.Rs_y_m)
-        return np.where(z < 0.0, geo.R_y, above)
+        return sloped_wall_m(z_m, geo.R_y, geo.Rs_y_m, geo.alpha_y)
 
     def cross_section_m2(self, z_m) -> np.ndarray:
         return 4.0 * self.wall_radius_m(z_m) * self.wall_y_m(z_m)
