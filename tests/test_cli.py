@@ -274,3 +274,19 @@ def test_sweep_refuses_bad_counts_and_repeated_values_at_once(tmp_path, capsys, 
     assert main(["sweep", "--level", "smoke", "--work", str(tmp_path / "w"), *args]) == 2
     assert message in capsys.readouterr().err
     assert not (tmp_path / "w").exists()
+
+
+def test_shape_option_of_one_case_and_of_a_sweep():
+    from hopperfoam.cli import build_parser, layers_from_args
+
+    parser = build_parser()
+    for argv in (["case", "--shape", "wedge"], ["sweep", "--shape", "wedge"]):
+        args = parser.parse_args(argv)
+        if argv[0] == "sweep":  # the sweep adds the angle per case
+            args.alpha = 30.0
+            args.R = None
+        scene = layers_from_args(args).compose()[0]
+        assert scene.geometry.shape == "wedge"
+        assert scene.case_name().endswith("_wedge")
+    with pytest.raises(SystemExit):
+        parser.parse_args(["case", "--shape", "hexagon"])

@@ -168,7 +168,7 @@ def check3_scene(D_o: float, walls: bool, level: str) -> dict:
         "geometry": {"shape": "wedge", "alpha_deg": 20.0, "R_m": D_o / 2, "Rs_m": 0.05,
                      "cylinder_height_m": 0.18, "fill_head_m": 0.12, "depth_m": 0.012,
                      "front_back_walls": walls},
-        "numerics": {"level": level}, "run": {"end_time_s": 1.2}})
+        "numerics": {"level": level}, "run": {"end_time_s": 1.2, "steady_min_window_s": 0.3}})
 
 
 SEED003_D_M, SEED003_B_M = 0.020, 0.010
@@ -424,6 +424,8 @@ def plateau(case: Path, between: tuple[float, float] = (0.2, 0.8)) -> dict:
     end = np.flatnonzero(mid)[-1]
     off = np.flatnonzero(np.abs(W[:end + 1] - Wp) > 0.1 * Wp)
     reach = [off[-1] + 1] if len(off) else [0]
+    if reach[0] > end:  # never settled inside the plateau's window
+        reach = []
     # W over the discharge: a straight line of W against the discharged fraction
     sel = (frac > 0.3) & (frac < 0.7)
     slope = np.polyfit(frac[sel], W[sel], 1)[0] if sel.sum() > 3 else math.nan
