@@ -52,6 +52,7 @@ from pathlib import Path
 import numpy as np
 
 from hopperfoam import batch, closures, records, sampling, series, tables
+from hopperfoam.analysis import steady_window
 from hopperfoam.folder import read_scene, time_dirs
 from hopperfoam.laws import RadialFlow
 from hopperfoam.layout import RESULTS_JSON
@@ -154,7 +155,7 @@ def surface_window(case: Path, band_m: tuple[float, float]) -> tuple[float, floa
 
 def check2_scene(D_o: float, level: str) -> dict:
     """The DEM wedge over D_o under a bin (half-width 4 cm, head 22 cm): W is the
-    plateau while the surface is in the bin (:func:`plateau`)."""
+    plateau of W(t) (:func:`plateau`)."""
     return merged(DEM_MATERIAL, {
         "geometry": {"shape": "wedge", "alpha_deg": 15.0, "R_m": D_o / 2, "Rs_m": 0.04,
                      "cylinder_height_m": 0.30, "fill_head_m": 0.22, "depth_m": 0.01},
@@ -163,7 +164,7 @@ def check2_scene(D_o: float, level: str) -> dict:
 
 def check3_scene(D_o: float, walls: bool, level: str) -> dict:
     """Seed 001's quasi-2D hopper: 20 deg, 1.2 cm deep, bin half-width 5 cm, head 12 cm;
-    W the plateau while the surface is in the bin."""
+    W the plateau of W(t)."""
     return merged(EXP_MATERIAL, {
         "geometry": {"shape": "wedge", "alpha_deg": 20.0, "R_m": D_o / 2, "Rs_m": 0.05,
                      "cylinder_height_m": 0.18, "fill_head_m": 0.12, "depth_m": 0.012,
@@ -349,11 +350,6 @@ def beverloo_alpha(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
     return -b / c, err, c
 
 
-IN_BIN = (0.05, 0.35)
-"""Checks 2 and 3: W is the median over 5-35 % of the fill discharged, the surface
-still in the bin (the head there changes W by little, Beverloo)."""
-
-
 def check2_rows(work: Path) -> list[dict]:
     pts = []
     rows = []
@@ -361,7 +357,7 @@ def check2_rows(work: Path) -> list[dict]:
         name = f"c2_Do{D * 1e3:g}mm"
         res = results_of(work, name)
         r1 = D / 2 / math.sin(math.radians(15.0))
-        p = plateau(work / name, IN_BIN) if res else {}
+        p = plateau(work / name) if res else {}
         W = p.get("W_plateau_g_s", math.nan) * 1e-3 / 0.01  # per unit depth (b = 1 cm)
         rows.append({"check": 2, "case": name, "status": "done" if res else "not run",
                      "D_o_m": D, "r1_m": r1, "W_per_depth_kg_s_m": W,
@@ -385,7 +381,7 @@ def check3_rows(work: Path) -> list[dict]:
         for D in CHECK3_DO_M:
             name = f"c3_Do{D * 1e3:g}mm_{'walls' if walls else 'deep'}"
             res = results_of(work, name)
-            p = plateau(work / name, IN_BIN) if res else {}
+            p = plateau(work / name) if res else {}
             W = p.get("W_plateau_g_s", math.nan) * 1e-3
             rows.append({"check": 3, "case": name, "status": "done" if res else "not run",
                          "D_o_m": D, "walls": walls, "W_g_s": 1e3 * W,
@@ -404,36 +400,37 @@ def check3_rows(work: Path) -> list[dict]:
 
 # ---------------------------------------------------------------- check 4: seed 003's ranking
 
-def plateau(case: Path, between: tuple[float, float] = (0.2, 0.8)) -> dict:
-    """From W(t): the plateau W (the median while the discharged fraction of the fill
-    is ``between``), the time from which W stays within 10 % of it, and W's relative change
-    from 30 % to 70 % discharged (a rate independent of the fill height changes
-    little)."""
+PLATEAU_UNTIL = 0.7
+"""The plateau is looked for before this fraction of the fill has left (the emptying
+tail after it is no steady discharge)."""
+PLATEAU_MIN_WINDOW_S = 0.1
+
+
+def plateau(case: Path) -> dict:
+    """The discharge's steady rate from W(t), for fills that drain within a second or
+    two: the project's steady window (analysis.steady_window: the start-up truncated
+    by MSER, batch-means error, a drift test) of the series up to PLATEAU_UNTIL of the
+    fill discharged, with a window of at least PLATEAU_MIN_WINDOW_S; its start is the
+    time the rate settled; and W's relative change from 30 % to 70 % of the fill
+    discharged (a rate independent of the fill height changes little)."""
     data = np.genfromtxt(case / "W_t.csv", delimiter=",", names=True)
     t, W, m = data["t_s"], data["W_kg_s"], data["discharged_kg"]
     res = json.loads((case / RESULTS_JSON).read_text())
     M = res.get("mass_initial_kg", math.nan)
     frac = m / M
-    mid = (frac > between[0]) & (frac < between[1])
-    if not mid.any():
-        return {"W_plateau_g_s": math.nan, "t_settled_s": math.nan, "W_change_30_70": math.nan,
-                "discharged_fraction": float(frac[-1])}
-    Wp = float(np.median(W[mid]))
-    # settled: the first time from which W stays within 10 % of the plateau until the
-    # end of the plateau's window
-    end = np.flatnonzero(mid)[-1]
-    off = np.flatnonzero(np.abs(W[:end + 1] - Wp) > 0.1 * Wp)
-    reach = [off[-1] + 1] if len(off) else [0]
-    if reach[0] > end:  # never settled inside the plateau's window
-        reach = []
-    # W over the discharge: a straight line of W against the discharged fraction
+    upto = frac <= PLATEAU_UNTIL
+    win = steady_window(t[upto], W[upto], PLATEAU_MIN_WINDOW_S)
     sel = (frac > 0.3) & (frac < 0.7)
     slope = np.polyfit(frac[sel], W[sel], 1)[0] if sel.sum() > 3 else math.nan
-    spread = float(np.percentile(W[mid], 84) - np.percentile(W[mid], 16)) / 2
-    return {"W_plateau_g_s": 1e3 * Wp, "W_plateau_spread_g_s": 1e3 * spread,
-            "t_settled_s": float(t[reach[0]]) if len(reach) else math.nan,
-            "W_change_30_70": 0.4 * slope / Wp, "discharged_fraction": float(frac[-1]),
-            "fill_kg": M}
+    if win is None:
+        return {"W_plateau_g_s": math.nan, "W_plateau_spread_g_s": math.nan,
+                "discharged_fraction": float(frac[-1]), "fill_kg": M}
+    return {"W_plateau_g_s": 1e3 * win.W_kg_s, "W_plateau_spread_g_s": 1e3 * win.W_err_kg_s,
+            "plateau_steady": win.steady, "plateau_s": f"{win.t_start_s:.2f}-{win.t_end_s:.2f}",
+            "plateau_discharged": f"{np.interp(win.t_start_s, t, frac):.2f}-"
+                                  f"{np.interp(win.t_end_s, t, frac):.2f}",
+            "t_settled_s": win.t_start_s, "W_change_30_70": 0.4 * slope / win.W_kg_s,
+            "discharged_fraction": float(frac[-1]), "fill_kg": M}
 
 
 def check4_rows(work: Path) -> list[dict]:
@@ -481,7 +478,9 @@ FIELDS = ["check", "case", "status", "D_o_m", "r1_m", "window_s", "walls", "alph
           "exit_sigma_rr_Pa", "exit_over_peak", "vr_r_mid_m2_s", "vr_r_mid_cv",
           "pf_share_mid", "mu_minus_dem_mid", "I_mid_range", "savage_peak_Pa", "savage_A_m2_s",
           "bed_surface_z_m", "alpha_d", "alpha_d_err", "dem_alpha_d", "exp_alpha_d", "points",
-          "W_plateau_g_s", "W_plateau_spread_g_s", "t_settled_s", "t_settled_scaled", "W_change_30_70",
+          "W_plateau_g_s", "W_plateau_spread_g_s", "plateau_steady", "plateau_s",
+          "plateau_discharged",
+          "t_settled_s", "t_settled_scaled", "W_change_30_70",
           "discharged_fraction",
           "fill_kg", "ranking", "seed_ranking", "reproduced",
           "model_flow", "stagnant_fraction", "seed000", "jenike"]
@@ -566,18 +565,19 @@ def write_md(rows: list[dict], path: Path, command: str) -> None:
         else:
             L.append(f"| {r['case']} | {cell(r['W_g_s'], '{:.1f}')} |")
     L += ["", "## 4. Seed 003's ranking (orifice 20 x 10 mm, L = 3.3 D, H = 2.88 D)", "",
-          "| case | fill (g) | W plateau (g/s) | spread (g/s) | settled within 10 % at (s) "
-          "| t sqrt(g/D) | W change 30-70 % discharged | discharged at the end |",
-          "|---|---|---|---|---|---|---|---|"]
+          "| case | fill (g) | W (g/s) | +- (g/s) | steady window (s) | fill out over it "
+          "| settled at t sqrt(g/D) | W change 30-70 % discharged | discharged at the end |",
+          "|---|---|---|---|---|---|---|---|---|"]
     for r in by[4]:
         if r["case"] == "ranking":
             L += ["", f"Model: {r['ranking']}; seed 003: {r['seed_ranking']}; reproduced: "
                   f"{r['reproduced']}."]
         elif r["status"] == "done":
             L.append(f"| {r['case']} | {1e3 * r['fill_kg']:.0f} | {r['W_plateau_g_s']:.1f} | "
-                     f"{r['W_plateau_spread_g_s']:.1f} | {cell(r['t_settled_s'])} | "
-                     f"{cell(r['t_settled_scaled'])} | {100 * r['W_change_30_70']:+.1f} % | "
-                     f"{100 * r['discharged_fraction']:.0f} % |")
+                     f"{r['W_plateau_spread_g_s']:.1f} | {r.get('plateau_s', '-')}"
+                     f"{'' if r.get('plateau_steady') else ' (not steady)'} | "
+                     f"{r.get('plateau_discharged', '-')} | {cell(r['t_settled_scaled'])} | "
+                     f"{100 * r['W_change_30_70']:+.1f} % | {100 * r['discharged_fraction']:.0f} % |")
     L += ["", "## 5. Seed 000's flow types of plane wedges under a bin (glass on Lucite)", "",
           "| alpha (deg) | model | stagnant wall cells | seed 000 Table I | Jenike plane limit |",
           "|---|---|---|---|---|"]
