@@ -153,6 +153,10 @@ def surface_window(case: Path, band_m: tuple[float, float]) -> tuple[float, floa
     return float(data["t_s"][inside[0]]), float(data["t_s"][inside[-1]])
 
 
+WIDE_BIN = {"geometry": {"Rs_m": 0.08}, "run": {"end_time_s": 1.5}}
+"""Check 2's diagnostic: the bin's half-width 8 cm instead of 4 (D_o up to 0.16 of it)."""
+
+
 def check2_scene(D_o: float, level: str) -> dict:
     """The DEM wedge over D_o under a bin (half-width 4 cm, head 22 cm): W is the
     plateau of W(t) (:func:`plateau`)."""
@@ -216,6 +220,9 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
         out |= {f"c4_{k}": check4_scene(k, level) for k in ("plane", "space", "flat")}
     if 2 in checks:
         out |= {f"c2_Do{D * 1e3:g}mm": check2_scene(D, level) for D in CHECK2_DO_M}
+        # a diagnostic of the bin's width: the larger orifices under a bin twice as wide
+        out |= {f"c2_Do{D * 1e3:g}mm_wide": merged(check2_scene(D, level), WIDE_BIN)
+                for D in CHECK2_DO_M[2:]}
     if 3 in checks:
         out |= {f"c3_Do{D * 1e3:g}mm_{'walls' if w else 'deep'}": check3_scene(D, w, level)
                 for D in CHECK3_DO_M for w in (True, False)}
@@ -370,6 +377,23 @@ def check2_rows(work: Path) -> list[dict]:
         a, err, _ = beverloo_alpha(x / 1e-3, W ** (2.0 / 3.0))  # r1 in d (1 mm)
         rows.append({"check": 2, "case": "fit", "status": "done", "alpha_d": a, "alpha_d_err": err,
                      "dem_alpha_d": DEM001["alpha_d"], "points": len(pts)})
+    wide = []
+    for D in CHECK2_DO_M[2:]:
+        name = f"c2_Do{D * 1e3:g}mm_wide"
+        res = results_of(work, name)
+        p = plateau(work / name) if res else {}
+        W = p.get("W_plateau_g_s", math.nan) * 1e-3 / 0.01
+        rows.append({"check": 2, "case": name, "status": "done" if res else "not run", "D_o_m": D,
+                     "r1_m": D / 2 / math.sin(math.radians(15.0)), "W_per_depth_kg_s_m": W,
+                     "W_g_s": p.get("W_plateau_g_s", math.nan),
+                     "W_err_g_s": p.get("W_plateau_spread_g_s", math.nan)})
+        if math.isfinite(W):
+            wide.append((D / 2 / math.sin(math.radians(15.0)), W))
+    if len(wide) == 2 and len(pts) >= 2:  # the two smaller orifices with the wide bin's
+        x, W = np.array(pts[:2] + wide).T
+        a, err, _ = beverloo_alpha(x / 1e-3, W ** (2.0 / 3.0))
+        rows.append({"check": 2, "case": "fit_wide", "status": "done", "alpha_d": a,
+                     "alpha_d_err": err, "dem_alpha_d": DEM001["alpha_d"], "points": 4})
     return rows
 
 
@@ -550,9 +574,11 @@ def write_md(rows: list[dict], path: Path, command: str) -> None:
     L += ["", "## 2. The DEM wedge over the orifice: A ~ (r1 - alpha d)^1.5", "",
           "| case | r1 (cm) | W per depth (kg/s/m) |", "|---|---|---|"]
     for r in by[2]:
-        if r["case"] == "fit":
-            L += ["", f"alpha = {r['alpha_d']:.2f} +- {r['alpha_d_err']:.2f} d from "
-                  f"{r['points']} orifices (W^(2/3) linear in r1); the DEM: {r['dem_alpha_d']:g} d."]
+        if r["case"].startswith("fit"):
+            which = ("the 4 orifices under the 4 cm bin" if r["case"] == "fit" else
+                     "10 and 15 mm under the 4 cm bin, 20 and 25 mm under the 8 cm one")
+            L += ["", f"{r['case']}: alpha = {r['alpha_d']:.2f} +- {r['alpha_d_err']:.2f} d from "
+                  f"{which} (W^(2/3) linear in r1); the DEM: {r['dem_alpha_d']:g} d.", ""]
         else:
             L.append(f"| {r['case']} | {100 * r['r1_m']:.2f} | "
                      f"{cell(r['W_per_depth_kg_s_m'], '{:.3f}')} |")

@@ -224,8 +224,12 @@ def jenike_expectation(alpha_deg: float, law: type[HopperShape] = ConicalHopper)
 
 
 def _first_line(f) -> str:
-    """The first sentence of a function's docstring (where a law comes from)."""
-    return " ".join((f.__doc__ or "").split()).split(". ")[0].rstrip(".")
+    """The first sentence of a function's docstring (where a law comes from): up to a
+    full stop before a capital, so 'ch. 4' does not end it."""
+    import re
+
+    text = " ".join((f.__doc__ or "").split())
+    return re.split(r"\.\s+(?=[A-Z])", text)[0].rstrip(".")
 
 
 def write_csv(rows: list[dict], path: Path, fields: list[str] = FIELDS) -> None:
