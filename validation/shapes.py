@@ -167,15 +167,18 @@ def check2_scene(D_o: float, level: str) -> dict:
 
 
 def check3_scene(D_o: float, walls: bool, level: str) -> dict:
-    """Seed 001's quasi-2D hopper: 20 deg, 1.2 cm deep, bin half-width 5 cm, head 12 cm;
-    W the plateau of W(t)."""
+    """Seed 001's quasi-2D hopper: 20 deg, 1.2 cm deep, bin half-width 5 cm, head 30 cm
+    (with the walls the flow takes 0.6-0.8 s to develop: a head of 12 cm drained
+    before it had); W the plateau of W(t)."""
     return merged(EXP_MATERIAL, {
         "geometry": {"shape": "wedge", "alpha_deg": 20.0, "R_m": D_o / 2, "Rs_m": 0.05,
-                     "cylinder_height_m": 0.18, "fill_head_m": 0.12, "depth_m": 0.012,
+                     "cylinder_height_m": 0.40, "fill_head_m": 0.30, "depth_m": 0.012,
                      "front_back_walls": walls},
-        "numerics": {"level": level}, "run": {"end_time_s": 1.2, "steady_min_window_s": 0.3}})
+        "numerics": {"level": level}, "run": {"end_time_s": 2.5, "steady_min_window_s": 0.5}})
 
 
+FRICTIONLESS = {"granular": {"specularity": 0.0, "wall_friction_angle_deg": 0.0}}
+"""Check 4's diagnostic: walls without shear."""
 SEED003_D_M, SEED003_B_M = 0.020, 0.010
 """The orifice of check 4 (seed 003's D x B, 2:1, scaled to 20 d x 10 d)."""
 
@@ -218,6 +221,9 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
                                         {"run": {"end_time_s": 1.5}})  # it starts slowly
     if 4 in checks:
         out |= {f"c4_{k}": check4_scene(k, level) for k in ("plane", "space", "flat")}
+        # a diagnostic of the walls: the space-wedged and the flat hopper, frictionless
+        out |= {f"c4_{k}_nofriction": merged(check4_scene(k, level), FRICTIONLESS)
+                for k in ("space", "flat")}
     if 2 in checks:
         out |= {f"c2_Do{D * 1e3:g}mm": check2_scene(D, level) for D in CHECK2_DO_M}
         # a diagnostic of the bin's width: the larger orifices under a bin twice as wide
@@ -459,8 +465,8 @@ def plateau(case: Path) -> dict:
 
 def check4_rows(work: Path) -> list[dict]:
     rows = []
-    for kind in ("plane", "space", "flat"):
-        name = f"c4_{kind}"
+    for name in [f"c4_{k}" for k in ("plane", "space", "flat")] + \
+            [f"c4_{k}_nofriction" for k in ("space", "flat")]:
         if not results_of(work, name):
             rows.append({"check": 4, "case": name, "status": "not run"})
             continue
@@ -468,7 +474,7 @@ def check4_rows(work: Path) -> list[dict]:
         scale = math.sqrt(9.81 / SEED003_D_M)
         rows.append({"check": 4, "case": name, "status": "done", **p,
                      "t_settled_scaled": p["t_settled_s"] * scale})
-    done = [r for r in rows if r["status"] == "done"]
+    done = [r for r in rows if r["status"] == "done" and not r["case"].endswith("nofriction")]
     order = [r["case"].removeprefix("c4_") for r in sorted(done, key=lambda r: -r["W_plateau_g_s"])]
     rows.append({"check": 4, "case": "ranking", "status": "done" if len(done) == 3 else "partial",
                  "ranking": " > ".join(order), "seed_ranking": "plane > space > flat",
