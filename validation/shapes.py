@@ -473,7 +473,7 @@ def check4_rows(work: Path) -> list[dict]:
         p = plateau(work / name)
         scale = math.sqrt(9.81 / SEED003_D_M)
         rows.append({"check": 4, "case": name, "status": "done", **p,
-                     "t_settled_scaled": p["t_settled_s"] * scale})
+                     "t_settled_scaled": p.get("t_settled_s", math.nan) * scale})
     done = [r for r in rows if r["status"] == "done" and not r["case"].endswith("nofriction")]
     order = [r["case"].removeprefix("c4_") for r in sorted(done, key=lambda r: -r["W_plateau_g_s"])]
     rows.append({"check": 4, "case": "ranking", "status": "done" if len(done) == 3 else "partial",
