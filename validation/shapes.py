@@ -154,6 +154,9 @@ def surface_window(case: Path, band_m: tuple[float, float]) -> tuple[float, floa
 
 
 WIDE_BIN = {"geometry": {"Rs_m": 0.08}, "run": {"end_time_s": 1.5}}
+WIDE_25 = {"numerics": {"max_co": 0.15, "max_alpha_co": 0.15}}
+"""The 25 mm orifice under the wide bin: half the Courant limits (it diverged twice
+at 0.3, with phi 0.725 > phi_max at 0.5 s)."""
 """Check 2's diagnostic: the bin's half-width 8 cm instead of 4 (D_o up to 0.16 of it)."""
 
 
@@ -226,9 +229,11 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
                 for k in ("space", "flat")}
     if 2 in checks:
         out |= {f"c2_Do{D * 1e3:g}mm": check2_scene(D, level) for D in CHECK2_DO_M}
-        # a diagnostic of the bin's width: the larger orifices under a bin twice as wide
-        out |= {f"c2_Do{D * 1e3:g}mm_wide": merged(check2_scene(D, level), WIDE_BIN)
-                for D in CHECK2_DO_M[2:]}
+        # the bin's width: every orifice again under a bin twice as wide; the 25 mm
+        # one diverged there at the default Courant limits (phi 0.725 at 0.5 s, twice)
+        out |= {f"c2_Do{D * 1e3:g}mm_wide": merged(check2_scene(D, level), WIDE_BIN,
+                                                   WIDE_25 if D == 0.025 else {})
+                for D in CHECK2_DO_M}
     if 3 in checks:
         out |= {f"c3_Do{D * 1e3:g}mm_{'walls' if w else 'deep'}": check3_scene(D, w, level)
                 for D in CHECK3_DO_M for w in (True, False)}
@@ -384,7 +389,7 @@ def check2_rows(work: Path) -> list[dict]:
         rows.append({"check": 2, "case": "fit", "status": "done", "alpha_d": a, "alpha_d_err": err,
                      "dem_alpha_d": DEM001["alpha_d"], "points": len(pts)})
     wide = []
-    for D in CHECK2_DO_M[2:]:
+    for D in CHECK2_DO_M:
         name = f"c2_Do{D * 1e3:g}mm_wide"
         res = results_of(work, name)
         p = plateau(work / name) if res else {}
@@ -395,11 +400,11 @@ def check2_rows(work: Path) -> list[dict]:
                      "W_err_g_s": p.get("W_plateau_spread_g_s", math.nan)})
         if math.isfinite(W):
             wide.append((D / 2 / math.sin(math.radians(15.0)), W))
-    if len(wide) == 2 and len(pts) >= 2:  # the two smaller orifices with the wide bin's
-        x, W = np.array(pts[:2] + wide).T
+    if len(wide) >= 2:
+        x, W = np.array(wide).T
         a, err, _ = beverloo_alpha(x / 1e-3, W ** (2.0 / 3.0))
         rows.append({"check": 2, "case": "fit_wide", "status": "done", "alpha_d": a,
-                     "alpha_d_err": err, "dem_alpha_d": DEM001["alpha_d"], "points": 4})
+                     "alpha_d_err": err, "dem_alpha_d": DEM001["alpha_d"], "points": len(wide)})
     return rows
 
 
@@ -581,8 +586,8 @@ def write_md(rows: list[dict], path: Path, command: str) -> None:
           "| case | r1 (cm) | W per depth (kg/s/m) |", "|---|---|---|"]
     for r in by[2]:
         if r["case"].startswith("fit"):
-            which = ("the 4 orifices under the 4 cm bin" if r["case"] == "fit" else
-                     "10 and 15 mm under the 4 cm bin, 20 and 25 mm under the 8 cm one")
+            which = (f"{r['points']} orifices under the 4 cm bin" if r["case"] == "fit" else
+                     f"{r['points']} orifices under the 8 cm bin")
             L += ["", f"{r['case']}: alpha = {r['alpha_d']:.2f} +- {r['alpha_d_err']:.2f} d from "
                   f"{which} (W^(2/3) linear in r1); the DEM: {r['dem_alpha_d']:g} d.", ""]
         else:
