@@ -87,7 +87,7 @@ EXP_MATERIAL = {"material": {"d_p_m": 0.00186, "rho_p_kg_m3": 2470.0, "e_n": 0.9
 """Seed 001's 1.86 mm glass beads, side walls mu 0.5, glass front and back walls 0.15
 (its calibrated DEM's friction coefficients)."""
 
-CHECK1_DO_M = (0.010, 0.020)
+CHECK1_DO_M = (0.010, 0.015, 0.020, 0.025)
 PHI_HOPPER = 0.583
 """The solid fraction on check 1's centreline, mid-hopper (c1_Do10mm, 4-8 cm from the apex)."""
 CHECK1_DIAGNOSTIC = {"granular": {"mu_s": DEM001["mu_s"] / PHI_HOPPER,
@@ -368,43 +368,39 @@ def beverloo_alpha(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
     return -b / c, err, c
 
 
-def check2_rows(work: Path) -> list[dict]:
-    pts = []
+def check2_rows(work: Path, check1: list[dict]) -> list[dict]:
+    """The DEM's protocol: A from the centreline's v_r r of check 1's runs (r2 = 12 cm
+    for every D_o, as the DEM kept it), fitted as A^(2/3) linear in r1; then, as a
+    diagnostic, W of the wedge under a bin 4 and 8 cm wide (whose length, and so
+    Savage's r2, changes with the bin: W moved 12-25 % with it)."""
     rows = []
-    for D in CHECK2_DO_M:
-        name = f"c2_Do{D * 1e3:g}mm"
-        res = results_of(work, name)
-        r1 = D / 2 / math.sin(math.radians(15.0))
-        p = plateau(work / name) if res else {}
-        W = p.get("W_plateau_g_s", math.nan) * 1e-3 / 0.01  # per unit depth (b = 1 cm)
-        rows.append({"check": 2, "case": name, "status": "done" if res else "not run",
-                     "D_o_m": D, "r1_m": r1, "W_per_depth_kg_s_m": W,
-                     "W_g_s": p.get("W_plateau_g_s", math.nan),
-                     "W_err_g_s": p.get("W_plateau_spread_g_s", math.nan)})
-        if math.isfinite(W):
-            pts.append((r1, W))
+    pts = [(r["r1_m"], r["vr_r_mid_m2_s"]) for r in check1
+           if r.get("status") == "done" and not r["case"].endswith("muphi")]
     if len(pts) >= 2:
-        x, W = np.array(pts).T
-        a, err, _ = beverloo_alpha(x / 1e-3, W ** (2.0 / 3.0))  # r1 in d (1 mm)
-        rows.append({"check": 2, "case": "fit", "status": "done", "alpha_d": a, "alpha_d_err": err,
-                     "dem_alpha_d": DEM001["alpha_d"], "points": len(pts)})
-    wide = []
-    for D in CHECK2_DO_M:
-        name = f"c2_Do{D * 1e3:g}mm_wide"
-        res = results_of(work, name)
-        p = plateau(work / name) if res else {}
-        W = p.get("W_plateau_g_s", math.nan) * 1e-3 / 0.01
-        rows.append({"check": 2, "case": name, "status": "done" if res else "not run", "D_o_m": D,
-                     "r1_m": D / 2 / math.sin(math.radians(15.0)), "W_per_depth_kg_s_m": W,
-                     "W_g_s": p.get("W_plateau_g_s", math.nan),
-                     "W_err_g_s": p.get("W_plateau_spread_g_s", math.nan)})
-        if math.isfinite(W):
-            wide.append((D / 2 / math.sin(math.radians(15.0)), W))
-    if len(wide) >= 2:
-        x, W = np.array(wide).T
-        a, err, _ = beverloo_alpha(x / 1e-3, W ** (2.0 / 3.0))
-        rows.append({"check": 2, "case": "fit_wide", "status": "done", "alpha_d": a,
-                     "alpha_d_err": err, "dem_alpha_d": DEM001["alpha_d"], "points": len(wide)})
+        x, A = np.array(pts).T
+        a, err, _ = beverloo_alpha(x / 1e-3, A ** (2.0 / 3.0))  # r1 in d (1 mm)
+        rows.append({"check": 2, "case": "fit_A", "status": "done", "alpha_d": a,
+                     "alpha_d_err": err, "dem_alpha_d": DEM001["alpha_d"], "points": len(pts)})
+    for suffix, label in (("", "fit_W_bin4"), ("_wide", "fit_W_bin8")):
+        got = []
+        for D in CHECK2_DO_M:
+            name = f"c2_Do{D * 1e3:g}mm{suffix}"
+            res = results_of(work, name)
+            p = plateau(work / name) if res else {}
+            W = p.get("W_plateau_g_s", math.nan) * 1e-3 / 0.01  # per unit depth (b = 1 cm)
+            r1 = D / 2 / math.sin(math.radians(15.0))
+            rows.append({"check": 2, "case": name, "status": "done" if res else "not run",
+                         "D_o_m": D, "r1_m": r1, "W_per_depth_kg_s_m": W,
+                         "W_g_s": p.get("W_plateau_g_s", math.nan),
+                         "W_err_g_s": p.get("W_plateau_spread_g_s", math.nan)})
+            if math.isfinite(W):
+                got.append((r1, W))
+        if len(got) >= 2:
+            x, W = np.array(got).T
+            a, err, _ = beverloo_alpha(x / 1e-3, W ** (2.0 / 3.0))
+            rows.append({"check": 2, "case": label, "status": "done", "alpha_d": a,
+                         "alpha_d_err": err, "dem_alpha_d": DEM001["alpha_d"],
+                         "points": len(got)})
     return rows
 
 
@@ -583,16 +579,28 @@ def write_md(rows: list[dict], path: Path, command: str) -> None:
                  f"{cell(r['vr_r_mid_cv'], '{:.2f}')} | {cell(r['mu_minus_dem_mid'], '{:+.3f}')} | "
                  f"{r['I_mid_range']} |")
     L += ["", "## 2. The DEM wedge over the orifice: A ~ (r1 - alpha d)^1.5", "",
+          "A is the centreline's |v_r| r of check 1's runs (the surface at r2 = 12 cm for every "
+          "D_o, the DEM's protocol; its A was fitted to the velocity).", ""]
+    for r in by[1]:
+        if r.get("status") == "done" and not r["case"].endswith("muphi"):
+            L.append(f"- {r['case']}: r1 = {100 * r['r1_m']:.2f} cm, A = "
+                     f"{1e4 * r['vr_r_mid_m2_s']:.1f} cm2/s (v_r r CV {r['vr_r_mid_cv']:.2f})")
+    fits = {r["case"]: r for r in by[2] if r["case"].startswith("fit")}
+    if "fit_A" in fits:
+        f = fits["fit_A"]
+        L += ["", f"**alpha = {f['alpha_d']:.2f} +- {f['alpha_d_err']:.2f} d** from {f['points']} "
+              f"orifices (A^(2/3) linear in r1); the DEM: {f['dem_alpha_d']:g} d.", ""]
+    L += ["Diagnostic: the same wedge under a bin (W per unit depth, the plateau of W(t)); "
+          "the bin ends the wedge, so its width sets Savage's r2:", "",
           "| case | r1 (cm) | W per depth (kg/s/m) |", "|---|---|---|"]
     for r in by[2]:
-        if r["case"].startswith("fit"):
-            which = (f"{r['points']} orifices under the 4 cm bin" if r["case"] == "fit" else
-                     f"{r['points']} orifices under the 8 cm bin")
-            L += ["", f"{r['case']}: alpha = {r['alpha_d']:.2f} +- {r['alpha_d_err']:.2f} d from "
-                  f"{which} (W^(2/3) linear in r1); the DEM: {r['dem_alpha_d']:g} d.", ""]
-        else:
+        if not r["case"].startswith("fit"):
             L.append(f"| {r['case']} | {100 * r['r1_m']:.2f} | "
                      f"{cell(r['W_per_depth_kg_s_m'], '{:.3f}')} |")
+    for k in ("fit_W_bin4", "fit_W_bin8"):
+        if k in fits:
+            L.append(f"\n{k}: alpha = {fits[k]['alpha_d']:.2f} +- {fits[k]['alpha_d_err']:.2f} d "
+                     f"({fits[k]['points']} orifices)")
     L += ["", "## 3. Seed 001's quasi-2D experiment: Beverloo's alpha with and without the walls",
           "", "| case | W (g/s) |", "|---|---|"]
     for r in by[3]:
@@ -636,7 +644,8 @@ def main() -> int:
                  for name, sets in runs(args.checks, args.level, args.level5).items()]
         batch.run_cases(batch.unfinished(cases), args.jobs, resume=True)
     rows1, profiles = check1_rows(args.work)
-    rows = rows1 + check2_rows(args.work) + check3_rows(args.work) + check4_rows(args.work) \
+    rows = rows1 + check2_rows(args.work, rows1) + check3_rows(args.work) \
+        + check4_rows(args.work) \
         + check5_rows(args.work)
     tables.write_csv(rows, args.out, FIELDS)
     command = " ".join([".venv/bin/python validation/shapes.py", *sys.argv[1:]])
