@@ -22,3 +22,12 @@ def test_no_other_module_writes_the_reference_values():
                                                      *ROOT.glob("validation/*.py")]
                  if p.name != "reference.py" and pattern.search(p.read_text())]
     assert not offenders, offenders
+
+
+def test_only_the_measured_silos_shape_has_the_measurement():
+    from hopperfoam.reference import W90_G_S, measured_W_g_s
+
+    assert measured_W_g_s(90.0, 0.010) == W90_G_S
+    assert measured_W_g_s(90.0, 0.010, "conical") == W90_G_S
+    assert measured_W_g_s(90.0, 0.010, "plane_wedge") is None
+    assert measured_W_g_s(90.0, 0.010, "pyramidal") is None

@@ -161,7 +161,7 @@ def analyze(case: Path, total_wall_s: float | None = None, out=None) -> dict:
     out = out or sys.stdout
     res = results.analyze(case)
     print(f"{case}: {results.summary_line(res)}", file=out)
-    ref = measured_W_g_s(res["alpha_deg"], res["R_m"])
+    ref = measured_W_g_s(res["alpha_deg"], res["R_m"], res.get("hopper_shape", "conical"))
     if ref is not None:
         print(f"  measured (seed 002, flat, R = 10 mm): {ref} +- {W90_ERR_G_S} g/s; "
               f"this run / measured = {res['W_g_s'] / ref:.3f}", file=out)

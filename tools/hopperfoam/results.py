@@ -172,7 +172,8 @@ def analyze(case: Path) -> dict:
     old.write_text(json.dumps(merged, indent=2) + "\n")
     write_w_csv(case / W_CSV, t, W, discharged)
     plot_w(case / W_PNG, t, W, window, scene.name,
-           reference_g_s=measured_W_g_s(scene.geometry.alpha_deg, scene.geometry.R_m))
+           reference_g_s=measured_W_g_s(scene.geometry.alpha_deg, scene.geometry.R_m,
+                                        shape.name))
     return merged
 
 
