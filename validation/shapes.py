@@ -227,6 +227,12 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
         # a diagnostic of the walls: the space-wedged and the flat hopper, frictionless
         out |= {f"c4_{k}_nofriction": merged(check4_scene(k, level), FRICTIONLESS)
                 for k in ("space", "flat")}
+        # and of the pyramid's mesh: one level finer, and y walls at 10 deg (nearly the
+        # plane-wedged hopper's vertical ones, meshed as a pyramid)
+        out["c4_space_fine07"] = merged(check4_scene("space", level),
+                                        {"numerics": {"level": "fine07"}})
+        out["c4_space_ay10"] = merged(check4_scene("space", level),
+                                      {"geometry": {"alpha_y_deg": 10.0}})
     if 2 in checks:
         out |= {f"c2_Do{D * 1e3:g}mm": check2_scene(D, level) for D in CHECK2_DO_M}
         # the bin's width: every orifice again under a bin twice as wide; the 25 mm
@@ -467,7 +473,8 @@ def plateau(case: Path) -> dict:
 def check4_rows(work: Path) -> list[dict]:
     rows = []
     for name in [f"c4_{k}" for k in ("plane", "space", "flat")] + \
-            [f"c4_{k}_nofriction" for k in ("space", "flat")]:
+            [f"c4_{k}_nofriction" for k in ("space", "flat")] + ["c4_space_fine07",
+                                                                "c4_space_ay10"]:
         if not results_of(work, name):
             rows.append({"check": 4, "case": name, "status": "not run"})
             continue
@@ -475,7 +482,7 @@ def check4_rows(work: Path) -> list[dict]:
         scale = math.sqrt(9.81 / SEED003_D_M)
         rows.append({"check": 4, "case": name, "status": "done", **p,
                      "t_settled_scaled": p.get("t_settled_s", math.nan) * scale})
-    done = [r for r in rows if r["status"] == "done" and not r["case"].endswith("nofriction")]
+    done = [r for r in rows if r["status"] == "done" and r["case"].count("_") == 1]
     order = [r["case"].removeprefix("c4_") for r in sorted(done, key=lambda r: -r["W_plateau_g_s"])]
     rows.append({"check": 4, "case": "ranking", "status": "done" if len(done) == 3 else "partial",
                  "ranking": " > ".join(order), "seed_ranking": "plane > space > flat",
