@@ -458,7 +458,8 @@ def plateau(case: Path) -> dict:
     upto = frac <= PLATEAU_UNTIL
     win = steady_window(t[upto], W[upto], PLATEAU_MIN_WINDOW_S)
     sel = (frac > 0.3) & (frac < 0.7)
-    slope = np.polyfit(frac[sel], W[sel], 1)[0] if sel.sum() > 3 else math.nan
+    slope = (np.polyfit(frac[sel], W[sel], 1)[0] if sel.sum() > 3 and frac[-1] >= 0.7
+             else math.nan)  # only where the run discharged the whole 30-70 %
     if win is None:
         return {"W_plateau_g_s": math.nan, "W_plateau_spread_g_s": math.nan,
                 "discharged_fraction": float(frac[-1]), "fill_kg": M}
@@ -629,7 +630,8 @@ def write_md(rows: list[dict], path: Path, command: str) -> None:
                      f"{r['W_plateau_spread_g_s']:.1f} | {r.get('plateau_s', '-')}"
                      f"{'' if r.get('plateau_steady') else ' (not steady)'} | "
                      f"{r.get('plateau_discharged', '-')} | {cell(r['t_settled_scaled'])} | "
-                     f"{100 * r['W_change_30_70']:+.1f} % | {100 * r['discharged_fraction']:.0f} % |")
+                     f"{cell(100 * r['W_change_30_70'], '{:+.1f}')} % | "
+                     f"{100 * r['discharged_fraction']:.0f} % |")
     L += ["", "## 5. Seed 000's flow types of plane wedges under a bin (glass on Lucite)", "",
           "| alpha (deg) | model | stagnant wall cells | seed 000 Table I | Jenike plane limit |",
           "|---|---|---|---|---|"]
