@@ -233,6 +233,12 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
                                         {"numerics": {"level": "fine07"}})
         out["c4_space_ay10"] = merged(check4_scene("space", level),
                                       {"geometry": {"alpha_y_deg": 10.0}})
+        # both under a bin 6 cm high (a steady W: the plane-wedged fill drained before)
+        tall = {"geometry": {"fill_height_m": 2.88 * SEED003_D_M + 0.06,
+                             "cylinder_height_m": 0.08}}
+        out["c4_plane_tall"] = merged(check4_scene("plane", level), tall)
+        out["c4_space_ay10_tall"] = merged(check4_scene("space", level),
+                                           {"geometry": {"alpha_y_deg": 10.0}}, tall)
     if 2 in checks:
         out |= {f"c2_Do{D * 1e3:g}mm": check2_scene(D, level) for D in CHECK2_DO_M}
         # the bin's width: every orifice again under a bin twice as wide; the 25 mm
@@ -474,8 +480,8 @@ def plateau(case: Path) -> dict:
 def check4_rows(work: Path) -> list[dict]:
     rows = []
     for name in [f"c4_{k}" for k in ("plane", "space", "flat")] + \
-            [f"c4_{k}_nofriction" for k in ("space", "flat")] + ["c4_space_fine07",
-                                                                "c4_space_ay10"]:
+            [f"c4_{k}_nofriction" for k in ("space", "flat")] + [
+                "c4_space_fine07", "c4_space_ay10", "c4_plane_tall", "c4_space_ay10_tall"]:
         if not results_of(work, name):
             rows.append({"check": 4, "case": name, "status": "not run"})
             continue
