@@ -540,7 +540,8 @@ def plot(profiles: dict, rows: list[dict], path: Path) -> None:
     fig, axes = plt.subplots(1, 4, figsize=(15, 3.8))
     for name, p in profiles.items():
         r = p["r_m"] * 100
-        axes[0].plot(r, p["sigma_rr_Pa"], label=f"{name} sigma_rr")
+        if not name.endswith("muphi"):  # the diagnostic's jammed bed: 68 kPa, off this scale
+            axes[0].plot(r, p["sigma_rr_Pa"], label=f"{name} sigma_rr")
         axes[1].plot(r, p["sigma_tt_Pa"] / p["sigma_rr_Pa"], label=name)
         axes[2].plot(r, np.abs(p["v_r_m_s"]) * p["r_m"] * 1e4, label=name)
         axes[3].plot(p["I"], p["mu"], ".", ms=2, label=name)
@@ -553,7 +554,8 @@ def plot(profiles: dict, rows: list[dict], path: Path) -> None:
     axes[1].axhline(DEM001["k"], color="gray", lw=0.8, ls=":", label="DEM k ~ 2.1")
     I = np.linspace(0.0, 0.3, 50)
     axes[3].plot(I, DEM001["mu_s"] + DEM001["mu_slope"] * I, "k-", lw=1, label="DEM fit")
-    axes[0].set(xlabel="r from apex (cm)", ylabel="sigma_rr (Pa)", title="check 1: sigma_rr")
+    axes[0].set(xlabel="r from apex (cm)", ylabel="sigma_rr (Pa)",
+                title="check 1: sigma_rr (mu/phi run off scale)")
     axes[1].set(xlabel="r (cm)", ylabel="k = s_tt / s_rr", ylim=(0, 5), title="stress ratio")
     axes[2].set(xlabel="r (cm)", ylabel="|v_r| r (cm2/s)", title="v_r r (const. in radial flow)")
     axes[3].set(xlabel="I", ylabel="mu", xlim=(0, 0.3), ylim=(0, 1), title="mu(I)")
