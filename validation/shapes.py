@@ -237,6 +237,11 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
         tall = {"geometry": {"fill_height_m": 2.88 * SEED003_D_M + 0.06,
                              "cylinder_height_m": 0.08}}
         out["c4_plane_tall"] = merged(check4_scene("plane", level), tall)
+        # and without the front and back walls (infinitely deep): do the walls 10 d
+        # apart set both slab hoppers' W?
+        deep = {"geometry": {"front_back_walls": False}}
+        out["c4_plane_tall_deep"] = merged(check4_scene("plane", level), tall, deep)
+        out["c4_flat_deep"] = merged(check4_scene("flat", level), deep)
         out["c4_space_ay10_tall"] = merged(check4_scene("space", level),
                                            {"geometry": {"alpha_y_deg": 10.0}}, tall)
     if 2 in checks:
@@ -481,7 +486,8 @@ def check4_rows(work: Path) -> list[dict]:
     rows = []
     for name in [f"c4_{k}" for k in ("plane", "space", "flat")] + \
             [f"c4_{k}_nofriction" for k in ("space", "flat")] + [
-                "c4_space_fine07", "c4_space_ay10", "c4_plane_tall", "c4_space_ay10_tall"]:
+                "c4_space_fine07", "c4_space_ay10", "c4_plane_tall", "c4_space_ay10_tall",
+                "c4_plane_tall_deep", "c4_flat_deep"]:
         if not results_of(work, name):
             rows.append({"check": 4, "case": name, "status": "not run"})
             continue
