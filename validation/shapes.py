@@ -242,6 +242,10 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
         deep = {"geometry": {"front_back_walls": False}}
         out["c4_plane_tall_deep"] = merged(check4_scene("plane", level), tall, deep)
         out["c4_flat_deep"] = merged(check4_scene("flat", level), deep)
+        # the front and back walls without friction (the side walls and floor keep theirs)
+        slip = {"granular": {"front_wall_friction_angle_deg": 0.0}}
+        out["c4_flat_frontslip"] = merged(check4_scene("flat", level), slip)
+        out["c4_plane_tall_frontslip"] = merged(check4_scene("plane", level), tall, slip)
         out["c4_space_ay10_tall"] = merged(check4_scene("space", level),
                                            {"geometry": {"alpha_y_deg": 10.0}}, tall)
     if 2 in checks:
@@ -487,7 +491,8 @@ def check4_rows(work: Path) -> list[dict]:
     for name in [f"c4_{k}" for k in ("plane", "space", "flat")] + \
             [f"c4_{k}_nofriction" for k in ("space", "flat")] + [
                 "c4_space_fine07", "c4_space_ay10", "c4_plane_tall", "c4_space_ay10_tall",
-                "c4_plane_tall_deep", "c4_flat_deep"]:
+                "c4_plane_tall_deep", "c4_flat_deep", "c4_flat_frontslip",
+                "c4_plane_tall_frontslip"]:
         if not results_of(work, name):
             rows.append({"check": 4, "case": name, "status": "not run"})
             continue
