@@ -258,6 +258,9 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
     if 3 in checks:
         out |= {f"c3_Do{D * 1e3:g}mm_{'walls' if w else 'deep'}": check3_scene(D, w, level)
                 for D in CHECK3_DO_M for w in (True, False)}
+        # a diagnostic of the pulsation: the glass walls without friction
+        out["c3_Do30mm_walls_frontslip"] = merged(
+            check3_scene(0.030, True, level), {"granular": {"front_wall_friction_angle_deg": 0.0}})
     if 5 in checks:
         out |= {f"c5_alpha{a:g}": check5_scene(a, level5) for a in CHECK5_ALPHAS}
     return out
@@ -440,6 +443,15 @@ def check3_rows(work: Path) -> list[dict]:
                          "W_err_g_s": p.get("W_plateau_spread_g_s", math.nan)})
             if math.isfinite(W):
                 pts.append((D / d, (W / rho_p) ** (2.0 / 3.0) / d))
+        if walls:
+            name = "c3_Do30mm_walls_frontslip"
+            res = results_of(work, name)
+            p = plateau(work / name) if res else {}
+            rows.append({"check": 3, "case": name, "status": "done" if res else "not run",
+                         "D_o_m": 0.030, "walls": True,
+                         "W_g_s": p.get("W_plateau_g_s", math.nan),
+                         "W_err_g_s": p.get("W_plateau_spread_g_s", math.nan),
+                         "plateau_steady": p.get("plateau_steady", "")})
         if len(pts) >= 2:
             x, y = np.array(pts).T
             a, err, _ = beverloo_alpha(x, y)
@@ -629,13 +641,14 @@ def write_md(rows: list[dict], path: Path, command: str) -> None:
             L.append(f"\n{k}: alpha = {fits[k]['alpha_d']:.2f} +- {fits[k]['alpha_d_err']:.2f} d "
                      f"({fits[k]['points']} orifices)")
     L += ["", "## 3. Seed 001's quasi-2D experiment: Beverloo's alpha with and without the walls",
-          "", "| case | W (g/s) |", "|---|---|"]
+          "", "| case | W (g/s), the steady window's (+- its error) |", "|---|---|"]
     for r in by[3]:
         if r["case"].startswith("fit"):
             L.append(f"| **{r['case']}**: alpha = {r['alpha_d']:.2f} +- {r['alpha_d_err']:.2f} d "
                      f"(experiment with walls: {cell(r['exp_alpha_d'])}) | |")
         else:
-            L.append(f"| {r['case']} | {cell(r['W_g_s'], '{:.1f}')} |")
+            L.append(f"| {r['case']} | {cell(r['W_g_s'], '{:.1f}')} +- "
+                     f"{cell(r.get('W_err_g_s', math.nan), '{:.1f}')} |")
     L += ["", "## 4. Seed 003's ranking (orifice 20 x 10 mm, L = 3.3 D, H = 2.88 D)", "",
           "| case | fill (g) | W (g/s) | +- (g/s) | steady window (s) | fill out over it "
           "| settled at t sqrt(g/D) | W change 30-70 % discharged | discharged at the end |",
