@@ -255,10 +255,11 @@ def test_item_six_messages_name_the_real_fault():
 
 
 def test_3d_needs_the_quad_mesher():
-    from hopperfoam.scene import Numerics, SceneError
+    from hopperfoam.scene import Numerics, Scene, SceneError
 
+    # the cone's (the scene knows the shape; issue 31 moved the check there)
     with pytest.raises(SceneError, match="mesh_3d"):
-        Numerics(mesh_3d=True, mesher="structured")
+        Scene(numerics=Numerics(mesh_3d=True, mesher="structured"))
 
 
 def test_every_driver_names_its_case_folders_through_scene_case_name(tmp_path, monkeypatch):
@@ -290,3 +291,16 @@ def test_the_shorter_stop_is_an_option_off_by_default():
     assert developed.short_window_s == developed.min_window_s == 1.0
     with pytest.raises(SceneError, match="steady_short_window_s = -1"):
         Scene().with_overrides(run={"steady_short_window_s": -1.0})
+
+
+def test_a_3d_mesh_per_shape():
+    from hopperfoam.scene import Scene, SceneError
+
+    with pytest.raises(SceneError, match="needs mesher = 'quads'"):
+        Scene().with_overrides(numerics={"mesh_3d": True})  # the cone's 3D is the quad one
+    Scene().with_overrides(geometry={"shape": "wedge"}, numerics={"mesh_3d": True})
+    for geo in ({"shape": "pyramid"}, {"shape": "wedge", "front_back_walls": True}):
+        with pytest.raises(SceneError, match="3D already"):
+            Scene().with_overrides(geometry=geo, numerics={"mesh_3d": True})
+    with pytest.raises(SceneError, match="structured mesher only"):
+        Scene().with_overrides(geometry={"shape": "wedge"}, numerics={"mesher": "quads"})

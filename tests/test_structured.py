@@ -184,3 +184,20 @@ def test_the_pyramid_crease_is_split_into_prisms_only_where_its_walls_meet():
     assert np.all(np.isclose(s, 0, atol=1e-9).sum(axis=1) >= 4)
     column = structured.pyramid_grid(*_hex_scene("pyramid", 30))
     assert column.topology == "column" and len(column.prisms) == 0
+
+
+def test_the_infinitely_deep_wedge_in_3d_lies_between_two_symmetry_planes():
+    from hopperfoam.mesh import patch_types
+    from hopperfoam.scene import Scene
+
+    scene = Scene().with_overrides(geometry={"shape": "wedge", "alpha_deg": 30},
+                                   numerics={"level": "smoke", "mesh_3d": True})
+    shape = shape_of(scene.geometry, scene.numerics.mesh_3d)
+    assert shape.mesh_recipe.kind == "slab3d" and shape.mesh_fraction == 0.25
+    grid = structured.extrude(structured.profile_grid(scene, shape),
+                              structured.plane_layers(scene, shape), "slab3d")
+    assert len(structured.plane_layers(scene, shape)) > 2  # layers across the half depth
+    types = patch_types(shape)
+    assert types["frontPlane"] == types["midDepth"] == "symmetryPlane"
+    assert {n for n, f in grid.patches.items() if len(f)} == set(types)
+    assert scene.case_name().endswith("_wedge_3d")

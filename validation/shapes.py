@@ -251,6 +251,11 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
         free = {"granular": {"front_wall_friction_angle_deg": 0.0, "specularity": 0.0}}
         out["c4_flat_frontfree"] = merged(check4_scene("flat", level), free)
         out["c4_plane_tall_frontfree"] = merged(check4_scene("plane", level), tall, free)
+        # the infinitely deep ones in 3D (hex layers between symmetry planes): the 3D
+        # discretisation of the planar runs, no wall in y at all
+        in3d = {"numerics": {"mesh_3d": True}}
+        out["c4_flat_deep_3d"] = merged(check4_scene("flat", level), deep, in3d)
+        out["c4_plane_tall_deep_3d"] = merged(check4_scene("plane", level), tall, deep, in3d)
         out["c4_space_ay10_tall"] = merged(check4_scene("space", level),
                                            {"geometry": {"alpha_y_deg": 10.0}}, tall)
     if 2 in checks:
@@ -509,7 +514,8 @@ def check4_rows(work: Path) -> list[dict]:
             [f"c4_{k}_nofriction" for k in ("space", "flat")] + [
                 "c4_space_fine07", "c4_space_ay10", "c4_plane_tall", "c4_space_ay10_tall",
                 "c4_plane_tall_deep", "c4_flat_deep", "c4_flat_frontslip",
-                "c4_plane_tall_frontslip", "c4_flat_frontfree", "c4_plane_tall_frontfree"]:
+                "c4_plane_tall_frontslip", "c4_flat_frontfree", "c4_plane_tall_frontfree",
+                "c4_flat_deep_3d", "c4_plane_tall_deep_3d"]:
         if not results_of(work, name):
             rows.append({"check": 4, "case": name, "status": "not run"})
             continue

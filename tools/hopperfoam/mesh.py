@@ -43,6 +43,8 @@ RECIPE_PATCH_TYPES = {
     "revolution": {},
     "planar": {"front": "empty", "back": "empty", "midPlane": "symmetryPlane"},
     "slab": {"midDepth": "symmetryPlane", "frontWall": "wall", "midPlane": "symmetryPlane"},
+    "slab3d": {"midDepth": "symmetryPlane", "frontPlane": "symmetryPlane",
+               "midPlane": "symmetryPlane"},
     "quarter": {"midPlaneX": "symmetryPlane", "midPlaneY": "symmetryPlane"},
 }
 """The patches each recipe adds (the wedge's two planes)."""

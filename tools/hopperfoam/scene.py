@@ -662,7 +662,9 @@ class Numerics:
     mesh_3d: bool = False
     """Full 3D mesh instead of the wedge: the quad profile outside a core radius 0.55 R
     revolved in four quarters, around a core paved with quads of the level's size (no
-    cells on the axis; mesh.CORE_RADIUS_OVER_R)."""
+    cells on the axis; mesh.CORE_RADIUS_OVER_R).  For the infinitely deep plane wedge:
+    half its depth in hex layers between two symmetry planes, the 3D check of the
+    planar (one cell, empty) mesh."""
     growth: float = 1.08
     """Largest size ratio of neighbouring cells along a graded edge."""
     max_cell_over_Rs: float = 1 / 8
@@ -731,9 +733,6 @@ class Numerics:
                              f"{', '.join(PARTICLE_TOPS)}")
         if self.mesher not in MESHERS:
             raise SceneError(f"mesher = {self.mesher!r}: choose one of {', '.join(MESHERS)}")
-        if self.mesh_3d and self.mesher != "quads":
-            raise SceneError("mesh_3d = true needs mesher = 'quads' (the 3D mesh revolves the "
-                             "quad profile): use --3d, which selects it")
         if not 1.0 < self.growth <= 1.3:
             raise SceneError(f"growth = {self.growth}: must be in (1, 1.3]")
         for name in ("max_cell_over_Rs", "tube_cell_aspect", "max_co", "max_alpha_co", "max_dt_s",
@@ -900,10 +899,18 @@ class Scene:
 
     def __post_init__(self) -> None:
         d, g = self.material.d_p_m, self.geometry
-        if g.shape != "cone" and (self.numerics.mesh_3d or self.numerics.mesher != "structured"):
+        n = self.numerics
+        if g.shape == "cone" and n.mesh_3d and n.mesher != "quads":
+            raise SceneError("mesh_3d = true needs mesher = 'quads' (the 3D mesh revolves the "
+                             "quad profile): use --3d, which selects it")
+        if g.shape != "cone" and n.mesher != "structured":
             raise SceneError(f"geometry.shape = {g.shape!r} is meshed by the structured mesher "
-                             "only (its own 3D form: --set geometry.front_back_walls=true for a "
-                             "wedge; a pyramid is always 3D): leave out --3d and --mesher quads")
+                             "only: leave out --3d and --mesher quads (a plane wedge's 3D "
+                             "forms: --set geometry.front_back_walls=true, or --set "
+                             "numerics.mesh_3d=true for the infinitely deep one in 3D)")
+        if n.mesh_3d and (g.shape == "pyramid" or g.front_back_walls):
+            raise SceneError("numerics.mesh_3d = true: a pyramid and a walled plane wedge are "
+                             "3D already; leave it out")
         if g.shape == "pyramid" and 2.0 * g.R_y < MIN_ORIFICE_GRAINS * d:
             raise SceneError(f"geometry.R_y_m = {g.R_y:g} m: the orifice's y side is narrower than "
                              f"{MIN_ORIFICE_GRAINS:g} grains; make it longer")

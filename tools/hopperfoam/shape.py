@@ -404,16 +404,22 @@ class PlaneWedgeHopper(_PlaneProfile):
 
     @property
     def mesh_recipe(self) -> MeshRecipe:
-        return MeshRecipe("slab" if self.with_walls else "planar", 0.0)
+        """planar (one cell deep, empty front and back), slab (front and back walls) or
+        slab3d (the infinitely deep wedge in 3D, between symmetry planes: full_3d)."""
+        if self.with_walls:
+            return MeshRecipe("slab", 0.0)
+        return MeshRecipe("slab3d" if self.full_3d else "planar", 0.0)
 
     @property
     def mesh_depth_m(self) -> float:
-        """The mesh's extent in y: the whole depth (planar), half of it (slab)."""
-        return 0.5 * self.geometry.depth_m if self.with_walls else self.geometry.depth_m
+        """The mesh's extent in y: the whole depth (planar), half of it (slab, slab3d)."""
+        if self.mesh_recipe.kind == "planar":
+            return self.geometry.depth_m
+        return 0.5 * self.geometry.depth_m
 
     @property
     def mesh_fraction(self) -> float:
-        """x >= 0 of the whole depth (planar), of half the depth (slab)."""
+        """x >= 0 of the whole depth (planar), of half the depth (slab, slab3d)."""
         return 0.5 * self.mesh_depth_m / self.geometry.depth_m
 
     @property

@@ -334,10 +334,11 @@ class HexGrid:
         return len(self.hexes) + len(self.prisms)
 
 
-PLANE_PATCHES = {"planar": ("front", "back"), "slab": ("midDepth", "frontWall")}
+PLANE_PATCHES = {"planar": ("front", "back"), "slab": ("midDepth", "frontWall"),
+                 "slab3d": ("midDepth", "frontPlane")}
 """The faces at y = 0 and at the far y of an extruded plane profile, by recipe: the
-infinitely deep wedge's empty front and back, or the slab's symmetry plane at
-mid-depth and its front wall."""
+infinitely deep wedge's empty front and back, the slab's symmetry plane at
+mid-depth and its front wall, or the 3D check's two symmetry planes."""
 
 
 def extrude(grid: ProfileGrid, y_nodes_m: np.ndarray, recipe: str) -> HexGrid:
