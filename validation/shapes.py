@@ -256,6 +256,11 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
         in3d = {"numerics": {"mesh_3d": True}}
         out["c4_flat_deep_3d"] = merged(check4_scene("flat", level), deep, in3d)
         out["c4_plane_tall_deep_3d"] = merged(check4_scene("plane", level), tall, deep, in3d)
+        # bisecting the 3D bias: the flat one 2 mm deep (one hex layer over the half
+        # depth), in 3D and planar (W per unit depth compares)
+        thin = {"geometry": {"depth_m": 0.002}}
+        out["c4_flat_deep_3d_1layer"] = merged(check4_scene("flat", level), deep, in3d, thin)
+        out["c4_flat_deep_thin"] = merged(check4_scene("flat", level), deep, thin)
         out["c4_space_ay10_tall"] = merged(check4_scene("space", level),
                                            {"geometry": {"alpha_y_deg": 10.0}}, tall)
     if 2 in checks:
@@ -515,7 +520,8 @@ def check4_rows(work: Path) -> list[dict]:
                 "c4_space_fine07", "c4_space_ay10", "c4_plane_tall", "c4_space_ay10_tall",
                 "c4_plane_tall_deep", "c4_flat_deep", "c4_flat_frontslip",
                 "c4_plane_tall_frontslip", "c4_flat_frontfree", "c4_plane_tall_frontfree",
-                "c4_flat_deep_3d", "c4_plane_tall_deep_3d"]:
+                "c4_flat_deep_3d", "c4_plane_tall_deep_3d", "c4_flat_deep_3d_1layer",
+                "c4_flat_deep_thin"]:
         if not results_of(work, name):
             rows.append({"check": 4, "case": name, "status": "not run"})
             continue
