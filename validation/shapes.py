@@ -261,6 +261,10 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
         thin = {"geometry": {"depth_m": 0.002}}
         out["c4_flat_deep_3d_1layer"] = merged(check4_scene("flat", level), deep, in3d, thin)
         out["c4_flat_deep_thin"] = merged(check4_scene("flat", level), deep, thin)
+        # and with Gauss gradients instead of least squares, planar and 3D
+        gauss = {"numerics": {"gradient": "Gauss"}}
+        out["c4_flat_deep_gauss"] = merged(check4_scene("flat", level), deep, gauss)
+        out["c4_flat_deep_3d_gauss"] = merged(check4_scene("flat", level), deep, in3d, gauss)
         out["c4_space_ay10_tall"] = merged(check4_scene("space", level),
                                            {"geometry": {"alpha_y_deg": 10.0}}, tall)
     if 2 in checks:
@@ -521,7 +525,7 @@ def check4_rows(work: Path) -> list[dict]:
                 "c4_plane_tall_deep", "c4_flat_deep", "c4_flat_frontslip",
                 "c4_plane_tall_frontslip", "c4_flat_frontfree", "c4_plane_tall_frontfree",
                 "c4_flat_deep_3d", "c4_plane_tall_deep_3d", "c4_flat_deep_3d_1layer",
-                "c4_flat_deep_thin"]:
+                "c4_flat_deep_thin", "c4_flat_deep_gauss", "c4_flat_deep_3d_gauss"]:
         if not results_of(work, name):
             rows.append({"check": 4, "case": name, "status": "not run"})
             continue
