@@ -269,6 +269,9 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
         cell = {"numerics": {"face_momentum": False}}
         out["c4_flat_deep_cellU"] = merged(check4_scene("flat", level), deep, cell)
         out["c4_flat_deep_3d_cellU"] = merged(check4_scene("flat", level), deep, in3d, cell)
+        out["c4_plane_tall_deep_cellU"] = merged(check4_scene("plane", level), tall, deep, cell)
+        out["c4_plane_tall_deep_3d_cellU"] = merged(check4_scene("plane", level), tall, deep,
+                                                    in3d, cell)
         out["c4_space_ay10_tall"] = merged(check4_scene("space", level),
                                            {"geometry": {"alpha_y_deg": 10.0}}, tall)
     if 2 in checks:
@@ -530,7 +533,8 @@ def check4_rows(work: Path) -> list[dict]:
                 "c4_plane_tall_frontslip", "c4_flat_frontfree", "c4_plane_tall_frontfree",
                 "c4_flat_deep_3d", "c4_plane_tall_deep_3d", "c4_flat_deep_3d_1layer",
                 "c4_flat_deep_thin", "c4_flat_deep_gauss", "c4_flat_deep_3d_gauss",
-                "c4_flat_deep_cellU", "c4_flat_deep_3d_cellU"]:
+                "c4_flat_deep_cellU", "c4_flat_deep_3d_cellU", "c4_plane_tall_deep_cellU",
+                "c4_plane_tall_deep_3d_cellU"]:
         if not results_of(work, name):
             rows.append({"check": 4, "case": name, "status": "not run"})
             continue
