@@ -310,9 +310,15 @@ def write_wedge_msh(grid: structured.ProfileGrid, wedge_angle_deg: float, path: 
             else:
                 elements.append((3, physical[name], [front_id[p], front_id[q], back_id[q],
                                                      back_id[p]]))
-    dims = {name: 3 if name == "silo" else 2 for name in physical}
+    write_msh22(path, physical, nodes, elements)
+
+
+def write_msh22(path: Path, physical: dict[str, int], nodes, elements) -> None:
+    """MSH 2.2 ASCII (what v1912's gmshToFoam reads): ``physical`` name -> tag
+    ("silo" the volume, the others boundary patches), ``nodes`` (id, x, y, z) with
+    1-based ids, ``elements`` (gmsh element type, physical tag, node ids)."""
     lines = ["$MeshFormat", "2.2 0 8", "$EndMeshFormat", "$PhysicalNames", str(len(physical))]
-    lines += [f'{dims[k]} {v} "{k}"' for k, v in physical.items()]
+    lines += [f'{3 if k == "silo" else 2} {v} "{k}"' for k, v in physical.items()]
     lines += ["$EndPhysicalNames", "$Nodes", str(len(nodes))]
     lines += [f"{i} {x:.12g} {y:.12g} {zz:.12g}" for i, x, y, zz in nodes]
     lines += ["$EndNodes", "$Elements", str(len(elements))]
@@ -329,21 +335,14 @@ def write_hex_msh(grid: structured.HexGrid, path: Path) -> None:
              if len(grid.patches.get(n, ())) or len(grid.tri_patches.get(n, ()))]
     physical = {n: i + 1 for i, n in enumerate(names)}
     physical["silo"] = len(physical) + 1
-    lines = ["$MeshFormat", "2.2 0 8", "$EndMeshFormat", "$PhysicalNames", str(len(physical))]
-    lines += [f'{3 if k == "silo" else 2} {v} "{k}"' for k, v in physical.items()]
-    lines += ["$EndPhysicalNames", "$Nodes", str(len(grid.points))]
-    lines += [f"{i} {x:.12g} {y:.12g} {z:.12g}" for i, (x, y, z) in enumerate(grid.points, 1)]
+    nodes = [(i, x, y, z) for i, (x, y, z) in enumerate(grid.points, 1)]
     # gmsh element types: 5 hexahedron, 6 prism, 3 quadrangle, 2 triangle
-    elements = [(5, physical["silo"], grid.hexes), (6, physical["silo"], grid.prisms)]
+    blocks = [(5, physical["silo"], grid.hexes), (6, physical["silo"], grid.prisms)]
     for n in names:
-        elements += [(3, physical[n], grid.patches.get(n, np.zeros((0, 4), int))),
-                     (2, physical[n], grid.tri_patches.get(n, np.zeros((0, 3), int)))]
-    body = [f"{kind} 2 {ph} {ph} " + " ".join(map(str, ids))
-            for kind, ph, block in elements for ids in block + 1]
-    lines += ["$EndNodes", "$Elements", str(len(body))]
-    lines += [f"{k} {line}" for k, line in enumerate(body, start=1)]
-    lines += ["$EndElements"]
-    Path(path).write_text("\n".join(lines) + "\n")
+        blocks += [(3, physical[n], grid.patches.get(n, np.zeros((0, 4), int))),
+                   (2, physical[n], grid.tri_patches.get(n, np.zeros((0, 3), int)))]
+    write_msh22(path, physical, nodes,
+                [(kind, ph, ids) for kind, ph, block in blocks for ids in block + 1])
 
 
 def _revolve(gmsh, surfaces: list[int], patch_curves: dict[str, list[int]],

@@ -245,6 +245,17 @@ def coons(bottom: np.ndarray, top: np.ndarray, left: np.ndarray, right: np.ndarr
     return grid
 
 
+def merge_nodes(points: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """The blocks' nodes with the shared ones (closer than ``tol``) merged, in the
+    order of their first appearance, and each input node's new index."""
+    keys = np.round(points / tol).astype(np.int64)
+    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    order = np.argsort(first)  # keep the blocks' node order
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    return points[first[order]], rank[inverse.reshape(-1)]
+
+
 def assemble(blocks: dict[str, np.ndarray], shape: HopperShape, geo, topology: str,
              h_m: float) -> ProfileGrid:
     """One node list and quad list from the blocks (shared side nodes merged), the
@@ -261,16 +272,9 @@ def assemble(blocks: dict[str, np.ndarray], shape: HopperShape, geo, topology: s
         quads.append(np.stack([idx[:-1, :-1], idx[1:, :-1], idx[1:, 1:], idx[:-1, 1:]],
                               axis=-1).reshape(-1, 4))
         offset += (ni + 1) * (nj + 1)
-    allpts = np.concatenate(coords)
-    keys = np.round(allpts / tol).astype(np.int64)
-    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    inverse = inverse.reshape(-1)
-    order = np.argsort(first)  # keep the blocks' node order
-    rank = np.empty_like(order)
-    rank[order] = np.arange(len(order))
-    points = allpts[first[order]]
+    points, new_id = merge_nodes(np.concatenate(coords), tol)
     points[np.abs(points[:, 0]) < tol, 0] = 0.0
-    q = rank[inverse][np.concatenate(quads)]
+    q = new_id[np.concatenate(quads)]
     grid = ProfileGrid(points=points, quads=q, patches={}, blocks=shapes, topology=topology,
                        h_m=h_m)
     if np.any(grid.signed_areas_m2() <= 0):
@@ -466,16 +470,9 @@ def assemble_hex(blocks: dict[str, np.ndarray], geo, shape, topology: str,
         hexes.append(cells[keep].reshape(-1, 8))
         coords.append(b.reshape(-1, 3))
         offset += idx.size
-    allpts = np.concatenate(coords)
-    keys = np.round(allpts / tol).astype(np.int64)
-    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    inverse = inverse.reshape(-1)
-    order = np.argsort(first)
-    rank = np.empty_like(order)
-    rank[order] = np.arange(len(order))
-    points = allpts[first[order]]
-    h = rank[inverse][np.concatenate(hexes)]
-    w = rank[inverse][np.concatenate(prisms)]
+    points, new_id = merge_nodes(np.concatenate(coords), tol)
+    h = new_id[np.concatenate(hexes)]
+    w = new_id[np.concatenate(prisms)]
     quads = np.concatenate([h[:, [0, 3, 2, 1]], h[:, 4:], h[:, [0, 1, 5, 4]], h[:, [1, 2, 6, 5]],
                             h[:, [2, 3, 7, 6]], h[:, [3, 0, 4, 7]],
                             w[:, [0, 1, 4, 3]], w[:, [1, 2, 5, 4]], w[:, [2, 0, 3, 5]]])
