@@ -33,7 +33,7 @@ from .folder import has_mesh, read_results
 from .layout import JOB_SUFFIX, PARAMETERS_JSON, RESULTS_JSON, SCENE_JSON, W_CSV, W_PNG
 from .lock import CaseBusy, owned
 from .records import CorruptRecord, read_json, write_json
-from .reference import W90_ERR_G_S, measured_W_g_s
+from .reference import W90_ERR_G_S, W90_SHAPE, measured_W_g_s
 from .run import RunError
 from .scene import Scene, SceneError, compose, layers_line
 from .slurm import SlurmError
@@ -161,7 +161,7 @@ def analyze(case: Path, total_wall_s: float | None = None, out=None) -> dict:
     out = out or sys.stdout
     res = results.analyze(case)
     print(f"{case}: {results.summary_line(res)}", file=out)
-    ref = measured_W_g_s(res["alpha_deg"], res["R_m"], res.get("hopper_shape", "conical"))
+    ref = measured_W_g_s(res["alpha_deg"], res["R_m"], res.get("hopper_shape", W90_SHAPE))
     if ref is not None:
         print(f"  measured (seed 002, flat, R = 10 mm): {ref} +- {W90_ERR_G_S} g/s; "
               f"this run / measured = {res['W_g_s'] / ref:.3f}", file=out)

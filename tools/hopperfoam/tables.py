@@ -11,6 +11,7 @@ has no steady W is no complete result (:func:`complete`)."""
 from __future__ import annotations
 
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -226,8 +227,6 @@ def jenike_expectation(alpha_deg: float, law: type[HopperShape] = ConicalHopper)
 def _first_line(f) -> str:
     """The first sentence of a function's docstring (where a law comes from): up to a
     full stop before a capital, so 'ch. 4' does not end it."""
-    import re
-
     text = " ".join((f.__doc__ or "").split())
     return re.split(r"\.\s+(?=[A-Z])", text)[0].rstrip(".")
 
