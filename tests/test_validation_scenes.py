@@ -64,3 +64,22 @@ def test_sensitivity_values_keep_six_significant_digits(tmp_path):
     g = c.job.scene.granular
     assert (g.Fr0_Pa, g.phi_min) == (0.00629512, 0.5)
     assert c.job.parameters["granular.Fr0_Pa"]["source"] == "--set"
+
+
+shapes = _load("shapes")
+
+
+def test_shapes_selects_cases_by_pattern_and_overrides_every_one(tmp_path):
+    scenes = shapes.runs([3, 4], "fine", "coarse")
+    cases = shapes.selected_cases(tmp_path, scenes, {"numerics": {"face_momentum": False}},
+                                  ["c4_plane", "c3_*walls"])
+    names = [c.path.name for c in cases]
+    assert names == ["c4_plane", "c3_Do15mm_walls", "c3_Do20mm_walls", "c3_Do25mm_walls",
+                     "c3_Do30mm_walls"]
+    assert all(c.job.scene.numerics.face_momentum is False for c in cases)
+    walls = cases[1].job.scene
+    assert walls.geometry.front_back_walls and walls.geometry.shape == "wedge"
+    # the case's own fields stay: the override only adds
+    assert walls.numerics.level == "fine" and walls.material.d_p_m == 0.00186
+    every = shapes.selected_cases(tmp_path, scenes, {}, ["*"])
+    assert len(every) == len(scenes) and every[0].job.scene.numerics.face_momentum is True

@@ -39,11 +39,12 @@ viscosity is left out.  r is the distance from the wedge's apex, R / tan(theta_w
 below the orifice plane.
 
     .venv/bin/python validation/shapes.py [-j 2] [--work runs/shapes31] [--checks 1 2 3 4 5]
-        [--level fine] [--report-only]
+        [--level fine] [--set GROUP.FIELD=VALUE ...] [--only PATTERN ...] [--report-only]
 """
 
 from __future__ import annotations
 
+import fnmatch
 import json
 import math
 import sys
@@ -57,7 +58,7 @@ from hopperfoam.folder import read_scene, time_dirs
 from hopperfoam.laws import RadialFlow
 from hopperfoam.layout import RESULTS_JSON
 from hopperfoam.reference import PHI_BULK
-from hopperfoam.scene import compose
+from hopperfoam.scene import compose, merged, parse_sets
 from hopperfoam.shape import shape_of
 
 HERE = Path(__file__).resolve().parent
@@ -102,14 +103,6 @@ CHECK5_ALPHAS = (20.0, 30.0, 40.0, 50.0, 60.0, 70.0)
 DRAIN_RUN = {"stop_when_steady": False, "write_interval_s": 0.05,
              "steady_min_window_s": 0.1}
 """A run that drains its fill: to a fixed end time, fields every 0.05 s."""
-
-
-def merged(*layers: dict) -> dict:
-    out: dict[str, dict] = {}
-    for layer in layers:
-        for group, values in layer.items():
-            out.setdefault(group, {}).update(values)
-    return out
 
 
 CHECK1_R2_START_M = 0.16
@@ -290,6 +283,15 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
     if 5 in checks:
         out |= {f"c5_alpha{a:g}": check5_scene(a, level5) for a in CHECK5_ALPHAS}
     return out
+
+
+def selected_cases(work: Path, scenes: dict[str, dict], every: dict[str, dict],
+                   only: list[str]) -> list[batch.Case]:
+    """The cases of ``scenes`` whose names match one of the fnmatch patterns ``only``,
+    each with the override ``every`` (the command line's --set) on top of its own."""
+    return [batch.case_of(work, name, *compose(sets=merged(sets, every)))
+            for name, sets in scenes.items()
+            if any(fnmatch.fnmatchcase(name, pat) for pat in only)]
 
 
 def results_of(work: Path, name: str) -> dict:
@@ -709,10 +711,14 @@ def main() -> int:
     ap.add_argument("--level", default="fine", help="checks 1-4 (fine: 1 d)")
     ap.add_argument("--level5", default="coarse", help="check 5's wide bins (coarse)")
     ap.add_argument("--out", type=Path, default=OUT)
+    ap.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
+                    help="scene override of every run (e.g. numerics.face_momentum=false)")
+    ap.add_argument("--only", nargs="+", default=["*"], metavar="PATTERN",
+                    help="run only the cases whose names match one of these (fnmatch)")
     args = ap.parse_args()
     if not args.report_only:
-        cases = [batch.case_of(args.work, name, *compose(sets=sets))
-                 for name, sets in runs(args.checks, args.level, args.level5).items()]
+        cases = selected_cases(args.work, runs(args.checks, args.level, args.level5),
+                               parse_sets(args.set), args.only)
         batch.run_cases(batch.unfinished(cases), args.jobs, resume=True)
     rows1, profiles = check1_rows(args.work)
     rows = rows1 + check2_rows(args.work, rows1) + check3_rows(args.work) \
