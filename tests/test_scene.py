@@ -15,6 +15,7 @@ from hopperfoam.scene import (
     Scene,
     SceneError,
     chialvo_sundaresan_e_eff,
+    compose,
 )
 
 
@@ -304,3 +305,30 @@ def test_a_3d_mesh_per_shape():
             Scene().with_overrides(geometry=geo, numerics={"mesh_3d": True})
     with pytest.raises(SceneError, match="structured mesher only"):
         Scene().with_overrides(geometry={"shape": "wedge"}, numerics={"mesher": "quads"})
+
+
+def test_face_momentum_defaults_to_the_shapes_own_and_an_explicit_one_wins():
+    from hopperfoam.scene import FACE_MOMENTUM_OF_SHAPE
+
+    assert Numerics().face_momentum is None  # unset until the Scene knows its shape
+    for shape, own in FACE_MOMENTUM_OF_SHAPE.items():
+        scene, table = compose(sets={"geometry": {"shape": shape}})
+        assert scene.numerics.face_momentum is own
+        assert table["numerics.face_momentum"] == {"value": own, "source": "default"}
+        s, _ = compose(sets={"geometry": {"shape": shape},
+                             "numerics": {"face_momentum": not own}})
+        assert s.numerics.face_momentum is (not own)
+    assert Scene().numerics.face_momentum is True  # the cone's
+    # a scene.json of either holds the value it ran with and reads back the same
+    wedge = Scene().with_overrides(geometry={"shape": "wedge"})
+    assert Scene.from_dict(wedge.to_dict()) == wedge and wedge.numerics.face_momentum is False
+
+
+def test_a_new_shape_takes_its_own_face_momentum_unless_the_same_call_sets_one():
+    wedge = Scene().with_overrides(geometry={"shape": "wedge"})
+    assert wedge.with_overrides(geometry={"alpha_deg": 30.0}).numerics.face_momentum is False
+    assert wedge.with_overrides(geometry={"shape": "cone"}).numerics.face_momentum is True
+    assert Scene().with_overrides(geometry={"shape": "pyramid"},
+                                  numerics={"face_momentum": True}).numerics.face_momentum is True
+    with pytest.raises(SceneError, match="face_momentum"):
+        Scene().with_overrides(numerics={"face_momentum": "sometimes"})

@@ -82,4 +82,6 @@ def test_shapes_selects_cases_by_pattern_and_overrides_every_one(tmp_path):
     # the case's own fields stay: the override only adds
     assert walls.numerics.level == "fine" and walls.material.d_p_m == 0.00186
     every = shapes.selected_cases(tmp_path, scenes, {}, ["*"])
-    assert len(every) == len(scenes) and every[0].job.scene.numerics.face_momentum is True
+    assert len(every) == len(scenes)
+    # without an override the plane shapes take their own formulation (cell-centred)
+    assert every[0].job.scene.numerics.face_momentum is False

@@ -28,6 +28,7 @@ LADDERS = {
     "nonlocal fluidity, A = 0.48 (a)": "grid_ngf.csv",
     "Barker-Gray mu(I) below I_N (c)": "grid_bg.csv",
     "diagnostic: frictionless, specular walls": "grid_smoothwall.csv",
+    "diagnostic: cell-centred momentum (no faceMomentum)": "grid_cellmom.csv",
 }
 """Closure (or diagnostic) -> its ladder's CSV in validation/convergence/."""
 

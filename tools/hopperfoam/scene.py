@@ -37,6 +37,23 @@ def _positive(name: str, value: float) -> None:
 
 HOPPER_SHAPES = ("cone", "wedge", "pyramid")
 """geometry.shape: the hopper's shape (its behaviour is hopperfoam.shape's)."""
+FACE_MOMENTUM_OF_SHAPE = {"cone": True, "wedge": False, "pyramid": False}
+"""numerics.face_momentum's default per geometry.shape.
+
+- The cone: twoPhaseEulerFoam's faceMomentum.  The cone's ladders, calibrations and
+  stability suite were all run with it; it ran the coarse 10 and 50 deg cones of the
+  pre-issue-16 model, which diverged without it (validation/archive/formulation.md).
+  It moves the cone's W by 13-25 % (validation/convergence/grid_cellmom.md).
+- The plane wedge and the pyramid: the cell-centred momentum.  faceMomentum's face
+  flux divides the face-interpolated explicit part H of the momentum matrix by the
+  face-interpolated diagonal A (pUf/pEqn.H), so a face's velocity is its cells' H/A
+  weighted by their A, and a 3D mesh's hex layers add their viscous coefficients to
+  A.  A flow uniform across the layers then discharges 13-79 % less per depth than
+  on the planar mesh, the more the thinner the layers, and pulses; with the
+  cell-centred momentum the two agree within 1.7-2.7 % (validation/model/README.md,
+  check 4).  Both plane shapes take it, so that the planar, slab and 3D meshes of
+  one shape solve one discretisation.
+"""
 
 
 @dataclass(frozen=True)
@@ -677,10 +694,12 @@ class Numerics:
     max_dt_s: float = 1.0e-3
     initial_dt_s: float = 1.0e-5
     """First time step (then adjusted to the Courant limits)."""
-    face_momentum: bool = True
-    """twoPhaseEulerFoam's faceMomentum (momentum at the faces, pUf): without it the
-    PIMPLE outer correctors of the coarse 10 and 50 deg hoppers diverged within one
-    time step (alpha.particles -> -165 / 184, SIGFPE in the Ergun drag)."""
+    face_momentum: bool | None = None
+    """twoPhaseEulerFoam's faceMomentum (momentum at the faces, pUf) if true, the
+    cell-centred momentum (pU) if false; None: the hopper shape's own
+    (FACE_MOMENTUM_OF_SHAPE: faceMomentum for the cone, the cell-centred momentum for
+    the plane wedge and the pyramid), which the Scene writes in: a Scene always holds
+    the formulation it runs."""
     n_outer: int = 2
     """PIMPLE outer correctors.  2, not 3: 38 % less CPU per cell-step with W within its
     error at 90 and 30 deg; 1 moves W by 4 % (validation/archive/profile.md)."""
@@ -742,8 +761,9 @@ class Numerics:
             raise SceneError(f"initial_dt_s = {self.initial_dt_s:g} s: must not exceed max_dt_s = "
                              f"{self.max_dt_s:g} s (the Courant limits shrink it from there; "
                              "the default 1e-5 s)")
-        if not isinstance(self.face_momentum, bool):
-            raise SceneError(f"face_momentum = {self.face_momentum!r}: must be true or false")
+        if not isinstance(self.face_momentum, (bool, type(None))):
+            raise SceneError(f"face_momentum = {self.face_momentum!r}: must be true, false or "
+                             "null (the hopper shape's own)")
         for name in ("n_outer", "n_corr", "n_alpha_subcycles"):
             v = getattr(self, name)
             if not (isinstance(v, int) and v >= 1):
@@ -899,6 +919,9 @@ class Scene:
 
     def __post_init__(self) -> None:
         d, g = self.material.d_p_m, self.geometry
+        if self.numerics.face_momentum is None:  # the shape's formulation, written in
+            object.__setattr__(self, "numerics", dataclasses.replace(
+                self.numerics, face_momentum=FACE_MOMENTUM_OF_SHAPE[g.shape]))
         n = self.numerics
         if g.shape == "cone" and n.mesh_3d and n.mesher != "quads":
             raise SceneError("mesh_3d = true needs mesher = 'quads' (the 3D mesh revolves the "
@@ -969,7 +992,12 @@ class Scene:
         return cls(**parts)
 
     def with_overrides(self, **groups: dict) -> "Scene":
-        """A copy with some fields replaced, e.g. ``geometry={"alpha_deg": 30}``."""
+        """A copy with some fields replaced, e.g. ``geometry={"alpha_deg": 30}``.  A new
+        geometry.shape takes its own momentum formulation (numerics.face_momentum)
+        unless ``numerics`` sets one too."""
+        new_shape = groups.get("geometry", {}).get("shape", self.geometry.shape)
+        if new_shape != self.geometry.shape and "face_momentum" not in groups.get("numerics", {}):
+            groups = {**groups, "numerics": {**groups.get("numerics", {}), "face_momentum": None}}
         parts = {
             f.name: dataclasses.replace(
                 getattr(self, f.name),
