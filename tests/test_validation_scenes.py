@@ -85,3 +85,23 @@ def test_shapes_selects_cases_by_pattern_and_overrides_every_one(tmp_path):
     assert len(every) == len(scenes)
     # without an override the plane shapes take their own formulation (cell-centred)
     assert every[0].job.scene.numerics.face_momentum is False
+
+
+def test_shapes_fixed_window_is_w_per_depth_over_the_window_with_its_batch_error(tmp_path):
+    import json
+
+    import numpy as np
+
+    from hopperfoam.layout import SCENE_JSON
+    from hopperfoam.scene import compose
+
+    scene, _ = compose(sets={"geometry": {"shape": "wedge", "depth_m": 0.02}})
+    (tmp_path / SCENE_JSON).write_text(json.dumps(scene.to_dict()))
+    t = np.linspace(0.0, 0.5, 501)
+    W = np.where(t < 0.2, 0.0, 0.1) + np.where((t > 0.3), 5.0, 0.0)  # only 0.2-0.3 s counts
+    W[(t >= 0.2) & (t <= 0.3)] += 0.01 * np.sin(np.linspace(0, 40, ((t >= 0.2) & (t <= 0.3)).sum()))
+    np.savetxt(tmp_path / "W_t.csv", np.c_[t, W, np.cumsum(W) * 1e-3], delimiter=",",
+               header="t_s,W_kg_s,discharged_kg", comments="")
+    mean, err = shapes.fixed_window(tmp_path)
+    assert abs(mean - 0.1 / 0.02) < 0.05  # per unit depth (1 %), the noise averaged out
+    assert 0 < err < 0.1

@@ -208,6 +208,43 @@ def check5_scene(alpha: float, level: str) -> dict:
             "numerics": {"level": level}, "run": {"end_time_s": 3.0}}
 
 
+FACE_MOMENTUM = {"numerics": {"face_momentum": True}}
+"""Check 4's diagnostic: twoPhaseEulerFoam's faceMomentum instead of the plane shapes'
+cell-centred momentum (scene.FACE_MOMENTUM_OF_SHAPE); its runs are named *_faceU."""
+
+
+def check4_runs(level: str) -> dict[str, dict]:
+    """Seed 003's three hoppers, and the diagnostics of their W: wall friction, the
+    mesh level, the pyramid mesher against the slab, the front and back walls, the
+    3D mesh against the planar one (hex layers of 1 and 0.5 mm), and faceMomentum."""
+    out = {f"c4_{k}": check4_scene(k, level) for k in ("plane", "space", "flat")}
+    # the walls without shear
+    out |= {f"c4_{k}_nofriction": merged(check4_scene(k, level), FRICTIONLESS)
+            for k in ("space", "flat")}
+    # the pyramid's mesh: one level finer, and y walls at 10 deg (nearly the
+    # plane-wedged hopper's vertical ones, meshed as a pyramid)
+    out["c4_space_fine07"] = merged(check4_scene("space", level), {"numerics": {"level": "fine07"}})
+    out["c4_space_ay10"] = merged(check4_scene("space", level), {"geometry": {"alpha_y_deg": 10.0}})
+    # the plane-wedged hopper under a bin 6 cm high (its own fill drains in 0.3 s)
+    tall = {"geometry": {"fill_height_m": 2.88 * SEED003_D_M + 0.06, "cylinder_height_m": 0.08}}
+    out["c4_plane_tall"] = merged(check4_scene("plane", level), tall)
+    # without the front and back walls (infinitely deep): planar, and in 3D (hex
+    # layers between two symmetry planes, no wall in y), and 2 mm deep (the half
+    # depth one layer of 0.5 mm): one flow, three meshes
+    deep, in3d = {"geometry": {"front_back_walls": False}}, {"numerics": {"mesh_3d": True}}
+    thin = {"geometry": {"depth_m": 0.002}}
+    meshes = {"c4_plane_tall_deep": merged(check4_scene("plane", level), tall, deep),
+              "c4_flat_deep": merged(check4_scene("flat", level), deep)}
+    meshes |= {f"{k}_3d": merged(v, in3d) for k, v in list(meshes.items())}
+    meshes["c4_flat_deep_thin"] = merged(meshes["c4_flat_deep"], thin)
+    meshes["c4_flat_deep_3d_1layer"] = merged(meshes["c4_flat_deep_3d"], thin)
+    out |= meshes
+    # all of the above that tell the formulation apart, with faceMomentum
+    for k in ("c4_plane", "c4_space", "c4_flat", "c4_plane_tall", *meshes):
+        out[f"{k}_faceU"] = merged(out[k], FACE_MOMENTUM)
+    return out
+
+
 def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
     """Every run of the checks asked for, by folder name."""
     out: dict[str, dict] = {}
@@ -216,57 +253,7 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
         out["c1_Do10mm_muphi"] = merged(check1_scene(0.010, level), CHECK1_DIAGNOSTIC,
                                         {"run": {"end_time_s": 1.5}})  # it starts slowly
     if 4 in checks:
-        out |= {f"c4_{k}": check4_scene(k, level) for k in ("plane", "space", "flat")}
-        # a diagnostic of the walls: the space-wedged and the flat hopper, frictionless
-        out |= {f"c4_{k}_nofriction": merged(check4_scene(k, level), FRICTIONLESS)
-                for k in ("space", "flat")}
-        # and of the pyramid's mesh: one level finer, and y walls at 10 deg (nearly the
-        # plane-wedged hopper's vertical ones, meshed as a pyramid)
-        out["c4_space_fine07"] = merged(check4_scene("space", level),
-                                        {"numerics": {"level": "fine07"}})
-        out["c4_space_ay10"] = merged(check4_scene("space", level),
-                                      {"geometry": {"alpha_y_deg": 10.0}})
-        # both under a bin 6 cm high (a steady W: the plane-wedged fill drained before)
-        tall = {"geometry": {"fill_height_m": 2.88 * SEED003_D_M + 0.06,
-                             "cylinder_height_m": 0.08}}
-        out["c4_plane_tall"] = merged(check4_scene("plane", level), tall)
-        # and without the front and back walls (infinitely deep): do the walls 10 d
-        # apart set both slab hoppers' W?
-        deep = {"geometry": {"front_back_walls": False}}
-        out["c4_plane_tall_deep"] = merged(check4_scene("plane", level), tall, deep)
-        out["c4_flat_deep"] = merged(check4_scene("flat", level), deep)
-        # the front and back walls without friction (the side walls and floor keep theirs)
-        slip = {"granular": {"front_wall_friction_angle_deg": 0.0}}
-        out["c4_flat_frontslip"] = merged(check4_scene("flat", level), slip)
-        out["c4_plane_tall_frontslip"] = merged(check4_scene("plane", level), tall, slip)
-        # and free slip there (no specularity either; the floor and side walls keep
-        # their Coulomb friction, which dominates a dense flow's wall shear)
-        free = {"granular": {"front_wall_friction_angle_deg": 0.0, "specularity": 0.0}}
-        out["c4_flat_frontfree"] = merged(check4_scene("flat", level), free)
-        out["c4_plane_tall_frontfree"] = merged(check4_scene("plane", level), tall, free)
-        # the infinitely deep ones in 3D (hex layers between symmetry planes): the 3D
-        # discretisation of the planar runs, no wall in y at all
-        in3d = {"numerics": {"mesh_3d": True}}
-        out["c4_flat_deep_3d"] = merged(check4_scene("flat", level), deep, in3d)
-        out["c4_plane_tall_deep_3d"] = merged(check4_scene("plane", level), tall, deep, in3d)
-        # bisecting the 3D bias: the flat one 2 mm deep (one hex layer over the half
-        # depth), in 3D and planar (W per unit depth compares)
-        thin = {"geometry": {"depth_m": 0.002}}
-        out["c4_flat_deep_3d_1layer"] = merged(check4_scene("flat", level), deep, in3d, thin)
-        out["c4_flat_deep_thin"] = merged(check4_scene("flat", level), deep, thin)
-        # and with Gauss gradients instead of least squares, planar and 3D
-        gauss = {"numerics": {"gradient": "Gauss"}}
-        out["c4_flat_deep_gauss"] = merged(check4_scene("flat", level), deep, gauss)
-        out["c4_flat_deep_3d_gauss"] = merged(check4_scene("flat", level), deep, in3d, gauss)
-        # the cell-centred momentum instead of faceMomentum, planar and 3D
-        cell = {"numerics": {"face_momentum": False}}
-        out["c4_flat_deep_cellU"] = merged(check4_scene("flat", level), deep, cell)
-        out["c4_flat_deep_3d_cellU"] = merged(check4_scene("flat", level), deep, in3d, cell)
-        out["c4_plane_tall_deep_cellU"] = merged(check4_scene("plane", level), tall, deep, cell)
-        out["c4_plane_tall_deep_3d_cellU"] = merged(check4_scene("plane", level), tall, deep,
-                                                    in3d, cell)
-        out["c4_space_ay10_tall"] = merged(check4_scene("space", level),
-                                           {"geometry": {"alpha_y_deg": 10.0}}, tall)
+        out |= check4_runs(level)
     if 2 in checks:
         out |= {f"c2_Do{D * 1e3:g}mm": check2_scene(D, level) for D in CHECK2_DO_M}
         # the bin's width: every orifice again under a bin twice as wide; the 25 mm
@@ -526,29 +513,46 @@ def plateau(case: Path) -> dict:
             "discharged_fraction": float(frac[-1]), "fill_kg": M}
 
 
+FIXED_WINDOW_S = (0.2, 0.3)
+"""One window for every mesh of one flow (check 4's planar, 3D and thin-layer runs):
+the plateau estimator picks each run's own window of a draining fill, which would
+compare different moments of the discharge."""
+
+
+def fixed_window(case: Path, window_s: tuple[float, float] = FIXED_WINDOW_S,
+                 batches: int = 10) -> tuple[float, float]:
+    """W per unit depth (kg/s/m) over ``window_s`` of W(t), and its batch-means error
+    (``batches`` equal batches in time)."""
+    data = np.genfromtxt(case / "W_t.csv", delimiter=",", names=True)
+    t, W = data["t_s"], data["W_kg_s"]
+    inside = (t >= window_s[0]) & (t <= window_s[1])
+    depth = read_scene(case).geometry.depth_m
+    means = np.array([b.mean() for b in np.array_split(W[inside], batches)]) / depth
+    return float(means.mean()), float(means.std(ddof=1) / math.sqrt(batches))
+
+
 def check4_rows(work: Path) -> list[dict]:
     rows = []
-    for name in [f"c4_{k}" for k in ("plane", "space", "flat")] + \
-            [f"c4_{k}_nofriction" for k in ("space", "flat")] + [
-                "c4_space_fine07", "c4_space_ay10", "c4_plane_tall", "c4_space_ay10_tall",
-                "c4_plane_tall_deep", "c4_flat_deep", "c4_flat_frontslip",
-                "c4_plane_tall_frontslip", "c4_flat_frontfree", "c4_plane_tall_frontfree",
-                "c4_flat_deep_3d", "c4_plane_tall_deep_3d", "c4_flat_deep_3d_1layer",
-                "c4_flat_deep_thin", "c4_flat_deep_gauss", "c4_flat_deep_3d_gauss",
-                "c4_flat_deep_cellU", "c4_flat_deep_3d_cellU", "c4_plane_tall_deep_cellU",
-                "c4_plane_tall_deep_3d_cellU"]:
+    for name in check4_runs("fine"):
         if not results_of(work, name):
             rows.append({"check": 4, "case": name, "status": "not run"})
             continue
         p = plateau(work / name)
         scale = math.sqrt(9.81 / SEED003_D_M)
-        rows.append({"check": 4, "case": name, "status": "done", **p,
-                     "t_settled_scaled": p.get("t_settled_s", math.nan) * scale})
-    done = [r for r in rows if r["status"] == "done" and r["case"].count("_") == 1]
-    order = [r["case"].removeprefix("c4_") for r in sorted(done, key=lambda r: -r["W_plateau_g_s"])]
-    rows.append({"check": 4, "case": "ranking", "status": "done" if len(done) == 3 else "partial",
-                 "ranking": " > ".join(order), "seed_ranking": "plane > space > flat",
-                 "reproduced": order == ["plane", "space", "flat"]})
+        row = {"check": 4, "case": name, "status": "done", **p,
+               "t_settled_scaled": p.get("t_settled_s", math.nan) * scale}
+        if "_deep" in name:
+            row["W_window_kg_s_m"], row["W_window_err_kg_s_m"] = fixed_window(work / name)
+        rows.append(row)
+    for suffix in ("", "_faceU"):
+        mine = [f"c4_{k}{suffix}" for k in ("plane", "space", "flat")]
+        done = [r for r in rows if r["status"] == "done" and r["case"] in mine]
+        order = [r["case"].removeprefix("c4_").removesuffix(suffix)
+                 for r in sorted(done, key=lambda r: -r["W_plateau_g_s"])]
+        rows.append({"check": 4, "case": f"ranking{suffix}",
+                     "status": "done" if len(done) == 3 else "partial",
+                     "ranking": " > ".join(order), "seed_ranking": "plane > space > flat",
+                     "reproduced": order == ["plane", "space", "flat"]})
     return rows
 
 
@@ -580,7 +584,8 @@ FIELDS = ["check", "case", "status", "D_o_m", "r1_m", "window_s", "walls", "alph
           "bed_surface_z_m", "alpha_d", "alpha_d_err", "dem_alpha_d", "exp_alpha_d", "points",
           "W_plateau_g_s", "W_plateau_spread_g_s", "plateau_steady", "plateau_s",
           "plateau_discharged",
-          "t_settled_s", "t_settled_scaled", "W_change_30_70",
+          "t_settled_s", "t_settled_scaled", "W_change_30_70", "W_window_kg_s_m",
+          "W_window_err_kg_s_m",
           "discharged_fraction",
           "fill_kg", "ranking", "seed_ranking", "reproduced",
           "model_flow", "stagnant_fraction", "seed000", "jenike"]
@@ -686,16 +691,37 @@ def write_md(rows: list[dict], path: Path, command: str) -> None:
           "| settled at t sqrt(g/D) | W change 30-70 % discharged | discharged at the end |",
           "|---|---|---|---|---|---|---|---|---|"]
     for r in by[4]:
-        if r["case"] == "ranking":
-            L += ["", f"Model: {r['ranking']}; seed 003: {r['seed_ranking']}; reproduced: "
-                  f"{r['reproduced']}."]
-        elif r["status"] == "done":
+        if r["case"].startswith("ranking"):
+            continue
+        if r["status"] == "done":
             L.append(f"| {r['case']} | {1e3 * r['fill_kg']:.0f} | {r['W_plateau_g_s']:.1f} | "
                      f"{r['W_plateau_spread_g_s']:.1f} | {r.get('plateau_s', '-')}"
                      f"{'' if r.get('plateau_steady') else ' (not steady)'} | "
                      f"{r.get('plateau_discharged', '-')} | {cell(r['t_settled_scaled'])} | "
                      f"{cell(100 * r['W_change_30_70'], '{:+.1f}')} % | "
                      f"{100 * r['discharged_fraction']:.0f} % |")
+    for r in by[4]:
+        if r["case"].startswith("ranking"):
+            how = ("faceMomentum" if r["case"].endswith("faceU")
+                   else "the plane shapes' own cell-centred momentum")
+            L += ["", f"Model, {how}: {r['ranking']}; seed 003: {r['seed_ranking']}; "
+                  f"reproduced: {r['reproduced']}."]
+    rows4 = {r["case"]: r for r in by[4] if r.get("W_window_kg_s_m") is not None}
+    L += ["", f"One flow on three meshes: W per unit depth over {FIXED_WINDOW_S[0]:g}-"
+          f"{FIXED_WINDOW_S[1]:g} s (kg/s/m, batch-means error), the infinitely deep hoppers "
+          "planar (one cell, empty front and back) and in 3D (hex layers between symmetry "
+          "planes; 2 mm deep: one layer of 0.5 mm over the half depth):", "",
+          "| flow | momentum | planar | 3D | 3D against planar |", "|---|---|---|---|---|"]
+    for flow, planar, in3d in (("plane-wedged", "c4_plane_tall_deep", "c4_plane_tall_deep_3d"),
+                               ("flat", "c4_flat_deep", "c4_flat_deep_3d"),
+                               ("flat, 2 mm deep", "c4_flat_deep_thin", "c4_flat_deep_3d_1layer")):
+        for suffix, how in (("", "cell-centred"), ("_faceU", "faceMomentum")):
+            a, b = rows4.get(planar + suffix), rows4.get(in3d + suffix)
+            if a and b:
+                L.append(f"| {flow} | {how} | {a['W_window_kg_s_m']:.2f} +- "
+                         f"{a['W_window_err_kg_s_m']:.2f} | {b['W_window_kg_s_m']:.2f} +- "
+                         f"{b['W_window_err_kg_s_m']:.2f} | "
+                         f"{100 * (b['W_window_kg_s_m'] / a['W_window_kg_s_m'] - 1):+.1f} % |")
     L += ["", "## 5. Seed 000's flow types of plane wedges under a bin (glass on Lucite)", "",
           "| alpha (deg) | model | stagnant wall cells | seed 000 Table I | Jenike plane limit |",
           "|---|---|---|---|---|"]
