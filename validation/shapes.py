@@ -89,6 +89,10 @@ EXP_MATERIAL = {"material": {"d_p_m": 0.00186, "rho_p_kg_m3": 2470.0, "e_n": 0.9
 (its calibrated DEM's friction coefficients)."""
 
 CHECK1_DO_M = (0.010, 0.015, 0.020, 0.025)
+CHECK1_LADDER = ("fine07", "fine05")
+"""Check 1's runs again on these levels (each refines every cell by sqrt 2 from the
+1 d of --level fine; 1.41 d puts under 4 cells on the 10 mm slot's half-width): the
+peak, k and check 2's alpha on a ladder."""
 PHI_HOPPER = 0.583
 """The solid fraction on check 1's centreline, mid-hopper (c1_Do10mm, 4-8 cm from the apex)."""
 CHECK1_DIAGNOSTIC = {"granular": {"mu_s": DEM001["mu_s"] / PHI_HOPPER,
@@ -250,6 +254,8 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
     out: dict[str, dict] = {}
     if 1 in checks:
         out |= {f"c1_Do{D * 1e3:g}mm": check1_scene(D, level) for D in CHECK1_DO_M}
+        out |= {f"c1_Do{D * 1e3:g}mm_{lv}": check1_scene(D, lv)
+                for lv in CHECK1_LADDER for D in CHECK1_DO_M}
         out["c1_Do10mm_muphi"] = merged(check1_scene(0.010, level), CHECK1_DIAGNOSTIC,
                                         {"run": {"end_time_s": 1.5}})  # it starts slowly
     if 4 in checks:
@@ -347,14 +353,18 @@ def centreline_stress(case: Path, t0: float, t1: float) -> dict[str, np.ndarray]
 
 def check1_rows(work: Path) -> tuple[list[dict], dict]:
     rows, profiles = [], {}
-    for D, name in [(D, f"c1_Do{D * 1e3:g}mm") for D in CHECK1_DO_M] + [(0.010, "c1_Do10mm_muphi")]:
+    named = [(D, f"c1_Do{D * 1e3:g}mm", "") for D in CHECK1_DO_M] + \
+        [(0.010, "c1_Do10mm_muphi", "")] + \
+        [(D, f"c1_Do{D * 1e3:g}mm_{lv}", lv) for lv in CHECK1_LADDER for D in CHECK1_DO_M]
+    for D, name, rung in named:
         res = results_of(work, name)
         if not res:
             rows.append({"check": 1, "case": name, "status": "not run"})
             continue
         window = surface_window(work / name, CHECK1_SURFACE_BAND_M)
         prof = centreline_stress(work / name, *window)
-        profiles[name] = prof
+        if not rung:  # the plot shows the main level's
+            profiles[name] = prof
         r, s = prof["r_m"], prof["sigma_rr_Pa"]
         scene = read_scene(work / name)
         r1 = scene.geometry.R_m / math.sin(math.radians(scene.geometry.alpha_deg))
@@ -370,6 +380,7 @@ def check1_rows(work: Path) -> tuple[list[dict], dict]:
         rr = np.linspace(r1, DEM001["r2_m"], 400)
         rows.append({
             "check": 1, "case": name, "status": "done", "D_o_m": D, "r1_m": r1,
+            "level": scene.numerics.level, "rung": rung,
             "window_s": f"{window[0]:.3f}-{window[1]:.3f}",
             "bed_surface_z_m": surface,
             "peak_sigma_rr_Pa": float(np.nanmax(s)), "peak_at_r_m": float(r[np.nanargmax(s)]),
@@ -413,13 +424,17 @@ def check2_rows(work: Path, check1: list[dict]) -> list[dict]:
     diagnostic, W of the wedge under a bin 4 and 8 cm wide (whose length, and so
     Savage's r2, changes with the bin: W moved 12-25 % with it)."""
     rows = []
-    pts = [(r["r1_m"], r["vr_r_mid_m2_s"]) for r in check1
-           if r.get("status") == "done" and not r["case"].endswith("muphi")]
-    if len(pts) >= 2:
-        x, A = np.array(pts).T
-        a, err, _ = beverloo_alpha(x / 1e-3, A ** (2.0 / 3.0))  # r1 in d (1 mm)
-        rows.append({"check": 2, "case": "fit_A", "status": "done", "alpha_d": a,
-                     "alpha_d_err": err, "dem_alpha_d": DEM001["alpha_d"], "points": len(pts)})
+    for rung in ("", *CHECK1_LADDER):  # one fit per level of check 1's runs
+        mine = [r for r in check1 if r.get("status") == "done" and r.get("rung") == rung
+                and not r["case"].endswith("muphi")]
+        pts = [(r["r1_m"], r["vr_r_mid_m2_s"]) for r in mine]
+        if len(pts) >= 2:
+            x, A = np.array(pts).T
+            a, err, _ = beverloo_alpha(x / 1e-3, A ** (2.0 / 3.0))  # r1 in d (1 mm)
+            rows.append({"check": 2, "case": "fit_A" + (f"_{rung}" if rung else ""),
+                         "status": "done", "level": mine[0]["level"], "alpha_d": a,
+                         "alpha_d_err": err, "dem_alpha_d": DEM001["alpha_d"],
+                         "points": len(pts)})
     for suffix, label in (("", "fit_W_bin4"), ("_wide", "fit_W_bin8")):
         got = []
         for D in CHECK2_DO_M:
@@ -577,7 +592,8 @@ def check5_rows(work: Path) -> list[dict]:
 
 # ---------------------------------------------------------------- report
 
-FIELDS = ["check", "case", "status", "D_o_m", "r1_m", "window_s", "walls", "alpha_deg", "W_g_s",
+FIELDS = ["check", "case", "status", "level", "rung", "D_o_m", "r1_m", "window_s", "walls",
+          "alpha_deg", "W_g_s",
           "W_err_g_s", "W_per_depth_kg_s_m", "peak_sigma_rr_Pa", "peak_at_r_m", "k_mid",
           "exit_sigma_rr_Pa", "exit_over_peak", "vr_r_mid_m2_s", "vr_r_mid_cv",
           "pf_share_mid", "mu_minus_dem_mid", "I_mid_range", "savage_peak_Pa", "savage_A_m2_s",
@@ -659,13 +675,15 @@ def write_md(rows: list[dict], path: Path, command: str) -> None:
           "D_o, the DEM's protocol; its A was fitted to the velocity).", ""]
     for r in by[1]:
         if r.get("status") == "done" and not r["case"].endswith("muphi"):
-            L.append(f"- {r['case']}: r1 = {100 * r['r1_m']:.2f} cm, A = "
+            L.append(f"- {r['case']} ({r['level']}): r1 = {100 * r['r1_m']:.2f} cm, A = "
                      f"{1e4 * r['vr_r_mid_m2_s']:.1f} cm2/s (v_r r CV {r['vr_r_mid_cv']:.2f})")
     fits = {r["case"]: r for r in by[2] if r["case"].startswith("fit")}
-    if "fit_A" in fits:
-        f = fits["fit_A"]
-        L += ["", f"**alpha = {f['alpha_d']:.2f} +- {f['alpha_d_err']:.2f} d** from {f['points']} "
-              f"orifices (A^(2/3) linear in r1); the DEM: {f['dem_alpha_d']:g} d.", ""]
+    for name, f in fits.items():
+        if name.startswith("fit_A"):
+            L += ["", f"**alpha = {f['alpha_d']:.2f} +- {f['alpha_d_err']:.2f} d** at {f['level']} "
+                  f"from {f['points']} orifices (A^(2/3) linear in r1); the DEM: "
+                  f"{f['dem_alpha_d']:g} d."]
+    L += [""]
     L += ["Diagnostic: the same wedge under a bin (W per unit depth, the plateau of W(t)); "
           "the bin ends the wedge, so its width sets Savage's r2:", "",
           "| case | r1 (cm) | W per depth (kg/s/m) |", "|---|---|---|"]
