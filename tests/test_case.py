@@ -191,3 +191,14 @@ def test_sn_grad_auto_leaves_out_the_correction_only_on_an_orthogonal_mesh():
 def test_a_bad_numerics_choice_is_named(field, value, named):
     with pytest.raises(SceneError, match=named):
         Scene().with_overrides(numerics={field: value})
+
+
+def test_scene_dict_carries_the_shapes_momentum_formulation():
+    def face(scene):
+        return {n: v for n, v, _ in scene_entries(scene)}["faceMomentum"]
+
+    assert face(Scene()) == "yes"  # the cone: faceMomentum
+    for shape in ("wedge", "pyramid"):  # the plane shapes: the cell-centred momentum
+        assert face(Scene().with_overrides(geometry={"shape": shape})) == "no"
+    assert face(Scene().with_overrides(geometry={"shape": "wedge"},
+                                       numerics={"face_momentum": True})) == "yes"
