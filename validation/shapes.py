@@ -116,19 +116,25 @@ CHECK1_SURFACE_BAND_M = (0.115, 0.125)
 """The averaging window: while the surface is within 12 +- 0.5 cm of the apex."""
 
 
-def check1_scene(D_o: float, level: str) -> dict:
-    """Seed 001's DEM wedge filled to 16 cm from the apex (a shallow bin above the
-    hopper's top, 5 mm below the surface), fields every 0.01 s: the stresses are
-    averaged while the draining surface passes r2 = 12 cm (CHECK1_SURFACE_BAND_M),
+def check1_scene(D_o: float, level: str, start_m: float = CHECK1_R2_START_M,
+                 end_time_s: float = 0.6) -> dict:
+    """Seed 001's DEM wedge filled to ``start_m`` (16 cm) from the apex (a shallow bin
+    above the hopper's top, 5 mm below the surface), fields every 0.01 s: the stresses
+    are averaged while the draining surface passes r2 = 12 cm (CHECK1_SURFACE_BAND_M),
     the DEM's fill-cut-flow state (it kept r2 by short windows of 30 cycles)."""
     R, th = D_o / 2, math.radians(15.0)
-    fill = CHECK1_R2_START_M - R / math.tan(th)
+    fill = start_m - R / math.tan(th)
     Hc = fill - 0.005
     return merged(DEM_MATERIAL, {
         "geometry": {"shape": "wedge", "alpha_deg": 15.0, "R_m": R, "Rs_m": R + Hc * math.tan(th),
                      "fill_height_m": fill, "cylinder_height_m": 0.03, "depth_m": 0.01},
         "numerics": {"level": level},
-        "run": {**DRAIN_RUN, "write_interval_s": 0.01, "end_time_s": 0.6}})
+        "run": {**DRAIN_RUN, "write_interval_s": 0.01, "end_time_s": end_time_s}})
+
+
+CHECK1_DEEP_START_M = 0.22
+"""Check 1's diagnostic of the start: filled to 22 cm, so that the flow has drained
+longer (the 25 mm slot's surface reaches 12 cm after 0.2 s from 16 cm)."""
 
 
 def surface_window(case: Path, band_m: tuple[float, float]) -> tuple[float, float]:
@@ -256,6 +262,8 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
         out |= {f"c1_Do{D * 1e3:g}mm": check1_scene(D, level) for D in CHECK1_DO_M}
         out |= {f"c1_Do{D * 1e3:g}mm_{lv}": check1_scene(D, lv)
                 for lv in CHECK1_LADDER for D in CHECK1_DO_M}
+        out |= {f"c1_Do{D * 1e3:g}mm_fill22": check1_scene(D, level, CHECK1_DEEP_START_M, 1.2)
+                for D in (0.010, 0.025)}
         out["c1_Do10mm_muphi"] = merged(check1_scene(0.010, level), CHECK1_DIAGNOSTIC,
                                         {"run": {"end_time_s": 1.5}})  # it starts slowly
     if 4 in checks:
@@ -355,6 +363,7 @@ def check1_rows(work: Path) -> tuple[list[dict], dict]:
     rows, profiles = [], {}
     named = [(D, f"c1_Do{D * 1e3:g}mm", "") for D in CHECK1_DO_M] + \
         [(0.010, "c1_Do10mm_muphi", "")] + \
+        [(D, f"c1_Do{D * 1e3:g}mm_fill22", "fill22") for D in (0.010, 0.025)] + \
         [(D, f"c1_Do{D * 1e3:g}mm_{lv}", lv) for lv in CHECK1_LADDER for D in CHECK1_DO_M]
     for D, name, rung in named:
         res = results_of(work, name)
