@@ -387,6 +387,14 @@ def check1_rows(work: Path) -> tuple[list[dict], dict]:
         mu_dem = DEM001["mu_s"] + DEM001["mu_slope"] * prof["I"]
         savage = RadialFlow(r1, DEM001["r2_m"], DEM001["k"], scene.material.rho_p_kg_m3 * PHI_BULK)
         rr = np.linspace(r1, DEM001["r2_m"], 400)
+        # the model's own stress-free surface: where sigma_rr falls below 5 % of its
+        # peak beyond it (the loose top carries no frictional pressure)
+        top = np.flatnonzero(ok & (r > r[np.nanargmax(s)]) & (s < 0.05 * np.nanmax(s)))
+        r2_model = float(r[top[0]]) if len(top) else math.nan
+        savage_model = (RadialFlow(r1, r2_model, float(k_mid),
+                                   scene.material.rho_p_kg_m3 * PHI_BULK)
+                        if math.isfinite(r2_model) and k_mid > 1 else None)
+        rr_model = np.linspace(r1, r2_model, 400) if savage_model else rr
         rows.append({
             "check": 1, "case": name, "status": "done", "D_o_m": D, "r1_m": r1,
             "level": scene.numerics.level, "rung": rung,
@@ -404,6 +412,9 @@ def check1_rows(work: Path) -> tuple[list[dict], dict]:
             "I_mid_range": f"{np.nanmin(prof['I'][mid]):.3g}-{np.nanmax(prof['I'][mid]):.3g}",
             "savage_peak_Pa": float(np.max(savage.sigma_rr_Pa(rr))),
             "savage_A_m2_s": savage.A_m2_s,
+            "r2_model_m": r2_model,
+            "savage_model_peak_Pa": float(np.max(savage_model.sigma_rr_Pa(rr_model)))
+            if savage_model else math.nan,
             "W_per_depth_kg_s_m": res.get("W_per_depth_kg_s_m", math.nan)})
     return rows, profiles
 
@@ -606,6 +617,7 @@ FIELDS = ["check", "case", "status", "level", "rung", "D_o_m", "r1_m", "window_s
           "W_err_g_s", "W_per_depth_kg_s_m", "peak_sigma_rr_Pa", "peak_at_r_m", "k_mid",
           "exit_sigma_rr_Pa", "exit_over_peak", "vr_r_mid_m2_s", "vr_r_mid_cv",
           "pf_share_mid", "mu_minus_dem_mid", "I_mid_range", "savage_peak_Pa", "savage_A_m2_s",
+          "r2_model_m", "savage_model_peak_Pa",
           "bed_surface_z_m", "alpha_d", "alpha_d_err", "dem_alpha_d", "exp_alpha_d", "points",
           "W_plateau_g_s", "W_plateau_spread_g_s", "plateau_steady", "plateau_s",
           "plateau_discharged",
@@ -667,15 +679,20 @@ def write_md(rows: list[dict], path: Path, command: str) -> None:
           f"{100 * CHECK1_SURFACE_BAND_M[0]:g}-{100 * CHECK1_SURFACE_BAND_M[1]:g} cm from the "
           f"apex (filled to {100 * CHECK1_R2_START_M:g} cm; the DEM averaged short windows of "
           "30 fill-cut-flow cycles at r2 ~ 12 cm).", "",
-          "| case | window (s) | peak sigma_rr (Pa) | DEM | Savage (k 2.1) | k (mid hopper) "
+          "Savage (model) is the closed form with the model's own k and its own "
+          "stress-free surface r2 (where sigma_rr falls below 5 % of the peak).", "",
+          "| case | window (s) | peak sigma_rr (Pa) | DEM | Savage (k 2.1) | Savage (model) "
+          "| model r2 (cm) | k (mid hopper) "
           "| DEM | exit / peak | DEM | v_r r CV | mu - DEM fit (I > 0.02) | I range |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in by[1]:
         if r["status"] != "done":
-            L.append(f"| {r['case']} | {r['status']} |||||||||")
+            L.append(f"| {r['case']} | {r['status']} |||||||||||")
             continue
         L.append(f"| {r['case']} | {r['window_s']} | {cell(r['peak_sigma_rr_Pa'], '{:.0f}')} | ~500 | "
-                 f"{cell(r['savage_peak_Pa'], '{:.0f}')} | {cell(r['k_mid'], '{:.2f}')} | ~2.1 | "
+                 f"{cell(r['savage_peak_Pa'], '{:.0f}')} | "
+                 f"{cell(r['savage_model_peak_Pa'], '{:.0f}')} | "
+                 f"{cell(100 * r['r2_model_m'], '{:.1f}')} | {cell(r['k_mid'], '{:.2f}')} | ~2.1 | "
                  f"{cell(r['exit_over_peak'], '{:.2f}')} | 0.10-0.15 | "
                  f"{cell(r['vr_r_mid_cv'], '{:.2f}')} | {cell(r['mu_minus_dem_mid'], '{:+.3f}')} | "
                  f"{r['I_mid_range']} |")
