@@ -85,3 +85,32 @@ def test_no_gci_where_the_steps_are_within_the_statistical_errors():
     assert math.isnan(n.gci_rel) and "not resolved" in n.verdict
     rows = ladder_rows(10, {"coarse": 184.8, "medium": 205.3, "fine": 211.7}, err=0.5)
     assert uncertainty.numerical_uncertainty(scene(10, "fine"), rows).verdict == "converging"
+
+
+def test_a_models_ladder_is_found_in_whichever_ladder_file_holds_it(tmp_path, monkeypatch):
+    import csv
+
+    def write(name, rows):
+        with (tmp_path / name).open("w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+
+    wedge = scene(90, "fine", {"geometry": {"shape": "wedge"}})
+    model = uncertainty.model_id(wedge)
+    assert model == "geometry.shape=wedge numerics.face_momentum=False"  # its own formulation
+    W = {"coarse": 163.3, "medium": 155.9, "fine": 150.9}
+    write("grid_convergence.csv", ladder_rows(90, {"coarse": 150.0, "medium": 146.0,
+                                                    "fine": 144.0}))
+    write("grid_wedge.csv", ladder_rows(90, W, model=model))
+    # a later file repeating a model, angle and level is not read twice
+    write("grid_zz.csv", ladder_rows(90, {"fine": 999.0}, model=model))
+    monkeypatch.setattr(uncertainty, "LADDER_CSV", tmp_path / "grid_convergence.csv")
+    rows = uncertainty.ladder_rows()
+    assert len(rows) == 6
+    got = uncertainty.numerical_uncertainty(wedge)
+    want = convergence.triplet((LEVELS["fine"], LEVELS["medium"], LEVELS["coarse"]),
+                               (150.9, 155.9, 163.3))
+    assert got.verdict == "converging" and got.gci_rel == pytest.approx(want.gci_fine, rel=1e-4)
+    cone = uncertainty.numerical_uncertainty(scene(90, "fine"))
+    assert cone.gci_rel != got.gci_rel  # the default model keeps its own ladder

@@ -299,7 +299,7 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
         "W90 from the same sweep; W/W90's error is statistical.  W's uncertainty split as "
         "ASME V&V 20 (hopperfoam.uncertainty): stat. = batch-means error over the steady "
         "window; num. = GCI x W from the mesh ladder of this model at this angle and level "
-        "(validation/convergence/grid_convergence.csv); wall band = W(17.7 deg) - W(15.3 deg) wall "
+        "(validation/convergence/grid_*.csv); wall band = W(17.7 deg) - W(15.3 deg) wall "
         "friction, the measured range (validation/prediction/wall_band.csv).  The measurement's own "
         f"uncertainty (W90: {W90_ERR_G_S:g} g/s, seed 002) is the experiment's.",
         "",

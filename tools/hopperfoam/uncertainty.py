@@ -5,8 +5,8 @@
 
 - statistical: the batch-means error of W over its steady window (analysis);
 - numerical: the grid convergence index of W at the run's angle and level, from
-  the mesh ladder of the same model (validation/convergence/grid_convergence.csv, written by
-  validation/grid_convergence.py; hopperfoam.convergence), GCI x W;
+  the mesh ladder of the same model (validation/convergence/grid_*.csv, each written
+  by validation/grid_convergence.py; hopperfoam.convergence), GCI x W;
 - input: the band of W over the measured wall friction, 15.3 deg (glass on
   Lucite) to 17.7 deg (on aluminium), seed 000 Table I (validation/prediction/wall_band.csv,
   written by validation/wall_band.py).
@@ -29,6 +29,11 @@ from . import REPO, convergence
 from .scene import LEVELS, WALL_FRICTION_BAND_DEG, Scene
 
 LADDER_CSV = REPO / "validation" / "convergence" / "grid_convergence.csv"
+"""The default model's ladder (issue 26)."""
+LADDER_GLOB = "grid_*.csv"
+"""Every ladder of validation/grid_convergence.py in LADDER_CSV's folder: each row
+names its model, so a model's ladder is found whichever file holds it (a plane
+wedge's in grid_wedge.csv)."""
 WALL_BAND_CSV = REPO / "validation" / "prediction" / "wall_band.csv"
 WALL_BAND_DEG = WALL_FRICTION_BAND_DEG
 """The measured wall friction of glass beads (seed 000 Table I: Lucite, aluminium)."""
@@ -82,6 +87,22 @@ def _float(row: dict, key: str) -> float:
         return math.nan
 
 
+def ladder_rows() -> list[dict]:
+    """The rows of every ladder file (LADDER_GLOB), LADDER_CSV's first; a model,
+    angle and level a later file repeats is the first file's."""
+    out, seen = [], set()
+    paths = [LADDER_CSV] + sorted(p for p in LADDER_CSV.parent.glob(LADDER_GLOB) if p != LADDER_CSV)
+    for path in paths:
+        if not path.exists():
+            continue
+        for r in read_rows(path):
+            key = (r.get("model"), r.get("alpha_deg"), r.get("level"))
+            if key not in seen:
+                seen.add(key)
+                out.append(r)
+    return out
+
+
 def ladder_gci(rows: list[dict], model: str, alpha_deg: float, level: str) -> Numerical:
     """The GCI of ``level`` at a ladder angle: the triplet of ``level`` and the
     next two coarser levels of ``model`` at ``alpha_deg``."""
@@ -112,11 +133,12 @@ def numerical_uncertainty(scene: Scene, rows: list[dict] | None = None) -> Numer
     """The GCI at the scene's angle and level.  Between ladder angles the larger
     of the two neighbours' (no interpolation of an uncertainty); outside them, or
     with a neighbour not converging, none."""
-    rows = read_rows(LADDER_CSV) if rows is None else rows
+    rows = ladder_rows() if rows is None else rows
     model, level, alpha = model_id(scene), scene.numerics.level, scene.geometry.alpha_deg
     angles = sorted({_float(r, "alpha_deg") for r in rows if r.get("model") == model})
     if not angles:
-        return Numerical(math.nan, f"no ladder of this model ({model}) in {LADDER_CSV.name}")
+        return Numerical(math.nan, f"no ladder of this model ({model}) in "
+                                   f"{LADDER_CSV.parent.name}/{LADDER_GLOB}")
     if alpha in angles:
         return ladder_gci(rows, model, alpha, level)
     below = [a for a in angles if a < alpha]
