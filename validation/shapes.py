@@ -157,10 +157,10 @@ def surface_window(case: Path, band_m: tuple[float, float]) -> tuple[float, floa
 
 
 WIDE_BIN = {"geometry": {"Rs_m": 0.08}, "run": {"end_time_s": 1.5}}
+"""Check 2's diagnostic: the bin's half-width 8 cm instead of 4 (D_o up to 0.16 of it)."""
 WIDE_25 = {"numerics": {"max_co": 0.15, "max_alpha_co": 0.15}}
 """The 25 mm orifice under the wide bin: half the Courant limits (it diverged twice
-at 0.3, with phi 0.725 > phi_max at 0.5 s)."""
-"""Check 2's diagnostic: the bin's half-width 8 cm instead of 4 (D_o up to 0.16 of it)."""
+at 0.3, with phi 0.725 > phi_max at 0.5 s, with faceMomentum)."""
 
 
 def check2_scene(D_o: float, level: str) -> dict:
@@ -218,6 +218,21 @@ def check5_scene(alpha: float, level: str) -> dict:
             "numerics": {"level": level}, "run": {"end_time_s": 3.0}}
 
 
+def check1_runs(level: str) -> list[tuple[str, float, str, dict]]:
+    """Check 1's runs as (name, D_o, rung, scene), in the report's order: the four
+    orifices at ``level``, the mu(I)/phi diagnostic, the deeper start (rung
+    'fill22') and the ladder (rung = its level)."""
+    out = [(f"c1_Do{D * 1e3:g}mm", D, "", check1_scene(D, level)) for D in CHECK1_DO_M]
+    out.append(("c1_Do10mm_muphi", 0.010, "",
+                merged(check1_scene(0.010, level), CHECK1_DIAGNOSTIC,
+                       {"run": {"end_time_s": 1.5}})))  # it starts slowly
+    out += [(f"c1_Do{D * 1e3:g}mm_fill22", D, "fill22",
+             check1_scene(D, level, CHECK1_DEEP_START_M, 1.2)) for D in (0.010, 0.025)]
+    out += [(f"c1_Do{D * 1e3:g}mm_{lv}", D, lv, check1_scene(D, lv))
+            for lv in CHECK1_LADDER for D in CHECK1_DO_M]
+    return out
+
+
 FACE_MOMENTUM = {"numerics": {"face_momentum": True}}
 """Check 4's diagnostic: twoPhaseEulerFoam's faceMomentum instead of the plane shapes'
 cell-centred momentum (scene.FACE_MOMENTUM_OF_SHAPE); its runs are named *_faceU."""
@@ -259,13 +274,7 @@ def runs(checks: list[int], level: str, level5: str) -> dict[str, dict]:
     """Every run of the checks asked for, by folder name."""
     out: dict[str, dict] = {}
     if 1 in checks:
-        out |= {f"c1_Do{D * 1e3:g}mm": check1_scene(D, level) for D in CHECK1_DO_M}
-        out |= {f"c1_Do{D * 1e3:g}mm_{lv}": check1_scene(D, lv)
-                for lv in CHECK1_LADDER for D in CHECK1_DO_M}
-        out |= {f"c1_Do{D * 1e3:g}mm_fill22": check1_scene(D, level, CHECK1_DEEP_START_M, 1.2)
-                for D in (0.010, 0.025)}
-        out["c1_Do10mm_muphi"] = merged(check1_scene(0.010, level), CHECK1_DIAGNOSTIC,
-                                        {"run": {"end_time_s": 1.5}})  # it starts slowly
+        out |= {name: sc for name, _, _, sc in check1_runs(level)}
     if 4 in checks:
         out |= check4_runs(level)
     if 2 in checks:
@@ -361,11 +370,7 @@ def centreline_stress(case: Path, t0: float, t1: float) -> dict[str, np.ndarray]
 
 def check1_rows(work: Path) -> tuple[list[dict], dict]:
     rows, profiles = [], {}
-    named = [(D, f"c1_Do{D * 1e3:g}mm", "") for D in CHECK1_DO_M] + \
-        [(0.010, "c1_Do10mm_muphi", "")] + \
-        [(D, f"c1_Do{D * 1e3:g}mm_fill22", "fill22") for D in (0.010, 0.025)] + \
-        [(D, f"c1_Do{D * 1e3:g}mm_{lv}", lv) for lv in CHECK1_LADDER for D in CHECK1_DO_M]
-    for D, name, rung in named:
+    for name, D, rung, _ in check1_runs("fine"):  # the names and rungs only
         res = results_of(work, name)
         if not res:
             rows.append({"check": 1, "case": name, "status": "not run"})
@@ -461,7 +466,8 @@ def check2_rows(work: Path, check1: list[dict]) -> list[dict]:
             name = f"c2_Do{D * 1e3:g}mm{suffix}"
             res = results_of(work, name)
             p = plateau(work / name) if res else {}
-            W = p.get("W_plateau_g_s", math.nan) * 1e-3 / 0.01  # per unit depth (b = 1 cm)
+            depth = read_scene(work / name).geometry.depth_m if res else math.nan
+            W = p.get("W_plateau_g_s", math.nan) * 1e-3 / depth  # per unit depth
             r1 = D / 2 / math.sin(math.radians(15.0))
             rows.append({"check": 2, "case": name, "status": "done" if res else "not run",
                          "D_o_m": D, "r1_m": r1, "W_per_depth_kg_s_m": W,
@@ -568,7 +574,7 @@ def fixed_window(case: Path, window_s: tuple[float, float] = FIXED_WINDOW_S,
 
 def check4_rows(work: Path) -> list[dict]:
     rows = []
-    for name in check4_runs("fine"):
+    for name in check4_runs("fine"):  # the names only
         if not results_of(work, name):
             rows.append({"check": 4, "case": name, "status": "not run"})
             continue

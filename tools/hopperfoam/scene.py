@@ -43,7 +43,8 @@ FACE_MOMENTUM_OF_SHAPE = {"cone": True, "wedge": False, "pyramid": False}
 - The cone: twoPhaseEulerFoam's faceMomentum.  The cone's ladders, calibrations and
   stability suite were all run with it; it ran the coarse 10 and 50 deg cones of the
   pre-issue-16 model, which diverged without it (validation/archive/formulation.md).
-  It moves the cone's W by 13-25 % (validation/convergence/grid_cellmom.md).
+  The cell-centred momentum moves the cone's W by 9-39 % at every level of its
+  ladder (validation/convergence/grid_cellmom.md).
 - The plane wedge and the pyramid: the cell-centred momentum.  faceMomentum's face
   flux divides the face-interpolated explicit part H of the momentum matrix by the
   face-interpolated diagonal A (pUf/pEqn.H), so a face's velocity is its cells' H/A

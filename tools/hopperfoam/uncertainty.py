@@ -93,9 +93,7 @@ def ladder_rows() -> list[dict]:
     out, seen = [], set()
     paths = [LADDER_CSV] + sorted(p for p in LADDER_CSV.parent.glob(LADDER_GLOB) if p != LADDER_CSV)
     for path in paths:
-        if not path.exists():
-            continue
-        for r in read_rows(path):
+        for r in read_rows(path):  # [] for a missing file
             key = (r.get("model"), r.get("alpha_deg"), r.get("level"))
             if key not in seen:
                 seen.add(key)
