@@ -25,8 +25,9 @@ def template_files():
             if p.is_file() and p.name not in ("Allrun", "Allclean") and p.parent not in FRAGMENT_DIRS]
 
 
-FRAGMENT_DIRS = (WALL_MODELS_DIR, WALL_MODELS_DIR.parent / "particleTop")
-"""Fragments sceneDict includes (the particle walls, the particle top)."""
+FRAGMENT_DIRS = (WALL_MODELS_DIR, WALL_MODELS_DIR.parent / "particleTop",
+                 WALL_MODELS_DIR.parent / "particleOutlet")
+"""Fragments sceneDict includes (the particle walls, top and outlet)."""
 
 
 def wall_model_files():
@@ -45,9 +46,18 @@ def test_every_particle_top_defines_both_conditions():
         assert "particleTopU" in text and "particleTopAlpha" in text, name
 
 
+def test_every_particle_outlet_defines_its_condition():
+    from hopperfoam.scene import PARTICLE_OUTLETS
+
+    for name in PARTICLE_OUTLETS:
+        text = (WALL_MODELS_DIR.parent / "particleOutlet" / name).read_text()
+        assert "particleOutletU" in text, name
+
+
 def test_every_template_variable_is_defined_by_the_scene():
     defined = {name for name, _, _ in scene_entries(Scene())} | {
-        "particleWallU", "particleWallTheta", "particleTopU", "particleTopAlpha"}
+        "particleWallU", "particleWallTheta", "particleTopU", "particleTopAlpha",
+        "particleOutletU"}
     # OpenFOAM's own macros used in the template (none besides FOAM_CASE)
     used = set()
     for path in template_files() + fragment_files():

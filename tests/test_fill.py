@@ -61,3 +61,55 @@ def test_internal_field_is_replaced(tmp_path):
     fill.set_internal_field(path, np.array([0.1, 0.2]))
     text = path.read_text()
     assert "nonuniform List<scalar> 2\n(\n0.1\n0.2\n);" in text and "boundaryField" in text
+
+
+def _column(scene, h_m: float):
+    """A vertical column of cells of height h from the outlet up, each with the one
+    above as its upper neighbour."""
+    z = np.arange(-scene.geometry.tube_length_m + 0.5 * h_m, scene.geometry.fill_m + 3 * h_m, h_m)
+    centres = np.column_stack([np.zeros_like(z), np.zeros_like(z), z])
+    upper = np.append(np.arange(1, len(z)), -1)
+    return centres, upper
+
+
+@pytest.mark.parametrize("force", ["linearised", "consistent"])
+def test_discrete_fill_balances_the_scenes_face_force(force):
+    """Every face between two full cells carries the weight between their centres in
+    the force the solver forms: the linearised interp(p_f') dphi, or the drop of p_f."""
+    scene = Scene().with_overrides(geometry={"alpha_deg": 90},
+                                   numerics={"particle_pressure_force": force})
+    h = 2e-3
+    centres, upper = _column(scene, h)
+    phi = fill.discrete_balanced_phi(scene, centres, upper)
+    weight = (scene.material.rho_p_kg_m3 - fill.air_density_kg_m3(scene)) * fill.G_M_S2
+    lo, up = np.arange(len(phi) - 1), np.arange(1, len(phi))
+    bed = (phi[up] > scene.granular.phi_min) & (centres[lo, 2] > 0)  # the tube: empty
+    pf = fill.frictional_pressure_Pa
+    if force == "consistent":
+        force_Pa = pf(scene, phi[lo]) - pf(scene, phi[up])
+    else:
+        pp = fill.pressure_prime_Pa
+        force_Pa = 0.5 * (pp(scene, phi[lo]) + pp(scene, phi[up])) * (phi[lo] - phi[up])
+    carried = 0.5 * (phi[lo] + phi[up]) * weight * h
+    assert np.allclose(force_Pa[bed], carried[bed], rtol=1e-9, atol=1e-9)
+
+
+def test_the_two_balances_differ_where_p_f_is_curved():
+    base = Scene().with_overrides(geometry={"alpha_deg": 90})
+    centres, upper = _column(base, 4e-3)
+    lin = fill.discrete_balanced_phi(base, centres, upper)
+    con = fill.discrete_balanced_phi(
+        base.with_overrides(numerics={"particle_pressure_force": "consistent"}), centres, upper)
+    assert np.abs(lin - con).max() > 1e-3  # the surface rows: p_f from zero in one cell
+
+
+def test_shut_outlet_fills_the_tube():
+    scene = Scene().with_overrides(geometry={"alpha_deg": 90},
+                                   numerics={"particle_outlet": "shut"})
+    centres, upper = _column(scene, 2e-3)
+    phi = fill.discrete_balanced_phi(scene, centres, upper)
+    tube = centres[:, 2] < 0
+    assert tube.any() and np.all(phi[tube] > scene.granular.phi_min)
+    shape = shape_of(scene.geometry)
+    open_ = fill.fill_mass_kg(Scene().with_overrides(geometry={"alpha_deg": 90}), shape)
+    assert fill.fill_mass_kg(scene, shape) > open_

@@ -123,6 +123,8 @@ def scene_entries(scene: Scene, non_orthogonality_deg: float | None = None
         ("initialDeltaT", f"{num.initial_dt_s:g}", "first time step, s"),
         ("faceMomentum", "yes" if num.face_momentum else "no",
          "momentum at the faces (twoPhaseEulerFoam pUf)"),
+        ("particlePressureForce", num.particle_pressure_force,
+         "particle-pressure face force: linearised (v1912) or consistent (snGrad p_s)"),
         ("nOuter", f"{num.n_outer:d}", "PIMPLE outer correctors"),
         ("nCorr", f"{num.n_corr:d}", "PIMPLE pressure correctors"),
         ("nAlphaSubCycles", f"{num.n_alpha_subcycles:d}", "alpha sub-cycles"),
@@ -179,6 +181,9 @@ def scene_dict_text(scene: Scene, non_orthogonality_deg: float | None = None) ->
     lines.append(f"\n// the silo top for the particles ({scene.numerics.particle_top}): "
                  "particleTopU, particleTopAlpha")
     lines.append(f'#include "$FOAM_CASE/constant/particleTop/{scene.numerics.particle_top}"')
+    lines.append(f"\n// the outlet for the particles ({scene.numerics.particle_outlet}): "
+                 "particleOutletU")
+    lines.append(f'#include "$FOAM_CASE/constant/particleOutlet/{scene.numerics.particle_outlet}"')
     return "\n".join(lines) + "\n"
 
 
@@ -242,7 +247,8 @@ def write(scene: Scene, out: Path) -> mesh.MeshReport:
 
 
 SOLVER_ONLY = frozenset({"numerics." + n for n in (
-    "max_co", "max_alpha_co", "max_dt_s", "initial_dt_s", "face_momentum", "n_outer", "n_corr",
+    "max_co", "max_alpha_co", "max_dt_s", "initial_dt_s", "face_momentum",
+    "particle_pressure_force", "n_outer", "n_corr",
     "n_alpha_subcycles", "convection", "gradient", "sn_grad", "theta_tolerance",
     "theta_rel_tol")})
 """Numerics fields the mesh does not depend on; every other geometry and numerics

@@ -31,7 +31,13 @@ with the cell above it, from the surface down:
     (p_f'(phi_c) + p_f'(phi_u)) (phi_c - phi_u) = (phi_c + phi_u) (rho_p - rho_air) g dz,
 
 dz the distance of the two centres (faces taken midway).  Under air (phi_u = 0) this
-reduces to p_f'(phi_c) = (rho_p - rho_air) g dz.  The cell the free surface cuts
+reduces to p_f'(phi_c) = (rho_p - rho_air) g dz.  With the consistent force
+(numerics.particle_pressure_force, the face difference of p_f; issue 40) the balance is
+the exact one of the face:
+
+    p_f(phi_c) - p_f(phi_u) = (phi_c + phi_u) / 2 (rho_p - rho_air) g dz.
+
+The cell the free surface cuts
 holds phi_min times its share below the surface (its faces midway between the
 centres): no particle pressure, so it rests on the cell below and weighs what the
 fill above the orifice plane weighs; the cells below are in balance with it.  The cell centres and
@@ -134,7 +140,7 @@ def discrete_balanced_phi(scene: Scene, centres_m: np.ndarray, upper: np.ndarray
     z = centres_m[:, 2]
     z_f = scene.geometry.fill_m
     weight = (scene.material.rho_p_kg_m3 - air_density_kg_m3(scene)) * G_M_S2
-    share = surface_share(z, upper, z_f)
+    share = surface_share(z, upper, z_f, fill_bottom_m(scene))
     phi = np.where(share < 1.0, share * scene.granular.phi_min, 0.0)
     done = share < 1.0
     hi_bound = scene.granular.phi_max + 0.2
@@ -148,13 +154,11 @@ def discrete_balanced_phi(scene: Scene, centres_m: np.ndarray, upper: np.ndarray
         phi_u = np.where(up >= 0, phi[np.maximum(up, 0)], 0.0)
         dz = np.where(up >= 0, z[np.maximum(up, 0)] - z[cells],
                       2.0 * (z_f - z[cells]))  # no cell above: the top boundary
-        pp_u = pressure_prime_Pa(scene, phi_u)
         lo = np.maximum(phi_u, scene.granular.phi_min)
         hi = np.full_like(lo, hi_bound)
-        for _ in range(80):  # bisection of the face balance, residual rising in phi_c
+        for _ in range(80):  # bisection of the face balance: negative at lo, convex in phi_c
             mid = 0.5 * (lo + hi)
-            residual = ((pressure_prime_Pa(scene, mid) + pp_u) * (mid - phi_u)
-                        - (mid + phi_u) * weight * dz)
+            residual = face_residual_Pa(scene, mid, phi_u, weight * dz)
             above = residual > 0
             hi = np.where(above, mid, hi)
             lo = np.where(above, lo, mid)
@@ -163,9 +167,29 @@ def discrete_balanced_phi(scene: Scene, centres_m: np.ndarray, upper: np.ndarray
     return phi
 
 
-def surface_share(z_m: np.ndarray, upper: np.ndarray, z_fill_m: float) -> np.ndarray:
-    """Each cell's share of its height between the orifice plane and the fill height,
-    its faces taken midway between its centre and its upper and lower neighbours'."""
+def face_residual_Pa(scene: Scene, phi_c, phi_u, weight_dz_Pa) -> np.ndarray:
+    """The particle-pressure force on the face between a cell (phi_c) and the one above
+    it (phi_u) less the weight it carries, weight_dz_Pa = (rho_p - rho_air) g dz, in the
+    scene's form of the force: twice the linearised one's (module text), or the
+    consistent one's."""
+    if scene.numerics.particle_pressure_force == "consistent":
+        return (frictional_pressure_Pa(scene, phi_c) - frictional_pressure_Pa(scene, phi_u)
+                - 0.5 * (phi_c + phi_u) * weight_dz_Pa)
+    return ((pressure_prime_Pa(scene, phi_c) + pressure_prime_Pa(scene, phi_u)) * (phi_c - phi_u)
+            - (phi_c + phi_u) * weight_dz_Pa)
+
+
+def fill_bottom_m(scene: Scene) -> float:
+    """Where the fill starts: the orifice plane, or with the outlet shut the outlet
+    (the bed fills the free-fall tube)."""
+    return -scene.geometry.tube_length_m if scene.numerics.particle_outlet == "shut" else 0.0
+
+
+def surface_share(z_m: np.ndarray, upper: np.ndarray, z_fill_m: float,
+                  z_bottom_m: float = 0.0) -> np.ndarray:
+    """Each cell's share of its height between the fill's bottom (the orifice plane)
+    and the fill height, its faces taken midway between its centre and its upper and
+    lower neighbours'."""
     z = np.asarray(z_m, float)
     n = len(z)
     lower = np.full(n, -1)
@@ -179,7 +203,7 @@ def surface_share(z_m: np.ndarray, upper: np.ndarray, z_fill_m: float) -> np.nda
     with np.errstate(invalid="ignore"):
         share = np.clip((z_fill_m - bottom) / (top - bottom), 0.0, 1.0)
     share = np.where(np.isnan(share), (z <= z_fill_m).astype(float), share)  # no neighbours
-    return np.where(z >= 0.0, share, 0.0)
+    return np.where(z >= z_bottom_m, share, 0.0)
 
 
 def fill_phi(scene: Scene, z_m) -> np.ndarray:
@@ -187,13 +211,13 @@ def fill_phi(scene: Scene, z_m) -> np.ndarray:
     z = np.asarray(z_m, float)
     if scene.run.fill == "balanced":
         return balanced_phi(scene, z)
-    inside = (z >= 0.0) & (z <= scene.geometry.fill_m)
+    inside = (z >= 0.0) & (z <= scene.geometry.fill_m)  # setFields: not the tube
     return np.where(inside, scene.granular.phi_0, 0.0)
 
 
 def fill_mass_kg(scene: Scene, shape: HopperShape, n: int = 20001) -> float:
     """The fill's mass, whole hopper: rho_p integral phi(z) A(z) dz (A the shape's section)."""
-    z = np.linspace(0.0, scene.geometry.fill_m, n)
+    z = np.linspace(fill_bottom_m(scene), scene.geometry.fill_m, n)
     area = shape.cross_section_m2(z)
     integrand = fill_phi(scene, z) * area
     return float(scene.material.rho_p_kg_m3 * np.sum(0.5 * (integrand[1:] + integrand[:-1])

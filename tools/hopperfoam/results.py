@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import fill, outlet, records, series, uncertainty
+from . import face_force, fill, outlet, records, series, uncertainty
 from .analysis import batch_means, cumulative, solids_balance, stop_window
 from .cap import case_cap_stats
 from .case import refuse_edits
@@ -162,6 +162,8 @@ def analyze(case: Path) -> dict:
         results["viscosity_cap"] = case_cap_stats(case, scene.granular.max_nut_m2_s)
     except (FileNotFoundError, ValueError) as err:  # nothing written after t = 0
         results["viscosity_cap"] = {"error": str(err)}
+    if face_force.written_times(case):  # run.write_closures in the project's build
+        results["face_force"] = face_force.case_face_force(case).to_dict()
     old = case / RESULTS_JSON
     try:
         merged = read_json(old, "this analysis writes it anew") if old.exists() else {}

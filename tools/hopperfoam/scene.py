@@ -603,6 +603,11 @@ DRAG_MODELS = {"none", "GidaspowErgunWenYu", "SyamlalOBrien", "WenYu", "Ergun"}
 
 MESHERS = ("structured", "quads")
 PARTICLE_TOPS = ("lid", "open")
+PARTICLE_OUTLETS = ("open", "shut")
+PARTICLE_PRESSURE_FORCES = ("linearised", "consistent")
+"""numerics.particle_pressure_force: the particle phase's face force from its pressure,
+as v1912 forms it (interp(pPrime) snGrad(alpha)) or as the face difference of p_s
+(tools/native/particlePressure, issue 40)."""
 """The particle phase at the silo top (cases/silo/constant/particleTop/<name>)."""
 
 GRADIENT_SCHEMES: dict[str, str] = {"leastSquares": "leastSquares", "Gauss": "Gauss linear"}
@@ -677,6 +682,10 @@ class Numerics:
     crash twice on a negative particle temperature and lose 0.12 % of its solid
     through the alpha equation's compressibility sources (issue 26,
     validation/model/start_state.md)."""
+    particle_outlet: str = "open"
+    """The outlet for the particle phase, one of PARTICLE_OUTLETS: 'open' (the
+    discharge) or 'shut' (a closed silo whose balanced fill takes the free-fall tube too: the
+    bed at rest of the code verification, issue 40; validation/bed_at_rest.py)."""
     mesh_3d: bool = False
     """Full 3D mesh instead of the wedge: the quad profile outside a core radius 0.55 R
     revolved in four quarters, around a core paved with quads of the level's size (no
@@ -701,6 +710,12 @@ class Numerics:
     (FACE_MOMENTUM_OF_SHAPE: faceMomentum for the cone, the cell-centred momentum for
     the plane wedge and the pyramid), which the Scene writes in: a Scene always holds
     the formulation it runs."""
+    particle_pressure_force: str = "linearised"
+    """The particle-pressure face force, one of PARTICLE_PRESSURE_FORCES: 'linearised'
+    (v1912's interp(dp_s/dphi) snGrad(phi), several times the pressure drop on faces
+    where p_f falls to zero within a cell) or 'consistent' (snGrad(p_s), the implicit
+    Laplacian of the phi equation kept as a deferred correction).  Issue 40,
+    validation/convergence/face_force.md."""
     n_outer: int = 2
     """PIMPLE outer correctors.  2, not 3: 38 % less CPU per cell-step with W within its
     error at 90 and 30 deg; 1 moves W by 4 % (validation/archive/profile.md)."""
@@ -751,6 +766,9 @@ class Numerics:
         if self.particle_top not in PARTICLE_TOPS:
             raise SceneError(f"particle_top = {self.particle_top!r}: choose one of "
                              f"{', '.join(PARTICLE_TOPS)}")
+        if self.particle_outlet not in PARTICLE_OUTLETS:
+            raise SceneError(f"particle_outlet = {self.particle_outlet!r}: choose one of "
+                             f"{', '.join(PARTICLE_OUTLETS)}")
         if self.mesher not in MESHERS:
             raise SceneError(f"mesher = {self.mesher!r}: choose one of {', '.join(MESHERS)}")
         if not 1.0 < self.growth <= 1.3:
@@ -765,6 +783,9 @@ class Numerics:
         if not isinstance(self.face_momentum, (bool, type(None))):
             raise SceneError(f"face_momentum = {self.face_momentum!r}: must be true, false or "
                              "null (the hopper shape's own)")
+        if self.particle_pressure_force not in PARTICLE_PRESSURE_FORCES:
+            raise SceneError(f"particle_pressure_force = {self.particle_pressure_force!r}: "
+                             f"choose one of {', '.join(PARTICLE_PRESSURE_FORCES)}")
         for name in ("n_outer", "n_corr", "n_alpha_subcycles"):
             v = getattr(self, name)
             if not (isinstance(v, int) and v >= 1):

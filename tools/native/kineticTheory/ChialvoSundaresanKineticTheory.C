@@ -526,6 +526,27 @@ Foam::tmp<Foam::volScalarField> ChialvoSundaresanKineticTheory::pPrime() const
 }
 
 
+Foam::tmp<Foam::volScalarField> ChialvoSundaresanKineticTheory::particlePressure() const
+{
+    // the same kinetic (normal restitution e) and frictional parts as pPrime,
+    // undifferentiated; the patches from their own alpha and Theta
+    const volScalarField& rho = phase_.rho();
+    return volScalarField::New
+    (
+        IOobject::groupName("ps", phase_.name()),
+        Theta_
+       *granularPressureModel_->granularPressureCoeff
+        (
+            alpha_,
+            radialModel_->g0(alpha_, alphaMinFriction_, alphaMax_),
+            rho,
+            e_
+        )
+      + frictionalStressModel_->frictionalPressure(phase_, alphaMinFriction_, alphaMax_)
+    );
+}
+
+
 Foam::tmp<Foam::surfaceScalarField> ChialvoSundaresanKineticTheory::pPrimef() const
 {
     return fvc::interpolate(pPrime());

@@ -138,6 +138,7 @@
 #include "radialModel.H"
 #include "granularPressureModel.H"
 #include "frictionalStressModel.H"
+#include "particlePressureSource.H"
 
 namespace Foam
 {
@@ -157,7 +158,8 @@ class ChialvoSundaresanKineticTheory
     public eddyViscosity
     <
         RASModel<EddyDiffusivity<phaseCompressibleTurbulenceModel>>
-    >
+    >,
+    public hopperfoam::particlePressureSource
 {
     const phaseModel& phase_;
 
@@ -308,6 +310,13 @@ public:
     virtual tmp<volSymmTensorField> R() const;
     virtual tmp<volScalarField> pPrime() const;
     virtual tmp<surfaceScalarField> pPrimef() const;
+    //- p_s = PsCoeff(alpha) Theta + p_f(alpha), the pressure pPrime
+    //  differentiates (the consistent face force, particlePressureForce.H)
+    virtual tmp<volScalarField> particlePressure() const;
+    virtual bool writesDiagnostics() const
+    {
+        return writeDiagnostics_;
+    }
     virtual tmp<volSymmTensorField> devRhoReff() const;
     virtual tmp<fvVectorMatrix> divDevRhoReff(volVectorField& U) const;
     virtual void correct();
