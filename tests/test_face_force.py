@@ -4,8 +4,8 @@
 
 import numpy as np
 import pytest
-
 from conftest import needs_openfoam
+
 from hopperfoam import face_force
 from hopperfoam.scene import Scene, SceneError
 

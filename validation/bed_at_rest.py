@@ -11,6 +11,9 @@ profile; the start is the discrete balance of the chosen face force, whose
 difference from it falls with h).  Per force and level, at the last time:
 
     max_speed_m_s     largest |U.particles| where phi >= 0.01
+    max_speed_bed_m_s the same where phi >= phi_min (where p_f carries the grains: the
+                      bed without the cell the surface cuts, which holds phi_min times
+                      its share below the surface)
     surface_drift_m   the free surface's move on the cell column at the axis
                       (the height where phi crosses phi_min / 2)
     phi_err_max       largest |phi - phi_exact| below the top two cell rows
@@ -44,7 +47,8 @@ from hopperfoam.series import read_field
 HERE = Path(__file__).resolve().parent
 OUT = HERE / "convergence" / "bed_at_rest"
 FIELDS = ["force", "alpha_deg", "level", "h_d", "cells", "t_s", "max_speed_m_s",
-          "max_speed_at", "surface_drift_m", "phi_err_max", "phi_err_at", "phi_change_max",
+          "max_speed_at", "max_speed_bed_m_s", "surface_drift_m", "phi_err_max", "phi_err_at",
+          "phi_change_max",
           "cpu_s", "status"]
 SETS = ("numerics.particle_outlet=shut", "granular.wall_friction_angle_deg=0",
         "granular.specularity=0", "run.end_time_s=1", "run.stop_when_steady=false",
@@ -94,7 +98,7 @@ def surface_height_m(z_m: np.ndarray, phi: np.ndarray, phi_half: float) -> float
 
 def measure(case: Path) -> dict:
     scene = read_scene(case)
-    times = [t for t in time_dirs(case) if float(t) > 0]
+    times = [t.name for t in time_dirs(case) if float(t.name) > 0]
     if not times:
         return {"status": "no time written"}
     last = times[-1]
@@ -126,6 +130,7 @@ def measure(case: Path) -> dict:
     return {
         "cells": n, "t_s": float(last), "max_speed_m_s": float(speed[i_u]),
         "max_speed_at": f"r {1e3 * r(i_u):.1f} mm, z {1e3 * z[i_u]:.1f} mm, phi {phi[i_u]:.3f}",
+        "max_speed_bed_m_s": float(speed[phi >= scene.granular.phi_min].max()),
         "surface_drift_m": surface_height_m(z[column], phi[column], half)
         - surface_height_m(z[column], phi0[column], half),
         "phi_err_max": float(err[i_e]),
@@ -165,18 +170,21 @@ def write(rows: list[dict], command: str) -> None:
         "The balanced fill in the default hopper, outlet shut for the particles (the fill "
         "takes the free-fall tube), frictionless specular walls, run 1 s.  Exact answer: U = 0, "
         "the surface where it was, phi(z) of dp_f/dz = -(rho_p - rho_air) phi g with the "
-        "model's own p_f.  Largest speed where phi >= 0.01; surface on the axis column, where "
+        "model's own p_f.  Largest speed where phi >= 0.01, and in the bed (phi >= phi_min, "
+        "without the cell row the surface cuts); surface on the axis column, where "
         "phi crosses phi_min/2; phi error against the continuum profile below the top two "
         "rows; phi change: the largest |phi(t) - phi(0)| anywhere.", "",
         "| force | alpha | level | h (d) | cells | t (s) | max speed (m/s) | where | "
+        "in the bed, phi >= phi_min (m/s) | "
         "surface drift (mm) | phi error | where | phi change | CPU (s) | status |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r['force']} | {r['alpha_deg']:g} | {r['level']} | {r['h_d']:.3g} | "
             f"{r.get('cells', '-')} | {fmt(r.get('t_s'), '.3g')} | "
             f"{fmt(r.get('max_speed_m_s'), '.2e')} | {r.get('max_speed_at', '-')} | "
+            f"{fmt(r.get('max_speed_bed_m_s'), '.2e')} | "
             f"{fmt(1e3 * r['surface_drift_m'] if 'surface_drift_m' in r else None, '.3f')} | "
             f"{fmt(r.get('phi_err_max'), '.2e')} | {r.get('phi_err_at', '-')} | "
             f"{fmt(r.get('phi_change_max'), '.2e')} | {fmt(r.get('cpu_s'), '.0f')} | "
@@ -198,7 +206,8 @@ def main() -> None:
         todo = [(f, a, lv) for f in args.forces for a in args.alphas for lv in args.levels]
         with ThreadPoolExecutor(max(1, args.jobs)) as pool:
             list(pool.map(lambda c: run_one(work, *c), todo))
-    command = "python " + " ".join(["validation/bed_at_rest.py", *sys.argv[1:]])
+    command = " ".join([".venv/bin/python validation/bed_at_rest.py",
+                        *(a for a in sys.argv[1:] if a != "--report-only")])
     write(rows_of(work, args.forces, args.alphas, args.levels), command)
     print(OUT.with_suffix(".md").read_text())
 

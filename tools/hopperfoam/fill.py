@@ -93,13 +93,13 @@ def depth_table(scene: Scene, n: int = 4001) -> tuple[np.ndarray, np.ndarray]:
 
 
 def balanced_phi(scene: Scene, z_m) -> np.ndarray:
-    """phi at heights z of the balanced fill (0 below the orifice plane and above
-    the surface)."""
+    """phi at heights z of the balanced fill (0 below its bottom, fill_bottom_m, and
+    above the surface)."""
     z = np.asarray(z_m, float)
     z_f = scene.geometry.fill_m
     phi_t, depth_t = depth_table(scene)
     phi = np.interp(z_f - z, depth_t, phi_t)
-    return np.where((z >= 0.0) & (z <= z_f), phi, 0.0)
+    return np.where((z >= fill_bottom_m(scene)) & (z <= z_f), phi, 0.0)
 
 
 def pressure_prime_Pa(scene: Scene, phi):
