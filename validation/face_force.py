@@ -18,18 +18,26 @@ import argparse
 import csv
 import json
 import math
+import re
 import sys
 from pathlib import Path
 
 from hopperfoam.folder import read_scene
-from hopperfoam.layout import RESULTS_JSON
+from hopperfoam.layout import CONSTANT_DIR, RESULTS_JSON, SCENE_DICT
 from hopperfoam.scene import LEVELS
 
 HERE = Path(__file__).resolve().parent
 OUT = HERE / "convergence" / "face_force"
-FIELDS = ["force", "alpha_deg", "level", "h_d", "W_g_s", "W_err_g_s", "time_s", "faces",
+FIELDS = ["force", "alpha_deg", "level", "h_d", "sn_grad", "W_g_s", "W_err_g_s", "time_s", "faces",
           "rel_sum", "worst_ratio", "worst_force_Pa", "worst_drop_Pa", "worst_phi",
           "worst_ps_Pa", "worst_r_mm", "worst_z_mm", "case"]
+
+
+def sn_grad_of(case: Path) -> str:
+    """The case's face-normal gradient scheme, as its sceneDict wrote it."""
+    found = re.search(r"^snGradScheme\s+(\w+);", (case / CONSTANT_DIR / SCENE_DICT).read_text(),
+                      re.M)
+    return found.group(1) if found else "?"
 
 
 def rows_of(works: list[Path]) -> list[dict]:
@@ -42,6 +50,7 @@ def rows_of(works: list[Path]) -> list[dict]:
                 continue
             rows.append({
                 "force": read_scene(path.parent).numerics.particle_pressure_force,
+                "sn_grad": sn_grad_of(path.parent),
                 "alpha_deg": r["alpha_deg"], "level": r["level"], "h_d": LEVELS[r["level"]],
                 "W_g_s": r.get("W_g_s", math.nan), "W_err_g_s": r.get("W_err_g_s", math.nan),
                 "time_s": float(f["time"]), "faces": f["faces"], "rel_sum": f["rel_sum"],
@@ -66,14 +75,19 @@ def write(rows: list[dict], command: str) -> None:
         "F_f delta_f (the force per unit volume the solver applies times the face's "
         "delta) against dp_s = p_s,N - p_s,P.  rel_sum = sum |F delta - dp_s| / sum "
         "|dp_s|; the worst face is the one of the largest |F delta - dp_s| (phi and p_s "
-        "of its lower- and its higher-pressure cell).", "",
-        "| force | alpha | level | h (d) | W (g/s) | t (s) | faces | rel_sum | worst: "
+        "of its lower- and its higher-pressure cell).  Where the case's face-normal "
+        "gradients are `corrected` (the cone's non-orthogonal mesh) the consistent force "
+        "carries the non-orthogonal correction, so its F delta differs from the two-point "
+        "drop by that correction; on the flat silo's orthogonal mesh (`uncorrected`) it is "
+        "the drop itself.", "",
+        "| force | alpha | level | h (d) | snGrad | W (g/s) | t (s) | faces | rel_sum | worst: "
         "F delta / dp_s | F delta (Pa) | dp_s (Pa) | phi | p_s (Pa) | r, z (mm) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r['force']} | {r['alpha_deg']:g} | {r['level']} | {r['h_d']:.3g} | "
+            f"{r['sn_grad']} | "
             f"{r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | {r['time_s']:g} | {r['faces']} | "
             f"{100 * r['rel_sum']:.3g} % | {r['worst_ratio']:.3g} | {r['worst_force_Pa']:.1f} | "
             f"{r['worst_drop_Pa']:.1f} | {r['worst_phi']} | {r['worst_ps_Pa']} | "
