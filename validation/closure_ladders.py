@@ -22,15 +22,22 @@ from hopperfoam.scene import LEVELS
 
 HERE = Path(__file__).resolve().parent
 LADDERS = {
-    "algebraic Theta (the default)": "grid_convergence.csv",
-    "transported Theta": "grid_transport.csv",
-    "transported Theta + Srivastava-Sundaresan (b)": "grid_transport_SS.csv",
-    "nonlocal fluidity, A = 0.48 (a)": "grid_ngf.csv",
-    "Barker-Gray mu(I) below I_N (c)": "grid_bg.csv",
-    "diagnostic: frictionless, specular walls": "grid_smoothwall.csv",
-    "diagnostic: cell-centred momentum (no faceMomentum)": "grid_cellmom.csv",
+    "algebraic Theta (the default)": ("grid_convergence.csv", "linearised", "faceMomentum"),
+    "transported Theta": ("grid_transport.csv", "linearised", "faceMomentum"),
+    "transported Theta + Srivastava-Sundaresan (b)": ("grid_transport_SS.csv", "linearised",
+                                                      "faceMomentum"),
+    "nonlocal fluidity, A = 0.48 (a)": ("grid_ngf.csv", "linearised", "faceMomentum"),
+    "Barker-Gray mu(I) below I_N (c)": ("grid_bg.csv", "linearised", "faceMomentum"),
+    "diagnostic: frictionless, specular walls": ("grid_smoothwall.csv", "linearised",
+                                                 "faceMomentum"),
+    "diagnostic: cell-centred momentum (no faceMomentum)": ("grid_cellmom.csv", "linearised",
+                                                            "cell-centred"),
+    "algebraic Theta, consistent force (issue 40)": ("grid_consistent.csv", "consistent",
+                                                     "faceMomentum"),
 }
-"""Closure (or diagnostic) -> its ladder's CSV in validation/convergence/."""
+"""Closure (or diagnostic) -> its ladder's CSV in validation/convergence/, the
+particle-pressure face force (numerics.particle_pressure_force) and the momentum
+formulation it ran with."""
 
 
 def read(path: Path) -> list[dict]:
@@ -57,14 +64,16 @@ def main() -> int:
              "g/s with the statistical error; the finest triplet's e21/e32 (monotone "
              "convergence needs 0 < e21/e32 < 1), observed order p and GCI_fine (Celik et al. "
              "2008, Fs = 1.25).", "",
-             "| closure | alpha | " + " | ".join(f"{lv} ({LEVELS[lv]:.2g} d)" for lv in levels)
+             "| closure | force | formulation | alpha | "
+             + " | ".join(f"{lv} ({LEVELS[lv]:.2g} d)" for lv in levels)
              + " | finest e21/e32 | verdict | p | GCI_fine |",
-             "|---|---|" + "---|" * len(levels) + "---|---|---|---|"]
+             "|---|---|---|---|" + "---|" * len(levels) + "---|---|---|---|"]
     curves = []
-    for name, fname in LADDERS.items():
+    for name, (fname, force, formulation) in LADDERS.items():
         path = HERE / "convergence" / fname
         if not path.exists():
-            lines.append(f"| {name} | not run ({fname} missing) |" + " |" * (len(levels) + 4))
+            lines.append(f"| {name} | {force} | {formulation} | not run ({fname} missing) |"
+                         + " |" * (len(levels) + 4))
             continue
         rows = read(path)
         for a in sorted({r["alpha_deg"] for r in rows}):
@@ -76,7 +85,8 @@ def main() -> int:
                     f"{t.ratio:+.2f} | {t.verdict} | "
                     + (f"{t.order:.2f} | {100 * t.gci_fine:.1f} % |" if t.verdict == "converging"
                        else "- | - |"))
-            lines.append(f"| {name} | {a:g} | " + " | ".join(cells) + f" | {tail}")
+            lines.append(f"| {name} | {force} | {formulation} | {a:g} | " + " | ".join(cells)
+                         + f" | {tail}")
             curves.append((name, a, [(r["h_d"], r["W_g_s"]) for r in mine]))
     out = HERE / "convergence" / "closure_ladders.md"
     out.write_text("\n".join(lines) + "\n")
