@@ -34,7 +34,11 @@ move across the layer (v up to 4e-3 m/s) and it decelerates onto the creeping
 branch of the capped viscosity (nu = maxNut at low shear: a second steady
 solution of the capped equations, u_s ~ 1e-3 m/s), at 2, 1 and 0.5 d alike.  With
 the default e_n = 0.97 the steady equations have a collisional branch beside the
-dense one (phi 0.53, u_s 1.5 m/s against 0.2).  Next: a steeper plane away from
+dense one (phi 0.53, u_s 1.5 m/s against 0.2).  Measured on 20 cells after 0.4 s:
+u_s 0.081 m/s against 0.208; phi evened out over the three rows at the plane
+(0.5728/0.5724/0.5719 to 0.5723) and the two under the lid (0.5519/0.5437 to
+0.5515), where the boundary faces carry no drop of p_s (alpha zero-gradient), with
+v up to -4e-3 m/s there and below 3e-6 m/s between.  Next: a steeper plane away from
 the creeping branch's reach, the start's Theta and phi from the discrete balance,
 and the lid's particle condition checked against the traction-free surface.
 """
