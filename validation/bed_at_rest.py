@@ -22,7 +22,8 @@ difference from it falls with h).  Per force and level, at the last time:
 Writes validation/convergence/bed_at_rest.{csv,md}.
 
     .venv/bin/python validation/bed_at_rest.py [--alpha 30] [--levels coarse medium fine]
-        [--forces linearised consistent] [-j 2] [--work runs/bed_at_rest] [--report-only]
+        [--forces linearised consistent] [--formulations faceMomentum cell-centred] [-j 2]
+        [--work runs/bed_at_rest] [--report-only]
 """
 
 from __future__ import annotations
@@ -46,7 +47,7 @@ from hopperfoam.series import read_field
 
 HERE = Path(__file__).resolve().parent
 OUT = HERE / "convergence" / "bed_at_rest"
-FIELDS = ["force", "alpha_deg", "level", "h_d", "cells", "t_s", "max_speed_m_s",
+FIELDS = ["force", "formulation", "alpha_deg", "level", "h_d", "cells", "t_s", "max_speed_m_s",
           "max_speed_at", "max_speed_bed_m_s", "surface_drift_m", "phi_err_max", "phi_err_at",
           "phi_change_max",
           "cpu_s", "status"]
@@ -57,16 +58,21 @@ PARTICLE_CELLS_PHI = 0.01
 HOPPERFOAM = Path(sys.executable).with_name("hopperfoam")
 
 
-def name(force: str, alpha: float, level: str) -> str:
-    return f"{force}_alpha{alpha:g}_{level}"
+FORMULATIONS = {"faceMomentum": "true", "cell-centred": "false"}
+"""numerics.face_momentum of each momentum formulation."""
 
 
-def run_one(work: Path, force: str, alpha: float, level: str) -> None:
-    case = work / name(force, alpha, level)
+def name(force: str, alpha: float, level: str, formulation: str = "faceMomentum") -> str:
+    return f"{force}_alpha{alpha:g}_{level}" + ("" if formulation == "faceMomentum" else "_cellmom")
+
+
+def run_one(work: Path, force: str, alpha: float, level: str, formulation: str) -> None:
+    case = work / name(force, alpha, level, formulation)
     if (case / "run.json").exists() and json.loads((case / "run.json").read_text()).get(
-            "status") == "finished":
+            "status") not in ("failed", "interrupted"):  # a finished run is kept
         return
-    sets = [*SETS, f"numerics.particle_pressure_force={force}"]
+    sets = [*SETS, f"numerics.particle_pressure_force={force}",
+            f"numerics.face_momentum={FORMULATIONS[formulation]}"]
     args = [str(HOPPERFOAM), "case", "--alpha", f"{alpha:g}", "--level", level,
             "--out", str(case), "--force"] + [a for s in sets for a in ("--set", s)]
     log = case.with_name(case.name + ".log")
@@ -142,17 +148,21 @@ def measure(case: Path) -> dict:
     }
 
 
-def rows_of(work: Path, forces, alphas, levels) -> list[dict]:
+def rows_of(work: Path, forces, alphas, levels, formulations) -> list[dict]:
     rows = []
-    for force in forces:
-        for a in alphas:
-            for lv in levels:
-                case = work / name(force, a, lv)
-                row = {"force": force, "alpha_deg": a, "level": lv, "h_d": LEVELS[lv]}
-                row.update(measure(case) if (case / "run.json").exists() else
-                           {"status": "not run"})
-                rows.append(row)
+    for form in formulations:
+        for force in forces:
+            for a in alphas:
+                for lv in levels:
+                    rows.append(row_of(work, force, a, lv, form))
     return rows
+
+
+def row_of(work: Path, force: str, a: float, lv: str, form: str) -> dict:
+    case = work / name(force, a, lv, form)
+    row = {"force": force, "formulation": form, "alpha_deg": a, "level": lv, "h_d": LEVELS[lv]}
+    row.update(measure(case) if (case / "run.json").exists() else {"status": "not run"})
+    return row
 
 
 def fmt(v, spec: str) -> str:
@@ -174,14 +184,15 @@ def write(rows: list[dict], command: str) -> None:
         "without the cell row the surface cuts); surface on the axis column, where "
         "phi crosses phi_min/2; phi error against the continuum profile below the top two "
         "rows; phi change: the largest |phi(t) - phi(0)| anywhere.", "",
-        "| force | alpha | level | h (d) | cells | t (s) | max speed (m/s) | where | "
+        "| force | formulation | alpha | level | h (d) | cells | t (s) | max speed (m/s) | where | "
         "in the bed, phi >= phi_min (m/s) | "
         "surface drift (mm) | phi error | where | phi change | CPU (s) | status |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
-            f"| {r['force']} | {r['alpha_deg']:g} | {r['level']} | {r['h_d']:.3g} | "
+            f"| {r['force']} | {r['formulation']} | {r['alpha_deg']:g} | {r['level']} | "
+            f"{r['h_d']:.3g} | "
             f"{r.get('cells', '-')} | {fmt(r.get('t_s'), '.3g')} | "
             f"{fmt(r.get('max_speed_m_s'), '.2e')} | {r.get('max_speed_at', '-')} | "
             f"{fmt(r.get('max_speed_bed_m_s'), '.2e')} | "
@@ -199,16 +210,19 @@ def main() -> None:
                     choices=list(LEVELS))
     ap.add_argument("--forces", nargs="+", default=["linearised", "consistent"],
                     choices=["linearised", "consistent"])
+    ap.add_argument("--formulations", nargs="+", default=["faceMomentum"],
+                    choices=list(FORMULATIONS))
     args = ap.parse_args()
     work = args.work.resolve()
     work.mkdir(parents=True, exist_ok=True)
     if not args.report_only:
-        todo = [(f, a, lv) for f in args.forces for a in args.alphas for lv in args.levels]
+        todo = [(f, a, lv, fo) for fo in args.formulations for f in args.forces
+                for a in args.alphas for lv in args.levels]
         with ThreadPoolExecutor(max(1, args.jobs)) as pool:
             list(pool.map(lambda c: run_one(work, *c), todo))
     command = " ".join([".venv/bin/python validation/bed_at_rest.py",
                         *(a for a in sys.argv[1:] if a != "--report-only")])
-    write(rows_of(work, args.forces, args.alphas, args.levels), command)
+    write(rows_of(work, args.forces, args.alphas, args.levels, args.formulations), command)
     print(OUT.with_suffix(".md").read_text())
 
 

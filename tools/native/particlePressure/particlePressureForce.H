@@ -14,7 +14,8 @@
   and calls correctParticlePressureForce right after.  With the consistent
   form the linearised particle-pressure part is replaced by
 
-      pU:  interpolate(rAU) snGrad(p_s) |Sf|        pUf: snGrad(p_s) |Sf|
+      pU:  interpolate(alpha rAU)/interpolate(alpha) snGrad(p_s) |Sf|
+      pUf: snGrad(p_s) |Sf|
 
   (the turbulent dispersion D, the lift and wall-lubrication parts stay).  At
   a write time of a model that writes its closures, the face force per unit
@@ -77,7 +78,15 @@ inline void correctParticlePressureForce
     tmp<surfaceScalarField> tlin;
     if (rAU)
     {
-        tw = fvc::interpolate(*rAU);
+        // the face's 1/A as the solver weights the phase's other face forces
+        // (pressure, buoyancy: interpolate(max(alpha, residualAlpha) rAU), per
+        // unit face alpha), so that p_s balances them face by face: across a
+        // free surface the dense cell's 1/A.  The linear interpolate of 1/A
+        // gave the empty cell's, thousands of times the bed's (every
+        // cell-centred run diverged within 1e-4 s); the reciprocal of the
+        // interpolate of A left a bed at rest moving at 1e-3 to 1e-2 m/s
+        const volScalarField alphaBounded(max(phase, phase.residualAlpha()));
+        tw = fvc::interpolate(alphaBounded*(*rAU))/fvc::interpolate(alphaBounded);
         tlin = fvc::interpolate((*rAU)*pPrime);
     }
     else
