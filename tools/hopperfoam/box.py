@@ -84,6 +84,21 @@ def _set_internal(path: Path, values: np.ndarray) -> None:
     path.write_text(new)
 
 
+def column_case(scene: Scene, out: Path, template: Path, dict_name: str, dict_text: str
+                ) -> None:
+    """A one-column case in ``out``: the silo template's constant/ and fvSchemes,
+    fvSolution under ``template``'s own files, the scene's sceneDict and scene.json,
+    and constant/<dict_name> (the column's sizes) that its dictionaries include."""
+    shutil.copytree(CASE_TEMPLATE / CONSTANT_DIR, out / CONSTANT_DIR)
+    (out / SYSTEM_DIR).mkdir()
+    for name in ("fvSchemes", "fvSolution"):
+        shutil.copy(CASE_TEMPLATE / SYSTEM_DIR / name, out / SYSTEM_DIR / name)
+    shutil.copytree(template, out, dirs_exist_ok=True)
+    (out / CONSTANT_DIR / SCENE_DICT).write_text(scene_dict_text(scene))
+    (out / CONSTANT_DIR / dict_name).write_text(dict_text)
+    (out / SCENE_JSON).write_text(json.dumps(scene.to_dict(), indent=2) + "\n")
+
+
 def write(scene: Scene, out: Path, phis: np.ndarray | None = None,
           gamma_dot_1_s: float = 10.0, steps: int = 1, dt_s: float = DT_S) -> Box:
     """The box case for ``scene`` in ``out`` (must not exist), meshed and initialised;
@@ -109,16 +124,9 @@ def write(scene: Scene, out: Path, phis: np.ndarray | None = None,
     values, centre = cell_values(phis)
     n = len(values)
     try:
-        shutil.copytree(CASE_TEMPLATE / CONSTANT_DIR, out / CONSTANT_DIR)
-        (out / SYSTEM_DIR).mkdir()
-        for name in ("fvSchemes", "fvSolution"):
-            shutil.copy(CASE_TEMPLATE / SYSTEM_DIR / name, out / SYSTEM_DIR / name)
-        shutil.copytree(BOX_TEMPLATE, out, dirs_exist_ok=True)
-        (out / CONSTANT_DIR / SCENE_DICT).write_text(scene_dict_text(scene))
-        (out / CONSTANT_DIR / "boxDict").write_text(
-            f"nCells {n};\nh {CELL_M:g};\nlength {n * CELL_M:.12g};\ndeltaT {dt_s:g};\n"
-            f"endTime {steps * dt_s:.12g};\nsteps {steps};\n")
-        (out / SCENE_JSON).write_text(json.dumps(scene.to_dict(), indent=2) + "\n")
+        column_case(scene, out, BOX_TEMPLATE, "boxDict",
+                    f"nCells {n};\nh {CELL_M:g};\nlength {n * CELL_M:.12g};\ndeltaT {dt_s:g};\n"
+                    f"endTime {steps * dt_s:.12g};\nsteps {steps};\n")
         # closed periodic box: the pressure needs a reference
         env = foam.foam_env(out)
         for key, value in (("pRefCell", "0"), ("pRefValue", f"{scene.material.p_Pa:g}")):

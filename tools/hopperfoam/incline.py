@@ -55,8 +55,7 @@ from pathlib import Path
 import numpy as np
 
 from . import CASE_TEMPLATE, REPO, box, closures, foam
-from .case import SCENE_JSON, scene_dict_text
-from .layout import ALPHA_FIELD, CONSTANT_DIR, ORIG_DIR, SCENE_DICT, SYSTEM_DIR, U_FIELD
+from .layout import ALPHA_FIELD, ORIG_DIR, U_FIELD
 from .scene import Scene
 
 G_M_S2 = 9.81
@@ -239,17 +238,11 @@ def write(scene: Scene, incline: Incline, out: Path, n_cells: int, end_time_s: f
     n = n_cells + n_air
     th = math.radians(incline.theta_deg)
     try:
-        shutil.copytree(CASE_TEMPLATE / CONSTANT_DIR, out / CONSTANT_DIR)
+        box.column_case(scene, out, INCLINE_TEMPLATE, "inclineDict",
+                        f"nCells {n};\nh {h:.12g};\nheight {n * h:.12g};\n"
+                        f"endTime {end_time_s:g};\ngx {G_M_S2 * math.sin(th):.12g};\n"
+                        f"gy {-G_M_S2 * math.cos(th):.12g};\n")
         shutil.copytree(CASE_TEMPLATE / ORIG_DIR, out / ORIG_DIR)
-        (out / SYSTEM_DIR).mkdir()
-        for name in ("fvSchemes", "fvSolution"):
-            shutil.copy(CASE_TEMPLATE / SYSTEM_DIR / name, out / SYSTEM_DIR / name)
-        shutil.copytree(INCLINE_TEMPLATE, out, dirs_exist_ok=True)
-        (out / CONSTANT_DIR / SCENE_DICT).write_text(scene_dict_text(scene))
-        (out / CONSTANT_DIR / "inclineDict").write_text(
-            f"nCells {n};\nh {h:.12g};\nheight {n * h:.12g};\nendTime {end_time_s:g};\n"
-            f"gx {G_M_S2 * math.sin(th):.12g};\ngy {-G_M_S2 * math.cos(th):.12g};\n")
-        (out / SCENE_JSON).write_text(json.dumps(scene.to_dict(), indent=2) + "\n")
         (out / "incline.json").write_text(json.dumps(
             {**dataclasses.asdict(incline), "n_cells": n_cells, "h_m": h}, indent=2) + "\n")
         foam.run_step(out, ["blockMesh"])
