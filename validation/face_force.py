@@ -28,7 +28,8 @@ from hopperfoam.scene import LEVELS
 
 HERE = Path(__file__).resolve().parent
 OUT = HERE / "convergence" / "face_force"
-FIELDS = ["force", "alpha_deg", "level", "h_d", "sn_grad", "W_g_s", "W_err_g_s", "time_s", "faces",
+FIELDS = ["force", "formulation", "alpha_deg", "level", "h_d", "sn_grad", "W_g_s", "W_err_g_s",
+          "time_s", "faces",
           "rel_sum", "worst_ratio", "worst_force_Pa", "worst_drop_Pa", "worst_phi",
           "worst_ps_Pa", "worst_r_mm", "worst_z_mm", "case"]
 
@@ -50,6 +51,8 @@ def rows_of(works: list[Path]) -> list[dict]:
                 continue
             rows.append({
                 "force": read_scene(path.parent).numerics.particle_pressure_force,
+                "formulation": ("faceMomentum" if read_scene(path.parent).numerics.face_momentum
+                                else "cell-centred"),
                 "sn_grad": sn_grad_of(path.parent),
                 "alpha_deg": r["alpha_deg"], "level": r["level"], "h_d": LEVELS[r["level"]],
                 "W_g_s": r.get("W_g_s", math.nan), "W_err_g_s": r.get("W_err_g_s", math.nan),
@@ -60,7 +63,7 @@ def rows_of(works: list[Path]) -> list[dict]:
                 "worst_ps_Pa": "/".join(f"{x:.1f}" for x in f["worst_ps_Pa"]),
                 "worst_r_mm": 1e3 * f["worst_r_m"], "worst_z_mm": 1e3 * f["worst_z_m"],
                 "case": str(path.parent)})
-    return sorted(rows, key=lambda x: (x["force"], x["alpha_deg"], -x["h_d"]))
+    return sorted(rows, key=lambda x: (x["formulation"], x["force"], x["alpha_deg"], -x["h_d"]))
 
 
 def write(rows: list[dict], command: str) -> None:
@@ -80,13 +83,14 @@ def write(rows: list[dict], command: str) -> None:
         "carries the non-orthogonal correction, so its F delta differs from the two-point "
         "drop by that correction; on the flat silo's orthogonal mesh (`uncorrected`) it is "
         "the drop itself.", "",
-        "| force | alpha | level | h (d) | snGrad | W (g/s) | t (s) | faces | rel_sum | worst: "
-        "F delta / dp_s | F delta (Pa) | dp_s (Pa) | phi | p_s (Pa) | r, z (mm) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| force | formulation | alpha | level | h (d) | snGrad | W (g/s) | t (s) | faces | "
+        "rel_sum | worst: F delta / dp_s | F delta (Pa) | dp_s (Pa) | phi | p_s (Pa) | r, z (mm) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
-            f"| {r['force']} | {r['alpha_deg']:g} | {r['level']} | {r['h_d']:.3g} | "
+            f"| {r['force']} | {r['formulation']} | {r['alpha_deg']:g} | {r['level']} | "
+            f"{r['h_d']:.3g} | "
             f"{r['sn_grad']} | "
             f"{r['W_g_s']:.1f} +- {r['W_err_g_s']:.1f} | {r['time_s']:g} | {r['faces']} | "
             f"{100 * r['rel_sum']:.3g} % | {r['worst_ratio']:.3g} | {r['worst_force_Pa']:.1f} | "
