@@ -168,7 +168,8 @@ def run(box: Box) -> dict[str, np.ndarray]:
     return out
 
 
-def expected(scene: Scene, phi: np.ndarray, gamma_dot_1_s: float) -> dict[str, np.ndarray]:
+def expected(scene: Scene, phi: np.ndarray, gamma_dot_1_s: float | np.ndarray
+             ) -> dict[str, np.ndarray]:
     """The closures of the scene's models at ``phi`` in simple shear, from
     :mod:`hopperfoam.closures` (cap maxNut applied as the solver does)."""
     mat, gran = scene.material, scene.granular

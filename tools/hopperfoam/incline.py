@@ -178,25 +178,26 @@ def reference(scene: Scene, incline: Incline, n: int = 1000) -> Reference:
         return (ph * (rho_p - rho_a) * G_M_S2 * math.cos(th),
                 (ph * rho_p + (1 - ph) * rho_a) * G_M_S2 * math.sin(th))
 
-    state = None
+    state: tuple[float, float] | None = None  # the last depth's (phi, gammaDot)
     for i in range(n):
         ph = state[0] if state else scene.granular.phi_min
         for _ in range(3):  # the step's midpoint from its own phi
             dp, dtau = rates(ph)
             p_mid, t_mid = p + 0.5 * ds * dp, tau + 0.5 * ds * dtau
-            state = local_state(scene, p_mid, t_mid,
-                                state or _first_state(scene, p_mid, t_mid))
-            ph = state[0]
-        phi[i], gd[i] = state
+            found = local_state(scene, p_mid, t_mid, state or _first_state(scene, p_mid, t_mid))
+            ph = found[0]
+        state = found
+        phi[i], gd[i] = found
         dp, dtau = rates(ph)
         p, tau = p + ds * dp, tau + ds * dtau
     y = incline.depth_m - (np.arange(n) + 0.5)[::-1] * ds  # from the plane up
-    phi, gd = phi[::-1], gd[::-1]
+    phi_up, gd_up = phi[::-1], gd[::-1]
     # u at the midpoints: gammaDot integrated from the no-slip plane (the half step
     # below the first midpoint with gammaDot extrapolated to the plane)
-    gd0 = 1.5 * gd[0] - 0.5 * gd[1]
-    u = np.concatenate([[0.25 * ds * (gd0 + gd[0])], ds * 0.5 * (gd[1:] + gd[:-1])]).cumsum()
-    return Reference(y, phi, gd, u)
+    gd0 = 1.5 * gd_up[0] - 0.5 * gd_up[1]
+    u = np.concatenate([[0.25 * ds * (gd0 + gd_up[0])],
+                        ds * 0.5 * (gd_up[1:] + gd_up[:-1])]).cumsum()
+    return Reference(y, phi_up, gd_up, u)
 
 
 def _periodic_pressure(case: Path, scene: Scene, phi: np.ndarray, g_x_L: float) -> None:
