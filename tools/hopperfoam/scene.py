@@ -603,12 +603,13 @@ DRAG_MODELS = {"none", "GidaspowErgunWenYu", "SyamlalOBrien", "WenYu", "Ergun"}
 
 MESHERS = ("structured", "quads")
 PARTICLE_TOPS = ("lid", "open")
+"""The particle phase at the silo top (cases/silo/constant/particleTop/<name>)."""
 PARTICLE_OUTLETS = ("open", "shut")
+"""The particle phase at the outlet (cases/silo/constant/particleOutlet/<name>)."""
 PARTICLE_PRESSURE_FORCES = ("linearised", "consistent")
 """numerics.particle_pressure_force: the particle phase's face force from its pressure,
 as v1912 forms it (interp(pPrime) snGrad(alpha)) or as the face difference of p_s
 (tools/native/particlePressure, issue 40)."""
-"""The particle phase at the silo top (cases/silo/constant/particleTop/<name>)."""
 
 GRADIENT_SCHEMES: dict[str, str] = {"leastSquares": "leastSquares", "Gauss": "Gauss linear"}
 """Cell-gradient schemes (numerics.gradient) and their OpenFOAM entries."""
