@@ -48,6 +48,7 @@ constant/polyMesh/owner and neighbour), so any mesh takes it.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -156,9 +157,10 @@ def discrete_balanced_phi(scene: Scene, centres_m: np.ndarray, upper: np.ndarray
                       2.0 * (z_f - z[cells]))  # no cell above: the top boundary
         lo = np.maximum(phi_u, scene.granular.phi_min)
         hi = np.full_like(lo, hi_bound)
+        residual_of = face_residual(scene, phi_u, weight * dz)
         for _ in range(80):  # bisection of the face balance: negative at lo, convex in phi_c
             mid = 0.5 * (lo + hi)
-            residual = face_residual_Pa(scene, mid, phi_u, weight * dz)
+            residual = residual_of(mid)
             above = residual > 0
             hi = np.where(above, mid, hi)
             lo = np.where(above, lo, mid)
@@ -167,16 +169,18 @@ def discrete_balanced_phi(scene: Scene, centres_m: np.ndarray, upper: np.ndarray
     return phi
 
 
-def face_residual_Pa(scene: Scene, phi_c, phi_u, weight_dz_Pa) -> np.ndarray:
-    """The particle-pressure force on the face between a cell (phi_c) and the one above
-    it (phi_u) less the weight it carries, weight_dz_Pa = (rho_p - rho_air) g dz, in the
-    scene's form of the force: twice the linearised one's (module text), or the
-    consistent one's."""
+def face_residual(scene: Scene, phi_u, weight_dz_Pa) -> Callable[[np.ndarray], np.ndarray]:
+    """phi_c -> the particle-pressure force on the face between a cell (phi_c) and the
+    one above it (phi_u) less the weight it carries, weight_dz_Pa = (rho_p - rho_air) g
+    dz [Pa], in the scene's form of the force: twice the linearised one's (module
+    text), or the consistent one's.  The upper cell's part is evaluated once."""
     if scene.numerics.particle_pressure_force == "consistent":
-        return (frictional_pressure_Pa(scene, phi_c) - frictional_pressure_Pa(scene, phi_u)
-                - 0.5 * (phi_c + phi_u) * weight_dz_Pa)
-    return ((pressure_prime_Pa(scene, phi_c) + pressure_prime_Pa(scene, phi_u)) * (phi_c - phi_u)
-            - (phi_c + phi_u) * weight_dz_Pa)
+        pf_u = frictional_pressure_Pa(scene, phi_u)
+        return lambda phi_c: (frictional_pressure_Pa(scene, phi_c) - pf_u
+                              - 0.5 * (phi_c + phi_u) * weight_dz_Pa)
+    pp_u = pressure_prime_Pa(scene, phi_u)
+    return lambda phi_c: ((pressure_prime_Pa(scene, phi_c) + pp_u) * (phi_c - phi_u)
+                          - (phi_c + phi_u) * weight_dz_Pa)
 
 
 def fill_bottom_m(scene: Scene) -> float:
