@@ -28,6 +28,8 @@ from __future__ import annotations
 import csv
 import json
 import math
+import re
+import shutil
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -66,8 +68,6 @@ def run_one(work: Path, force: str, cells: int, ref: incline.Reference) -> None:
     if (case / "done").exists():
         return
     if case.exists():
-        import shutil
-
         shutil.rmtree(case)
     incline.write(scene_of(force), INCLINE, case, cells, END_TIME_S, ref)
     foam.run_step(case, ["twoPhaseEulerFoam"])
@@ -85,7 +85,7 @@ def measure(case: Path, ref: incline.Reference, cells: int, d_m: float) -> dict:
     _, u_ref = ref.at(y)
     err = u - u_ref
     log = (case / "log.twoPhaseEulerFoam").read_text()
-    cpu = [float(x) for x in __import__("re").findall(r"ExecutionTime = ([\d.eE+-]+) s", log)]
+    cpu = [float(x) for x in re.findall(r"ExecutionTime = ([\d.eE+-]+) s", log)]
     return {"cells": cells, "h_d": h / d_m, "error": float(np.sqrt(np.mean(err**2))),
             "error_max": float(np.abs(err).max()), "u_surface_m_s": float(u[-1]),
             "u_surface_ref_m_s": float(u_ref[-1]),

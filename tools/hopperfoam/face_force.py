@@ -20,14 +20,13 @@ face.  Per written time:
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .layout import ALPHA_FIELD, CONSTANT_DIR
-from .sampling import _foam_list, read_label_list
+from .layout import ALPHA_FIELD
+from .sampling import read_poly_mesh
 from .series import read_field
 
 FORCE_FIELD = "particleFaceForce.particles"
@@ -50,14 +49,9 @@ class FaceGeometry:
 def face_geometry(case: Path, cell_centres_m: np.ndarray) -> FaceGeometry:
     """The internal faces of the case's ASCII constant/polyMesh: their cells, centres
     and deltas (cell centres as OpenFOAM computes them, writeCellCentres)."""
-    poly = Path(case) / CONSTANT_DIR / "polyMesh"
-    points = np.array(re.findall(r"\(([-+0-9.eE]+) ([-+0-9.eE]+) ([-+0-9.eE]+)\)",
-                                 _foam_list(poly / "points")), float)
-    owner = read_label_list(poly / "owner")
-    neighbour = read_label_list(poly / "neighbour")
+    points, all_faces, owner, neighbour = read_poly_mesh(case)
     n_int = len(neighbour)
-    faces = [np.array(f.split(), int)
-             for f in re.findall(r"\d+\(([\d ]+)\)", _foam_list(poly / "faces"))[:n_int]]
+    faces = [np.array(f) for f in all_faces[:n_int]]
     area = np.empty((n_int, 3))
     centre = np.empty((n_int, 3))
     for i, f in enumerate(faces):  # a polygon's area vector about its point average

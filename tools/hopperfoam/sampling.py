@@ -135,20 +135,26 @@ def read_label_list(path: Path) -> np.ndarray:
     return labels
 
 
+def read_poly_mesh(case: Path) -> tuple[np.ndarray, list[list[int]], np.ndarray, np.ndarray]:
+    """The case's ASCII constant/polyMesh: points (n, 3), each face's point labels,
+    owner and neighbour.  OSError or ValueError where it is missing or not ASCII."""
+    import re
+
+    poly = Path(case) / CONSTANT_DIR / "polyMesh"
+    points = np.array(re.findall(r"\(([-+0-9.eE]+) ([-+0-9.eE]+) ([-+0-9.eE]+)\)",
+                                 _foam_list(poly / "points")), float)
+    faces = [list(map(int, f.split()))
+             for f in re.findall(r"\d+\(([\d ]+)\)", _foam_list(poly / "faces"))]
+    return points, faces, read_label_list(poly / "owner"), read_label_list(poly / "neighbour")
+
+
 def cell_outlines_rz(case: Path) -> list[np.ndarray] | None:
     """Each cell's outline in the (r, z) half-plane, in OpenFOAM's cell order, from
     constant/polyMesh: the (r, z) of the cell's points, one each, ordered round
     their mean.  For a wedge (a 3D mesh's azimuthal copies overlap in the plane,
     and a binary or compressed mesh is not read here: None)."""
-    import re
-
-    poly = Path(case) / CONSTANT_DIR / "polyMesh"
     try:
-        points = np.array(re.findall(r"\(([-+0-9.eE]+) ([-+0-9.eE]+) ([-+0-9.eE]+)\)",
-                                     _foam_list(poly / "points")), float)
-        faces = [list(map(int, f.split()))
-                 for f in re.findall(r"\d+\(([\d ]+)\)", _foam_list(poly / "faces"))]
-        owner, neighbour = read_label_list(poly / "owner"), read_label_list(poly / "neighbour")
+        points, faces, owner, neighbour = read_poly_mesh(case)
     except (OSError, ValueError):
         return None
     if not len(points) or len(faces) != len(owner):
