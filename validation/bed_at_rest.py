@@ -19,7 +19,9 @@ difference from it falls with h).  Per force and level, at the last time:
     phi_err_max       largest |phi - phi_exact| below the top two cell rows
     phi_change_max    largest |phi(1 s) - phi(0)| anywhere (the start's own drift)
 
-Writes validation/convergence/bed_at_rest.{csv,md}.
+Writes validation/convergence/bed_at_rest.{csv,md}.  Stopped (Ctrl-C, SIGTERM), its
+cases stop with it; the same command again keeps the finished cases and redoes the
+others.
 
     .venv/bin/python validation/bed_at_rest.py [--alpha 30] [--levels coarse medium fine]
         [--forces linearised consistent] [--formulations faceMomentum cell-centred] [-j 2]
@@ -39,7 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import batch, fill, sampling
+from hopperfoam import batch, fill, sampling, stop
 from hopperfoam.folder import read_scene, time_dirs
 from hopperfoam.layout import ALPHA_FIELD, CONSTANT_DIR, U_FIELD
 from hopperfoam.scene import LEVELS
@@ -76,10 +78,11 @@ def run_one(work: Path, force: str, alpha: float, level: str, formulation: str) 
     args = [str(HOPPERFOAM), "case", "--alpha", f"{alpha:g}", "--level", level,
             "--out", str(case), "--force"] + [a for s in sets for a in ("--set", s)]
     log = case.with_name(case.name + ".log")
-    with log.open("w") as f:
-        subprocess.run(args, stdout=f, stderr=subprocess.STDOUT, check=True)
+    with log.open("w") as f:  # a stopped driver stops them too (stop.preexec)
+        subprocess.run(args, stdout=f, stderr=subprocess.STDOUT, check=True,
+                       preexec_fn=stop.preexec)
         subprocess.run([str(HOPPERFOAM), "run", str(case)], stdout=f,
-                       stderr=subprocess.STDOUT, check=False)
+                       stderr=subprocess.STDOUT, check=False, preexec_fn=stop.preexec)
 
 
 def axis_column(centres: np.ndarray, upper: np.ndarray) -> np.ndarray:
