@@ -7,6 +7,8 @@ import pytest
 
 from hopperfoam.analysis import (
     StopRule,
+    reported_W_err_g_s,
+    wander_err_kg_s,
     batch_means,
     cumulative,
     mass_balance,
@@ -217,3 +219,16 @@ def test_without_a_shorter_window_the_rule_is_the_long_one():
     assert stop_window(t, W, same) == (None, False)
     t, W = _flat(0.5, 0.002)
     assert stop_window(t, W, RULE) == (None, False)  # shorter than both windows
+
+
+def test_a_window_that_wanders_gets_an_error_that_covers_every_third():
+    # issue 41: the 70 deg window of a fresh sweep (thirds 134.1 / 137.5 / 136.3 g/s)
+    thirds = [0.1341, 0.1375, 0.1363]
+    err = wander_err_kg_s(0.0003, thirds)
+    assert err == pytest.approx(sum(thirds) / 3 - 0.1341)
+    W = sum(thirds) / 3
+    assert all(abs(m - W) <= err for m in thirds)
+    assert wander_err_kg_s(0.005, thirds) == 0.005  # the batch error when larger
+    steady = {"steady": True, "W_err_g_s": 0.3, "steady_thirds_kg_s": thirds}
+    assert reported_W_err_g_s(steady) == 0.3
+    assert reported_W_err_g_s({**steady, "steady": False}) == pytest.approx(1.87, abs=0.01)

@@ -41,8 +41,9 @@ def test_sweep_continues_past_a_broken_case_and_reports_it(tmp_path):
     assert got[90.0]["status"] == "done"
     if by[90].results["steady"]:
         assert float(got[90.0]["W_over_W90"]) == 1.0
-    else:  # 0.2 s of start-up: a window that is not steady is no W (issue 16)
-        assert math.isnan(float(got[90.0]["W_g_s"])) and "not steady" in got[90.0]["reason"]
+    else:  # 0.2 s of start-up: W with the error of its wander (issue 41)
+        assert float(got[90.0]["W_g_s"]) > 0 and "not steady" in got[90.0]["reason"]
+        assert float(got[90.0]["W_err_g_s"]) >= by[90].results["W_err_g_s"]
     assert got[30.0]["status"] == "failed" and math.isnan(float(got[30.0]["W_g_s"]))
     assert float(got[30.0]["brown_richards_ratio"]) == pytest.approx(1.098, abs=1e-3)
     tables.write_markdown(rows, tmp_path / "W_alpha.md", "hopperfoam sweep", 1.0)
@@ -180,6 +181,22 @@ def test_report_refuses_a_folder_of_mixed_series(tmp_path, capsys, cases, by, me
     assert main(["report", str(tmp_path / "w"), "--by", by]) == 2
     assert message in capsys.readouterr().err
     assert not list((tmp_path / "w").glob("*.csv"))
+
+
+def test_a_case_whose_window_wanders_has_a_w_and_the_table_is_complete(tmp_path):
+    # issue 41: at 70 deg W wandered (thirds 134.1 / 137.5 / 136.3 g/s) and the sweep
+    # had an empty row and exit 1
+    res = {"alpha_deg": 70.0, "R_m": 0.01, "W_g_s": 136.0, "W_err_g_s": 0.3, "steady": False,
+           "steady_reason": "thirds 1 and 2 differ", "steady_thirds_kg_s": [0.1341, 0.1375, 0.1363]}
+    cases = [batch.Case(70.0, tmp_path / "a70", tmp_path / "a70.log", status="done", results=res),
+             batch.Case(90.0, tmp_path / "a90", tmp_path / "a90.log", status="done",
+                        results={**res, "alpha_deg": 90.0, "steady": True})]
+    rows = tables.table(cases)
+    assert rows[0]["W_g_s"] == 136.0 and rows[0]["W_err_g_s"] == pytest.approx(1.87, abs=0.01)
+    assert "covering the wander" in rows[0]["reason"]
+    assert rows[1]["W_err_g_s"] == 0.3
+    out = io.StringIO()
+    assert tables.complete(rows, out) and not out.getvalue()
 
 
 def test_a_table_with_a_case_without_w_is_not_complete():

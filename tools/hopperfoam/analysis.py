@@ -174,6 +174,30 @@ def window_stats(t: np.ndarray, mass: np.ndarray, t_start: float,
     )
 
 
+def wander_err_kg_s(W_err_kg_s: float, thirds_kg_s: list[float]) -> float:
+    """An error of W over a window that is not steady which covers its wander (issue
+    41): the larger of the batch-means error and the largest distance of a third's
+    mean rate from their mean, so that every third's W lies within W +- the error.
+    For three independent thirds that distance is on average 1.7 standard errors of
+    their mean, and the interval holds the long-run mean 80 % of the time (measured
+    on 2e5 normal triples); a steady window's error is its batch-means error alone."""
+    if not thirds_kg_s:
+        return W_err_kg_s
+    mean = sum(thirds_kg_s) / len(thirds_kg_s)
+    return max(W_err_kg_s, max(abs(m - mean) for m in thirds_kg_s))
+
+
+def reported_W_err_g_s(r: dict) -> float:
+    """W's statistical error of a results.json: the batch-means error over a steady
+    window; over one that is not steady (its batch means wander), the error that
+    covers the wander (wander_err_kg_s; issue 41: before, such a row had
+    no W)."""
+    err = r.get("W_err_g_s", math.nan)
+    if r.get("steady") is False and math.isfinite(err):
+        return 1e3 * wander_err_kg_s(1e-3 * err, r.get("steady_thirds_kg_s") or [])
+    return err
+
+
 R1_CAP = 0.8
 """Largest lag-1 autocorrelation used for the inflation (a factor of 3)."""
 

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from . import profiles, records
+from .analysis import reported_W_err_g_s
 from .reference import PHI_BULK, W90_G_S, W90_R_M  # PHI_BULK: Beverloo's rho_B = rho_p phi_B
 from .scene import Material
 
@@ -30,11 +31,10 @@ def table(cases) -> list[dict]:
     rows = []
     for c in sorted(cases, key=lambda c: c.R_m or 0.0):
         r = c.results
-        W, W_err, reason = r.get("W_g_s", math.nan), r.get("W_err_g_s", math.nan), c.reason
-        if r and r.get("steady") is False:  # a window that is not steady is no W
+        W, W_err, reason = r.get("W_g_s", math.nan), reported_W_err_g_s(r), c.reason
+        if r and r.get("steady") is False:  # W with the error of its wander (issue 41)
             reason = (f"not steady ({r.get('steady_reason') or 'see results.json'}): W over "
-                      f"the window {W:.1f} +- {W_err:.1f} g/s kept out of the table and fits")
-            W = W_err = math.nan
+                      f"the whole window, its error {W_err:.1f} g/s covering the wander")
         rows.append({
             "R_mm": 1e3 * (c.R_m if c.R_m is not None else r.get("R_m", math.nan)),
             "status": c.status, "W_g_s": W,

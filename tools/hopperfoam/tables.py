@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 from . import orifice, records
+from .analysis import reported_W_err_g_s
 from .batch import Case
 from .folder import read_results
 from .layout import LOG_SUFFIX, RESULTS_JSON
@@ -42,8 +43,9 @@ def report_command(work: Path, by: str, csv_path: Path | None, command_line: str
 
 
 def complete(rows: list[dict], out=None) -> bool:
-    """Every row finished with a W (a window that is not steady is none); the
-    ones that did not are named (the table is written either way)."""
+    """Every row finished with a W (a window that is not steady has one, with the
+    error of its wander: tables.table); the ones that did not are named (the table
+    is written either way)."""
     bad = [r for r in rows if r["status"] != "done" or not math.isfinite(r["W_g_s"])]
     for r in bad:
         where = f"alpha = {r['alpha_deg']:g} deg" if "alpha_deg" in r else f"R = {r['R_mm']:g} mm"
@@ -108,7 +110,9 @@ def print_rows(rows: list[dict], out=None) -> None:
               f"{r['W_err_g_s']:4.1f} g/s  W/W90 = {r['W_over_W90']:.3f} ({r['law']} "
               f"{r['brown_richards_ratio']:.3f})  a = {r['a']:.3f}  b = {r['b']:.3f}  "
               f"gamma = {r['gamma_integral']:.3f}  {r['flow_regime']}  CPU "
-              f"{r['cpu_time_s']:.0f} s", file=out)
+              f"{r['cpu_time_s']:.0f} s"
+              + ("  (window not steady: W's error covers its wander)"
+                 if str(r.get("reason", "")).startswith("not steady") else ""), file=out)
 
 
 PROFILE_FIELDS = ["a", "a_err", "b", "b_err", "phi_c", "phi_c_err", "v_c_m_s",
@@ -164,18 +168,18 @@ def table(cases: list[Case]) -> list[dict]:
     law = shape_class(c.results for c in cases)
     flat = next((c for c in cases if c.alpha_deg == 90 and c.status == "done"), None)
     W90 = flat.results["W_g_s"] if flat else math.nan
-    W90_err = flat.results["W_err_g_s"] if flat else math.nan
+    W90_err = reported_W_err_g_s(flat.results) if flat else math.nan
     rows = []
     for c in sorted(cases, key=lambda c: c.alpha_deg):
         r = c.results
         W = r.get("W_g_s", math.nan)
-        W_err = r.get("W_err_g_s", math.nan)
+        W_err = reported_W_err_g_s(r)
         reason = c.reason
-        if r and r.get("steady") is False:
-            # a window whose batch means wander is no measurement of W
-            reason = f"not steady ({r.get('steady_reason') or 'see results.json'}): W over the " \
-                     f"window {W:.1f} +- {W_err:.1f} g/s kept out of the table"
-            W = W_err = math.nan
+        if r and r.get("steady") is False and math.isfinite(W):
+            reason = (f"not steady ({r.get('steady_reason') or 'see results.json'}): W over "
+                      f"the whole window, its error {W_err:.1f} g/s covering the wander (the "
+                      f"larger of the batch-means error, {r['W_err_g_s']:.1f} g/s, and the "
+                      "thirds' half-range)")
         ratio = W / W90
         rows.append({
             **eq7_factors(r, flat.results if flat else {}),
@@ -273,7 +277,7 @@ def plot(rows: list[dict], path: Path, title: str) -> None:
                     transform=ax.transAxes, fontsize=7, color="0.3")
     for r in rows:
         if r["status"] != "done" or not math.isfinite(r["W_over_W90"]):
-            label = " failed" if r["status"] != "done" else " not steady: no W"
+            label = " failed" if r["status"] != "done" else " no W"
             ax.axvline(r["alpha_deg"], color="0.7", ls=":", lw=1)
             ax.text(r["alpha_deg"], 0.5, label, rotation=90, fontsize=7, color="0.4",
                     transform=ax.get_xaxis_transform())
@@ -319,7 +323,8 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
             f"{r.get('phi_bulk', math.nan):.3f} | "
             f"{r['level']} | {r['cells']} | {r['time_steps']} | "
             f"{r['wall_time_s']:.0f} | {r.get('cpu_time_s', math.nan):.0f} |")
-    # finished cases whose W is left out (not steady); failed ones are listed at the end
+    # finished cases whose window is not steady (their W's error is the wander's);
+    # failed ones are listed at the end
     notes = [f"- alpha = {r['alpha_deg']:g} deg: {r['reason']}" for r in rows
              if r["status"] == "done" and r.get("reason")]
     no_gci = [f"- alpha = {r['alpha_deg']:g} deg: {r['W_err_num_source']}" for r in rows
@@ -329,7 +334,8 @@ def write_markdown(rows: list[dict], path: Path, command: str, total_wall_s: flo
         lines += ["", "No numerical uncertainty (no converging ladder triplet), and why:", "",
                   *no_gci]
     if notes:
-        lines += ["", "Finished cases without a W in the table, and why:", "", *notes]
+        lines += ["", "Finished cases whose W window is not steady (W with the error of its "
+                  "wander), and why:", "", *notes]
     lines += [
         "",
         "Outlet analysis over each steady window (`hopperfoam analyze`; seed 002 flat silo: "
