@@ -16,6 +16,7 @@ from hopperfoam.scene import (
     SceneError,
     chialvo_sundaresan_e_eff,
     compose,
+    parse_sets,
 )
 
 
@@ -332,3 +333,25 @@ def test_a_new_shape_takes_its_own_face_momentum_unless_the_same_call_sets_one()
                                   numerics={"face_momentum": True}).numerics.face_momentum is True
     with pytest.raises(SceneError, match="face_momentum"):
         Scene().with_overrides(numerics={"face_momentum": "sometimes"})
+
+
+def test_a_misspelt_group_in_a_scene_record_is_refused_with_the_closest_name():
+    # issue 42 item 2: {"granualr": {"Fr0_Pa": 5}} was ignored and Fr0 stayed 0.1
+    data = Scene().to_dict()
+    data["granualr"] = {"Fr0_Pa": 5}
+    with pytest.raises(SceneError, match="granualr: no such group, did you mean 'granular'"):
+        Scene.from_dict(data)
+    with pytest.raises(SceneError, match="did you mean 'mu_I_slope'"):
+        parse_sets(["granular.mu_I_slop=1"])
+
+
+@pytest.mark.parametrize("text", ["NaN", "Infinity", "-Infinity"])
+def test_a_non_finite_number_is_refused_at_input_with_the_field_name(text):
+    # issue 42 item 9: NaN reached the sceneDict as 'nan;', inf was stored as null
+    for field in ("granular.mu_I_slope", "run.steady_window_taus", "geometry.fill_head_m"):
+        with pytest.raises(SceneError, match=f"{field} = .*must be a finite number"):
+            compose(sets=parse_sets([f"{field}={text}"]))
+    data = Scene().to_dict()
+    data["granular"]["Fr0_Pa"] = float("nan")
+    with pytest.raises(SceneError, match="granular.Fr0_Pa = nan"):
+        Scene.from_dict(data)

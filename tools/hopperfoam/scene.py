@@ -1008,6 +1008,11 @@ class Scene:
 
     @classmethod
     def from_dict(cls, data: dict) -> "Scene":
+        unknown = [k for k in data if k not in GROUPS]
+        if unknown:  # a misspelt group would otherwise be ignored (issue 42)
+            raise SceneError("; ".join(
+                f"{k}: no such group{closest(k, GROUPS)}" for k in unknown)
+                + f" (groups: {', '.join(GROUPS)})")
         parts = {}
         for f in dataclasses.fields(cls):
             sub_cls = GROUPS[f.name]
@@ -1045,7 +1050,8 @@ def typed_values(group: str, cls: type, values: dict) -> dict:
     out = {}
     for name, value in values.items():
         if name not in declared:
-            raise SceneError(f"{group}.{name}: no such field; fields: {', '.join(declared)}")
+            raise SceneError(f"{group}.{name}: no such field{closest(name, declared)}; "
+                             f"fields: {', '.join(declared)}")
         out[name] = _typed(f"{group}.{name}", str(declared[name].type), value)
     return out
 
@@ -1067,6 +1073,8 @@ def _typed(name: str, annotation: str, value):
             return value
     elif base == "float":
         if isinstance(value, (int, float)) and not isinstance(value, bool):
+            if not math.isfinite(value):  # NaN passes a "< 0" check; inf is stored as null
+                raise SceneError(f"{name} = {value!r}: must be a finite number")
             return float(value)
     elif base == "str":
         if isinstance(value, str):
@@ -1075,6 +1083,15 @@ def _typed(name: str, annotation: str, value):
         return value  # other declared types check themselves
     raise SceneError(f"{name} = {value!r}: expected {_EXPECTED[base]}"
                      f"{' or null' if optional else ''}")
+
+
+def closest(name: str, names) -> str:
+    """', did you mean X?' for the declared name nearest a misspelt one ('' if none is
+    near)."""
+    import difflib
+
+    near = difflib.get_close_matches(name, list(names), n=1)
+    return f", did you mean {near[0]!r}?" if near else ""
 
 
 def load_parameter_set(path: Path | str | None) -> dict[str, dict]:
@@ -1168,7 +1185,8 @@ def parse_sets(items: list[str]) -> dict[str, dict]:
             raise SceneError(f"--set {item!r}: expected GROUP.FIELD=VALUE, GROUP one of "
                              f"{', '.join(groups)}")
         if name not in groups[group]:
-            raise SceneError(f"--set {item!r}: {group} has no field {name!r}; "
+            raise SceneError(f"--set {item!r}: {group} has no field {name!r}"
+                             f"{closest(name, groups[group])}; "
                              f"fields: {', '.join(groups[group])}")
         try:
             value = json.loads(text)
