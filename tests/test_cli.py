@@ -290,3 +290,13 @@ def test_shape_option_of_one_case_and_of_a_sweep():
         assert scene.case_name().endswith("_wedge")
     with pytest.raises(SystemExit):
         parser.parse_args(["case", "--shape", "hexagon"])
+
+
+@pytest.mark.parametrize("value", ["-1", "nan", "inf", "0"])
+def test_box_refuses_a_shear_rate_that_is_not_positive_and_finite(value, tmp_path, capsys):
+    # issue 42 item 6: -1 and nan gave a ValueError traceback, inf reached OpenFOAM
+    with pytest.raises(SystemExit) as e:
+        main(["box", "--gamma-dot", value, "--work", str(tmp_path / "b")])
+    assert e.value.code == 2
+    assert f"--gamma-dot: '{value}': give a positive finite number" in capsys.readouterr().err
+    assert not (tmp_path / "b").exists()

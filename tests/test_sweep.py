@@ -161,6 +161,22 @@ def _finished(work, name, alpha, R=0.01):
         {"alpha_deg": alpha, "R_m": R, "W_g_s": 136.0, "W_err_g_s": 0.1, "steady": True}))
 
 
+def test_report_of_a_results_file_with_text_for_a_number_names_the_entry(tmp_path, capsys):
+    # issue 42 item 5: "alpha_deg": "ninety" gave a float traceback
+    import json
+
+    from hopperfoam.cli import main
+
+    _finished(tmp_path / "w", "alpha90_fine", 90)
+    _finished(tmp_path / "w", "alpha60_fine", 60)
+    path = tmp_path / "w" / "alpha60_fine" / "results.json"
+    path.write_text(json.dumps({**json.loads(path.read_text()), "alpha_deg": "ninety"}))
+    assert main(["report", str(tmp_path / "w")]) == 2
+    err = capsys.readouterr().err
+    assert f"{path}: alpha_deg = 'ninety' is not a number: analyse the case again" in err
+    assert "Traceback" not in err
+
+
 @pytest.mark.parametrize("cases, by, message", [
     ([("alpha90_R10mm_fine", 90, 0.01), ("alpha60_fine", 60, 0.01)], "R",
      "alpha60_fine not a flat silo"),

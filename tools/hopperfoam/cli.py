@@ -26,6 +26,20 @@ from .scene import (
 )
 from .slurm import Slurm
 
+def positive_number(text: str) -> float:
+    """An option's value that must be a positive finite number (argparse names the
+    option in its message): 'nan', 'inf', 0 and -1 are refused."""
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"{text!r}: give a positive finite number")
+    return value
+
+
 EPILOG = """examples:
   hopperfoam case --alpha 90 --level coarse --out runs/flat
   hopperfoam run runs/flat && hopperfoam analyze runs/flat
@@ -203,7 +217,8 @@ def _add_suites(sub) -> None:
     p.set_defaults(func=lambda a: tables.report_command(a.work, a.by, a.csv, _command()))
     p = sub.add_parser("stability", help="stiff and extreme cases, their verdicts -> stability.md")
     p.add_argument("--level", choices=list(LEVELS), default="smoke", help="mesh level (smoke)")
-    p.add_argument("--end-time", type=float, default=1.0, metavar="S", help="per case (1 s)")
+    p.add_argument("--end-time", type=positive_number, default=1.0, metavar="S",
+                   help="per case (1 s)")
     p.add_argument("--cases", nargs="+", default=list(stability.NAMES), metavar="NAME",
                    choices=stability.NAMES, help="some of the cases (default: all)")
     p.add_argument("-j", "--jobs", type=int, default=None, help="cases at once (default: cores)")
@@ -215,7 +230,7 @@ def _add_suites(sub) -> None:
     p = sub.add_parser("box", help="the solver's kinetic-theory closures against their formulas")
     p.add_argument("--work", type=Path, default=Path("runs/box"), help="where the boxes go")
     p.add_argument("--md", type=Path, default=None, help="the report (WORK/models_box.md)")
-    p.add_argument("--gamma-dot", type=float, default=10.0, metavar="1/S", help="shear rate (10)")
+    p.add_argument("--gamma-dot", type=positive_number, default=10.0, metavar="1/S", help="shear rate (10)")
     p.set_defaults(func=lambda a: box.command(a.work, a.md or a.work / "models_box.md", a.gamma_dot))
     p = sub.add_parser("env", help="print the shell exports under which twoPhaseEulerFoam is "
                        "the project's corrected build: eval \"$(hopperfoam env)\"")

@@ -67,9 +67,21 @@ def read_mesh(case: Path) -> dict:
     return read_json(Path(case) / MESH_JSON, "write the case again (`hopperfoam case --force`)")
 
 
+RESULTS_NUMBERS = ("alpha_deg", "R_m", "W_g_s", "W_err_g_s", "W_kg_s", "W_err_kg_s")
+"""The results.json entries the tables compute with: numbers (NaN allowed), never text."""
+
+
 def read_results(case: Path) -> dict:
-    """results.json (what `hopperfoam analyze` wrote)."""
-    return read_json(Path(case) / RESULTS_JSON, "analyse the case again (`hopperfoam analyze`)")
+    """results.json (what `hopperfoam analyze` wrote); CorruptRecord naming the entry
+    where one the tables compute with is not a number."""
+    fix = "analyse the case again (`hopperfoam analyze`)"
+    path = Path(case) / RESULTS_JSON
+    data = read_json(path, fix)
+    for key in RESULTS_NUMBERS:
+        value = data.get(key, 0.0)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise CorruptRecord(f"{path}: {key} = {value!r} is not a number: {fix}")
+    return data
 
 
 def read_verdict(case: Path) -> dict | None:
