@@ -7,15 +7,15 @@ import pytest
 
 from hopperfoam.analysis import (
     StopRule,
-    reported_W_err_g_s,
-    wander_err_kg_s,
     batch_means,
     cumulative,
     mass_balance,
     mser_truncation,
+    reported_W_err_g_s,
     steady_window,
     stop_window,
     t95,
+    wander_err_kg_s,
 )
 
 

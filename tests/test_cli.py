@@ -7,7 +7,7 @@ import pytest
 from hopperfoam.cli import main
 
 TRAILER = "x\n// " + "*" * 73 + " //\n"
-"""A field file's closing line (what run._written_whole looks for)."""
+"""A field file's closing line (what run.written_whole looks for)."""
 
 
 def test_help_explains_every_subcommand(capsys):
@@ -199,6 +199,84 @@ def test_analyze_writes_a_damaged_results_json_anew(tmp_path, capsys, smoke_run)
     assert "results.json: not valid JSON" in (err := capsys.readouterr().err)
     assert "writes it anew" in err
     assert json.loads((case / "results.json").read_text())["W_g_s"] == results["W_g_s"]
+
+
+def test_a_re_analysis_that_cannot_fit_the_profiles_keeps_no_stale_fits(tmp_path, capsys,
+                                                                        smoke_run):
+    # issue 42 item 1: results.json was merged into the old one, so phi_c, a, b and
+    # gamma kept their old values beside a new profiles_error; outlet_profile.csv stayed
+    import json
+    import shutil
+
+    from hopperfoam.layout import OUTLET_CSV
+
+    source, _, results = smoke_run
+    if "phi_c" not in results:
+        pytest.skip("the smoke run has no outlet fits to go stale")
+    case = tmp_path / "c"
+    shutil.copytree(source, case)
+    assert (case / OUTLET_CSV).exists()
+    for mean in case.glob("*/*Mean"):
+        mean.unlink()
+    assert main(["analyze", str(case)]) == 0
+    err = capsys.readouterr().err
+    assert "no outlet profiles" in err and "left out of results.json" in err
+    new = json.loads((case / "results.json").read_text())
+    assert "profiles_error" in new and new["W_g_s"] == results["W_g_s"]
+    assert not {"phi_c", "a", "b", "gamma_integral"} & set(new)
+    assert not (case / OUTLET_CSV).exists()
+
+
+@pytest.mark.parametrize("field", ["alpha.particles", "alpha.particlesMean"])
+def test_analyze_sets_a_cut_field_aside_and_analyses_the_times_before(tmp_path, capsys,
+                                                                      smoke_run, field):
+    # issue 42 item 3: `truncate -s 50% C/0.6/alpha.particles; analyze C` was a
+    # PyFoamParserError traceback (and the same for a mean field inside the window)
+    import json
+    import shutil
+
+    from hopperfoam.folder import time_dirs
+
+    source, _, _ = smoke_run
+    case = tmp_path / "c"
+    shutil.copytree(source, case)
+    last = time_dirs(case)[-1]
+    f = last / field
+    if not f.exists():
+        pytest.skip(f"the smoke run wrote no {field} at {last.name}")
+    f.write_bytes(f.read_bytes()[: f.stat().st_size // 2])
+    code = main(["analyze", str(case)])
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert f"time {last.name} has a file that was not written whole" in err
+    assert (case / "corrupt" / last.name / field).exists() and not last.exists()
+    assert code == 0, err
+    assert json.loads((case / "results.json").read_text())["W_g_s"] > 0
+
+
+def test_analyze_of_a_series_cut_mid_line_reads_the_whole_lines(tmp_path, capsys, smoke_run):
+    # issue 42 item 4: `truncate -s 66% .../surfaceFieldValue.dat` gave a numpy traceback
+    import json
+    import shutil
+
+    source, _, results = smoke_run
+    case = tmp_path / "c"
+    shutil.copytree(source, case)
+    dat = case / "postProcessing" / "solidsOutlet" / "0" / "surfaceFieldValue.dat"
+    text = dat.read_text()
+    cut = int(0.66 * len(text))
+    while text[cut - 1] == "\n":  # mid-line, as a kill during a write leaves it
+        cut -= 1
+    dat.write_text(text[:cut])
+    whole = sum(1 for line in text[:cut].splitlines()[:-1] if not line.startswith("#"))
+    code = main(["analyze", str(case)])
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert "its last line" in err and f"read the {whole} whole lines before it" in err
+    if code == 0:  # a window still long enough: W over the lines that are whole
+        assert json.loads((case / "results.json").read_text())["W_g_s"] > 0
+    else:
+        assert code == 2 and "shorter than the steady window" in err
 
 
 def test_all_resume_on_a_damaged_scene_json_names_it(tmp_path, capsys):

@@ -12,7 +12,7 @@ from hopperfoam import batch
 from hopperfoam.cli import main
 
 TRAILER = "x\n// " + "*" * 73 + " //\n"
-"""A field file's closing line (what run._written_whole looks for)."""
+"""A field file's closing line (what run.written_whole looks for)."""
 
 
 def test_all_resumes_only_an_unfinished_run_of_the_same_scene(tmp_path):

@@ -26,6 +26,7 @@ from .scene import (
 )
 from .slurm import Slurm
 
+
 def positive_number(text: str) -> float:
     """An option's value that must be a positive finite number (argparse names the
     option in its message): 'nan', 'inf', 0 and -1 are refused."""
@@ -230,7 +231,8 @@ def _add_suites(sub) -> None:
     p = sub.add_parser("box", help="the solver's kinetic-theory closures against their formulas")
     p.add_argument("--work", type=Path, default=Path("runs/box"), help="where the boxes go")
     p.add_argument("--md", type=Path, default=None, help="the report (WORK/models_box.md)")
-    p.add_argument("--gamma-dot", type=positive_number, default=10.0, metavar="1/S", help="shear rate (10)")
+    p.add_argument("--gamma-dot", type=positive_number, default=10.0, metavar="1/S",
+                   help="shear rate (10)")
     p.set_defaults(func=lambda a: box.command(a.work, a.md or a.work / "models_box.md", a.gamma_dot))
     p = sub.add_parser("env", help="print the shell exports under which twoPhaseEulerFoam is "
                        "the project's corrected build: eval \"$(hopperfoam env)\"")

@@ -84,8 +84,10 @@ INTERVAL_MEANS = "intervalMeans"
 """alpha.particlesMean and U.particlesMean over each write interval."""
 ALPHA_RANGE = "alphaRange"
 """fieldMinMax of alpha.particles, watched by the monitor."""
-RUN_OUTPUTS = (RUN_JSON, VERDICT_JSON, RESULTS_JSON, W_CSV, W_PNG, OUTLET_CSV, CENTRELINE_CSV,
-               BED_CSV, OUTLET_PNG, CENTRELINE_PNG, BED_PNG, FLOW_MAP_PNG)
+FLOW_OUTPUTS = (OUTLET_CSV, CENTRELINE_CSV, BED_CSV, OUTLET_PNG, CENTRELINE_PNG, BED_PNG,
+                FLOW_MAP_PNG)
+"""The outlet / centreline / bed analysis's files (hopperfoam.outlet)."""
+RUN_OUTPUTS = (RUN_JSON, VERDICT_JSON, RESULTS_JSON, W_CSV, W_PNG, *FLOW_OUTPUTS)
 """The files a run and its analysis write into a case folder (beside its time
 directories, logs and the folders of RUN_OUTPUT_DIRS): what `hopperfoam clean`
 removes, so nothing of a deleted run is left looking like a result."""

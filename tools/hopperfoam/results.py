@@ -26,6 +26,8 @@ from .case import refuse_edits
 from .folder import read_mesh, read_run, read_scene
 from .layout import (
     ALPHA_FIELD,
+    CORRUPT_DIR,
+    FLOW_OUTPUTS,
     PARAMETERS_JSON,
     RESULTS_JSON,
     RUN_JSON,
@@ -38,7 +40,7 @@ from .layout import (
 from .monitor import VERDICT_JSON
 from .records import CorruptRecord, code_commit, read_json
 from .reference import PHI_BULK, measured_W_g_s
-from .run import RunError
+from .run import RunError, set_aside_cut_times
 from .scene import WALL_MODELS
 from .shape import shape_of
 
@@ -56,6 +58,10 @@ def analyze(case: Path) -> dict:
         raise RunError(f"the run in {case} was {run['reason']}: `hopperfoam run --resume "
                        f"{case}` finishes it, then analyze")
     refuse_edits(case, "the analysis")
+    for name in set_aside_cut_times(case):  # what a kill during a write leaves
+        print(f"[hopperfoam] analyze {case}: time {name} has a file that was not written whole "
+              f"(cut): set aside in {CORRUPT_DIR}/{name}; the analysis uses the times before it",
+              file=sys.stderr)
 
     shape = shape_of(scene.geometry, scene.numerics.mesh_3d)
     to_full = shape.to_full
@@ -165,18 +171,16 @@ def analyze(case: Path) -> dict:
     if face_force.written_times(case):  # run.write_closures in the project's build
         results["face_force"] = face_force.case_face_force(case).to_dict()
     old = case / RESULTS_JSON
-    try:
-        merged = read_json(old, "this analysis writes it anew") if old.exists() else {}
+    try:  # written anew: an earlier analysis's keys (fits it could make) do not stay
+        read_json(old, "this analysis writes it anew") if old.exists() else {}
     except CorruptRecord as err:
         print(f"[hopperfoam] warning: {err}", file=sys.stderr)
-        merged = {}
-    merged.update(results)
-    old.write_text(json.dumps(merged, indent=2) + "\n")
+    old.write_text(json.dumps(results, indent=2) + "\n")
     write_w_csv(case / W_CSV, t, W, discharged)
     plot_w(case / W_PNG, t, W, window, scene.name,
            reference_g_s=measured_W_g_s(scene.geometry.alpha_deg, scene.geometry.R_m,
                                         shape.name))
-    return merged
+    return results
 
 
 def _verdict_of(case: Path, window) -> str:
@@ -199,6 +203,13 @@ def _flow_keys(case: Path, scene, window) -> dict:
     try:
         flow = outlet.analyze(case, scene, (window.t_start_s, window.t_end_s), window.W_kg_s)
     except (FileNotFoundError, ValueError, RuntimeError) as err:  # RuntimeError: matplotlib.tri
+        stale = [n for n in FLOW_OUTPUTS if (case / n).exists()]
+        for name in stale:  # an earlier analysis's profiles are not this one's
+            (case / name).unlink()
+        print(f"[hopperfoam] analyze {case}: no outlet profiles ({type(err).__name__}: {err}): "
+              "the fits (phi_c, a, b, gamma) are left out of results.json"
+              + (f"; removed the earlier analysis's {', '.join(stale)}" if stale else ""),
+              file=sys.stderr)
         return {"profiles_error": f"{type(err).__name__}: {err}"}
     outlet.plot(flow, case, scene.name)
     flow.keys["profile_window_s"] = [window.t_start_s, window.t_end_s]

@@ -513,7 +513,7 @@ _TRAILER = b"// ****"
 """OpenFOAM ends every file it writes with a '// ****...**** //' line."""
 
 
-def _written_whole(time_dir: Path) -> bool:
+def written_whole(time_dir: Path) -> bool:
     """Every field file of ``time_dir`` ends with OpenFOAM's closing line: a file
     cut short by a kill or a full disk does not (the solver may never read it
     again, but the profiles do)."""
@@ -526,6 +526,16 @@ def _written_whole(time_dir: Path) -> bool:
         if not (tail.splitlines() or [b""])[-1].startswith(_TRAILER):
             return False
     return True
+
+
+def set_aside_cut_times(case: Path) -> list[str]:
+    """Every time directory > 0 of the case with a file not written whole (a run
+    killed while writing it), set aside in <case>/corrupt/ (set_aside_time), as a
+    resumed run does; the names of the times moved."""
+    cut = [d.name for d in time_dirs(case) if float(d.name) > 0 and not written_whole(d)]
+    for name in cut:
+        set_aside_time(case, name)
+    return cut
 
 
 def latest_complete_time(case: Path, parallel: bool = False) -> Path | None:
@@ -542,7 +552,7 @@ def latest_complete_time(case: Path, parallel: bool = False) -> Path | None:
         need = ({f.name for f in ref.iterdir()} if ref is not None
                 else {f.name for f in (roots[0] / "0").iterdir()})
         if need <= {f.name for f in last.iterdir()} and all(
-                _written_whole(root / last.name) for root in roots):
+                written_whole(root / last.name) for root in roots):
             return Path(case) / last.name
         set_aside_time(case, last.name)
         times.pop()

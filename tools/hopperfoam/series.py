@@ -37,8 +37,17 @@ def read_field(case: Path, time: str, name: str, patches: tuple[str, ...] = ()) 
     path = Path(case) / time / name
     if not path.exists():
         raise FileNotFoundError(f"{path} not found")
-    parsed = ParsedParameterFile(str(path))
-    internal = parsed["internalField"]
+    try:
+        parsed = ParsedParameterFile(str(path))
+        internal = parsed["internalField"]
+    except Exception as err:  # PyFoam's parser errors: a damaged or cut file
+        from .records import CorruptRecord
+
+        raise CorruptRecord(
+            f"{path}: not a readable OpenFOAM field ({type(err).__name__}: "
+            f"{str(err).splitlines()[0][:80] if str(err) else 'no detail'}): the time {time} "
+            f"is damaged; move {Path(case) / time} aside (or delete it) and analyse again"
+        ) from None
     if internal.isUniform():
         raise ValueError(f"{path}: internalField is uniform; expected one value per cell")
     parts = [np.asarray(internal.val, dtype=float)]
@@ -67,7 +76,7 @@ def read_dat(case: Path, name: str, filename: str) -> np.ndarray:
         f = d / filename
         if not f.exists() or f.stat().st_size == 0:
             continue
-        data = np.loadtxt(f, comments="#", ndmin=2)
+        data = _numeric_rows(f)
         if data.size == 0:
             continue
         if blocks:  # a restart at ``start``: its first row is the step after it,
@@ -79,6 +88,38 @@ def read_dat(case: Path, name: str, filename: str) -> np.ndarray:
             f"no data in {Path(case) / POST_PROCESSING_DIR / name}: has the solver run?"
         )
     return np.concatenate(blocks)
+
+
+def _numeric_rows(path: Path) -> np.ndarray:
+    """The numeric rows of a function object's .dat file (comments left out).  A last
+    line that is cut (a run killed while writing it) is dropped with a warning on
+    stderr; any other row that is not whole is a CorruptRecord naming its line."""
+    import sys
+
+    from .records import CorruptRecord
+
+    text = Path(path).read_text(errors="replace")
+    lines = [(i + 1, line) for i, line in enumerate(text.splitlines())
+             if line.strip() and not line.lstrip().startswith("#")]
+    rows: list[list[float]] = []
+    for k, (number, line) in enumerate(lines):
+        try:
+            row = [float(x) for x in line.split()]
+        except ValueError:
+            row = []
+        whole = bool(row) and (not rows or len(row) == len(rows[0]))
+        if k == len(lines) - 1 and not text.endswith("\n"):
+            whole = False  # no newline after it: cut, if mid-number too
+        if not whole and k == len(lines) - 1 and rows:
+            print(f"[hopperfoam] {path}: its last line ({number}) is cut (a run stopped while "
+                  f"writing it): read the {len(rows)} whole lines before it", file=sys.stderr)
+            break
+        if not whole:
+            raise CorruptRecord(f"{path}, line {number}: {line.strip()[:60]!r} is not a row of "
+                                f"{len(rows[0]) if rows else 'numeric'} columns: the series is "
+                                "damaged; run the case again (`hopperfoam run --from-fill`)")
+        rows.append(row)
+    return np.array(rows, float).reshape(len(rows), len(rows[0]) if rows else 0)
 
 
 def patch_flux(case: Path, name: str) -> tuple[np.ndarray, np.ndarray]:
