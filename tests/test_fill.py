@@ -117,12 +117,13 @@ def test_shut_outlet_fills_the_tube():
 
 def test_a_surface_on_a_face_cuts_no_cell_despite_round_off():
     # issue 40: the bed at rest with its surface moved onto a row face (0.42895467676 m,
-    # the coarse 30 deg mesh) found a cut cell of share 1 - 1e-16 and erupted
+    # the coarse 30 deg mesh) found a cut cell of share 1 - 1.5e-7 (the centres written
+    # to 8 digits) and erupted
     h = 0.021182404
     z = 0.40777227 + h * np.arange(6) - 0.5 * h  # centres of uniform rows
     upper = np.array([1, 2, 3, 4, 5, -1])
     face = float(z[2] + 0.5 * h)
-    for z_f in (face, np.nextafter(face, 0.0), np.nextafter(face, 1.0)):
+    for z_f in (face, np.nextafter(face, 0.0), face - 3e-9, face + 3e-9):
         share = fill.surface_share(z, upper, z_f)
         assert list(share) == [1.0, 1.0, 1.0, 0.0, 0.0, 0.0]
     assert fill.surface_share(z, upper, face + 0.25 * h)[3] == pytest.approx(0.25)

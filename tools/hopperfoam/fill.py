@@ -60,8 +60,9 @@ from .shape import HopperShape
 
 FILLS = ("balanced", "homogeneous")
 G_M_S2 = 9.81
-SHARE_ROUND_OFF = 1e-9
-"""A cell's share below the surface this close to 0 or 1 is 0 or 1 (a surface on a face)."""
+SHARE_ROUND_OFF = 1e-5
+"""A cell's share below the surface this close to 0 or 1 is 0 or 1 (a surface on a face):
+the cell centres come from writeCellCentres to 8 digits, 2e-7 of a coarse cell's height."""
 
 
 def air_density_kg_m3(scene: Scene) -> float:
@@ -208,7 +209,7 @@ def surface_share(z_m: np.ndarray, upper: np.ndarray, z_fill_m: float,
     top, bottom = z + 0.5 * up_gap, z - 0.5 * low_gap
     with np.errstate(invalid="ignore"):
         share = np.clip((z_fill_m - bottom) / (top - bottom), 0.0, 1.0)
-    # a surface on a face (to round-off) cuts no cell: not a cut cell of share 1 - 1e-16
+    # a surface on a face (to round-off) cuts no cell: not a cut cell of share 1 - 1.5e-7
     share = np.where(share > 1.0 - SHARE_ROUND_OFF, 1.0,
                      np.where(share < SHARE_ROUND_OFF, 0.0, share))
     share = np.where(np.isnan(share), (z <= z_fill_m).astype(float), share)  # no neighbours
