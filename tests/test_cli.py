@@ -3,6 +3,7 @@
 from pathlib import Path
 
 import pytest
+from conftest import needs_openfoam
 
 from hopperfoam.cli import main
 
@@ -378,3 +379,19 @@ def test_box_refuses_a_shear_rate_that_is_not_positive_and_finite(value, tmp_pat
     assert e.value.code == 2
     assert f"--gamma-dot: '{value}': give a positive finite number" in capsys.readouterr().err
     assert not (tmp_path / "b").exists()
+
+
+@needs_openfoam
+def test_a_case_path_with_a_non_ascii_letter_under_the_posix_locale(tmp_path):
+    # issue 42 item 7: LC_ALL=POSIX PYTHONUTF8=0 and /tmp/ü/c was a UnicodeDecodeError
+    import os
+    import subprocess
+    import sys
+
+    out = tmp_path / "ü" / "c"
+    env = {**os.environ, "LC_ALL": "POSIX", "PYTHONUTF8": "0"}
+    exe = Path(sys.executable).with_name("hopperfoam")
+    p = subprocess.run([str(exe), "case", "--alpha", "90", "--level", "smoke", "--out", str(out)],
+                       env=env, capture_output=True)
+    assert p.returncode == 0, p.stderr.decode("utf-8", "replace")[-2000:]
+    assert b"Traceback" not in p.stderr and (out / "scene.json").exists()

@@ -61,7 +61,24 @@ SHAPE_HELP = (f"hopper shape (default {Geometry().shape}): cone (axisymmetric, c
 RESUMABLE = ("run", "all", "sweep")  # a stopped one is continued by the same line with --resume
 
 
+def utf8_mode_or_reexec() -> None:
+    """Run in Python's UTF-8 mode: under LC_ALL=POSIX with PYTHONUTF8=0 the text
+    encoding is ASCII, and a case path with a non-ASCII letter was a UnicodeDecodeError
+    (issue 42).  Re-executes this command once with -X utf8 (PYTHONUTF8=1 for the
+    processes it starts) where the locale's encoding is not UTF-8."""
+    import locale
+    import os
+
+    if sys.flags.utf8_mode or locale.getpreferredencoding(False).lower().replace("-", "") \
+            == "utf8":
+        return
+    os.environ["PYTHONUTF8"] = "1"
+    os.execv(sys.executable, [sys.executable, "-X", "utf8", *sys.argv])
+
+
 def main(argv: list[str] | None = None) -> int:
+    if argv is None:
+        utf8_mode_or_reexec()
     argv = sys.argv[1:] if argv is None else argv
     args = build_parser().parse_args(argv)
     where = getattr(args, "out", None) or getattr(args, "case", None)
