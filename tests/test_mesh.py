@@ -167,3 +167,28 @@ def test_full_3d_cone_has_no_cells_below_a_grain(tmp_path, smoke_scene):
     assert v_min >= 0.1 * scene.h0_m ** 3
     hexes = int(log.split("hexahedra:")[1].split()[0])
     assert hexes > 0.9 * rep.cells  # measured 97 %
+
+
+def test_a_mesh_beyond_the_budget_is_refused_before_it_is_built():
+    # issue 42 item 8: a 100 m deep plane wedge with walls was still meshing its
+    # layers after two minutes
+    import time
+
+    from hopperfoam import mesh as mesh_mod
+    from hopperfoam.scene import SceneError, compose
+    from hopperfoam.shape import shape_of
+
+    scene, _ = compose(options={"geometry": {"shape": "wedge", "front_back_walls": True,
+                                             "depth_m": 100.0}})
+    shape = shape_of(scene.geometry)
+    t0 = time.monotonic()
+    with pytest.raises(SceneError) as err:
+        mesh_mod.check_budget(scene, shape)
+    assert time.monotonic() - t0 < 5
+    text = str(err.value)
+    assert "162,750,000 cells" in text and "geometry.depth_m = 100 m" in text
+    assert "--set numerics.max_cells=162750000" in text
+    mesh_mod.check_budget(scene.with_overrides(numerics={"max_cells": 162_750_000}), shape)
+    default, _ = compose()
+    cells, _ = mesh_mod.cell_estimate(default, shape_of(default.geometry))
+    assert cells == 3255  # the default wedge, exactly (validation/prediction/W_alpha.md)

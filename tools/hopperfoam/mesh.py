@@ -27,7 +27,7 @@ import numpy as np
 from . import MESH_SKELETON, foam, structured
 from .geometry import Grading, graded_edge
 from .layout import CONSTANT_DIR, MESH_JSON, MESH_MSH, MESH_PNG, SYSTEM_DIR
-from .scene import Scene
+from .scene import Scene, SceneError
 from .shape import HopperShape, shape_of
 
 PROFILE_PATCH_TYPES = {
@@ -372,9 +372,43 @@ def _revolve(gmsh, surfaces: list[int], patch_curves: dict[str, list[int]],
     gmsh.model.setPhysicalName(3, gmsh.model.addPhysicalGroup(3, volumes), "silo")
 
 
+def cell_estimate(scene: Scene, shape: HopperShape) -> tuple[int, str]:
+    """(cells, what sets them) of the scene's mesh before it is built: exact for the
+    structured profile meshes (the profile's quads, times the layers across a plane
+    wedge's depth); for the others a lower bound, the mesh's volume in cubes of its
+    largest cell."""
+    recipe = shape.mesh_recipe
+    if scene.numerics.mesher == "structured" and recipe.kind in ("wedge",
+                                                                  *structured.PLANE_PATCHES):
+        grid = structured.profile_grid(scene, shape)
+        if recipe.kind == "wedge":
+            return grid.cells, f"{grid.cells} profile cells at the {scene.numerics.level} level"
+        layers = len(structured.plane_layers(scene, shape)) - 1
+        return (grid.cells * layers,
+                f"{grid.cells} profile cells times {layers} layers across "
+                f"geometry.depth_m = {scene.geometry.depth_m:g} m")
+    largest = scene.numerics.max_cell_over_Rs * scene.geometry.Rs_m * scene.h0_m \
+        / scene.material.d_p_m
+    n = int(shape.mesh_volume_m3 / largest**3)
+    return n, f"at least {n} cells of the largest size {largest * 1e3:.3g} mm in the volume"
+
+
+def check_budget(scene: Scene, shape: HopperShape) -> None:
+    """SceneError before a mesh beyond numerics.max_cells is built (issue 42: a 100 m
+    deep plane wedge was still meshing its 20,000 layers after two minutes)."""
+    cells, why = cell_estimate(scene, shape)
+    budget = scene.numerics.max_cells
+    if cells > budget:
+        raise SceneError(f"the mesh would have {cells:,} cells ({why}), beyond the budget "
+                         f"numerics.max_cells = {budget:,}: make the hopper or the level "
+                         f"coarser, or --set numerics.max_cells={cells} to build it anyway")
+
+
 def build(scene: Scene, case: Path) -> MeshReport:
-    """Write constant/polyMesh of ``case`` for ``scene`` and check it."""
+    """Write constant/polyMesh of ``case`` for ``scene`` and check it (within the mesh
+    budget, check_budget)."""
     case = Path(case)
+    check_budget(scene, shape_of(scene.geometry, scene.numerics.mesh_3d))
     (case / SYSTEM_DIR).mkdir(parents=True, exist_ok=True)
     for skeleton in MESH_SKELETON.iterdir():
         if not (case / SYSTEM_DIR / skeleton.name).exists():

@@ -700,6 +700,10 @@ class Numerics:
     structured mesher scales it with the level's h; the quad mesher does not)."""
     tube_cell_aspect: float = 1.0
     """Height over width of the free-fall tube's cells (structured mesher)."""
+    max_cells: int = 1_000_000
+    """The mesh budget: a scene whose mesh would have more cells is refused before it
+    is built (mesh.check_budget).  The finest ladder rungs have 13k (wedge) to 0.3M
+    (3D) cells; a million is days of a 2-core machine.  Raise it to build one anyway."""
     max_co: float = 0.3
     max_alpha_co: float = 0.3
     max_dt_s: float = 1.0e-3
@@ -747,6 +751,8 @@ class Numerics:
     validation/cost/levers29_parts.md)."""
 
     def __post_init__(self) -> None:
+        if not self.max_cells > 0:
+            raise SceneError(f"max_cells = {self.max_cells}: the mesh budget must be positive")
         if self.convection not in CONVECTION_SCHEMES:
             raise SceneError(f"convection = {self.convection!r}: choose one of "
                              f"{', '.join(CONVECTION_SCHEMES)}")
