@@ -395,3 +395,21 @@ def test_a_case_path_with_a_non_ascii_letter_under_the_posix_locale(tmp_path):
                        env=env, capture_output=True)
     assert p.returncode == 0, p.stderr.decode("utf-8", "replace")[-2000:]
     assert b"Traceback" not in p.stderr and (out / "scene.json").exists()
+
+
+@needs_openfoam
+def test_a_failed_check_mesh_says_why_although_the_case_folder_is_removed(tmp_path, capsys):
+    # issue 42 item 10: "checkMesh failed: see .../log.checkMesh" in a folder removed
+    out = tmp_path / "c"
+    assert main(["case", "--alpha", "90", "--level", "smoke", "--out", str(out),
+                 "--set", "geometry.tube_length_m=1e-6"]) == 2
+    err = capsys.readouterr().err
+    assert "***High aspect ratio cells found" in err and "the case was not written" in err
+    assert not out.exists()
+
+
+def test_an_end_time_openfoam_cannot_read_is_refused_at_input(tmp_path, capsys):
+    # issue 42 item 10: run.end_time_s=1e308 reached gmshToFoam's reading of sceneDict
+    assert main(["case", "--alpha", "90", "--level", "smoke", "--out", str(tmp_path / "c"),
+                 "--set", "run.end_time_s=1e308"]) == 2
+    assert "end_time_s = 1e+308 s: beyond 100000 s" in capsys.readouterr().err

@@ -16,7 +16,7 @@ import shutil
 import sys
 from pathlib import Path
 
-from . import CASE_TEMPLATE, closures, mesh
+from . import CASE_TEMPLATE, closures, foam, mesh
 from .folder import has_mesh, read_mesh, read_scene
 from .layout import (
     CONSTANT_DIR,
@@ -241,8 +241,11 @@ def write(scene: Scene, out: Path) -> mesh.MeshReport:
             scene_dict_text(scene, report.max_non_orthogonality_deg))
         write_json(out / WRITTEN_SCENE_JSON, scene.to_dict())
         return report
-    except BaseException:
+    except BaseException as err:
         shutil.rmtree(out, ignore_errors=True)  # nothing half-written left behind
+        if isinstance(err, foam.FoamError) and str(out) in str(err):  # a log named in it
+            raise foam.FoamError(f"{err} (the case was not written: {out} and its logs are "
+                                 "removed; the lines above are the log's)") from None
         raise
 
 

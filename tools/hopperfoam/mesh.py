@@ -423,8 +423,11 @@ def build(scene: Scene, case: Path) -> MeshReport:
                               h0_m=scene.h0_m)
     report.write(case / MESH_JSON)
     plot_profile(msh, case / MESH_PNG, scene.name, shape)
-    if not report.mesh_ok:
-        raise foam.FoamError(f"checkMesh failed {report.failed_checks} checks: see {log}")
+    if not report.mesh_ok:  # its telling lines: the folder may not outlive the error
+        failed = [ln.strip() for ln in log.read_text(errors="replace").splitlines()
+                  if ln.lstrip().startswith("***")]
+        raise foam.FoamError(f"checkMesh failed {report.failed_checks} checks ("
+                             + "; ".join(failed[:6]) + f"): see {log}")
     if abs(report.volume_error) > 0.01:
         raise foam.FoamError(
             f"mesh volume {report.volume_m3:.6e} m3 differs from the analytic "

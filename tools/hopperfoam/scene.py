@@ -35,6 +35,8 @@ def _positive(name: str, value: float) -> None:
         raise SceneError(f"{name} = {value!r}: must be a positive finite number")
 
 
+MAX_END_TIME_S = 1.0e5
+"""run.end_time_s's upper bound: a day of simulated discharge, far past any silo's."""
 HOPPER_SHAPES = ("cone", "wedge", "pyramid")
 """geometry.shape: the hopper's shape (its behaviour is hopperfoam.shape's)."""
 FACE_MOMENTUM_OF_SHAPE = {"cone": True, "wedge": False, "pyramid": False}
@@ -881,6 +883,10 @@ class RunControl:
                      "steady_min_window_developed_s", "steady_rel_err", "steady_drift_tol",
                      "steady_target_rel_err"):
             _positive(name, getattr(self, name))
+        if self.end_time_s > MAX_END_TIME_S:
+            raise SceneError(f"end_time_s = {self.end_time_s:g} s: beyond {MAX_END_TIME_S:g} s "
+                             "(the default silo drains in about a minute; OpenFOAM cannot read a "
+                             "time near 1e308): choose a shorter end time")
         if self.write_interval_s > self.end_time_s:
             raise SceneError(f"write_interval_s = {self.write_interval_s:g} s is longer than "
                              f"end_time_s = {self.end_time_s:g} s: the run would write no time "
