@@ -514,3 +514,28 @@ def test_an_edited_scene_is_applied_before_the_run_and_refused_after(tmp_path, s
     main(["clean", str(path)])
     assert main(["run", str(path)]) == 2
     assert "alpha_deg" in capsys.readouterr().err
+
+
+def test_resume_writes_a_lost_poly_mesh_again_from_the_case_mesh_file(tmp_path, smoke_run):
+    # issue 42 item 11: a lost constant/polyMesh, then `run --resume`: OpenFOAM's
+    # "Cannot find file points" dump
+    import shutil
+
+    from hopperfoam.folder import has_mesh, time_dirs
+    from hopperfoam.layout import RUN_JSON
+
+    source, _, _ = smoke_run
+    path = tmp_path / "c"
+    shutil.copytree(source, path)
+    points = (path / "constant" / "polyMesh" / "points").read_text()
+    shutil.rmtree(time_dirs(path)[-1])  # cut short at the time before the last
+    (path / RUN_JSON).unlink()
+    shutil.rmtree(path / "constant" / "polyMesh")
+    record = run.resume(path)
+    assert has_mesh(path) and record.status == "endTime"
+    assert (path / "constant" / "polyMesh" / "points").read_text() == points
+    shutil.rmtree(path / "constant" / "polyMesh")
+    (path / "silo.msh").unlink()
+    (path / RUN_JSON).unlink()
+    with pytest.raises(FileNotFoundError, match="`hopperfoam case --force` writes the case"):
+        run.resume(path)

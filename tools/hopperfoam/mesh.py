@@ -404,6 +404,18 @@ def check_budget(scene: Scene, shape: HopperShape) -> None:
                          f"coarser, or --set numerics.max_cells={cells} to build it anyway")
 
 
+def poly_mesh_again(scene: Scene, case: Path) -> None:
+    """constant/polyMesh written again from the case's own mesh file (silo.msh), as
+    build converts it: gmshToFoam, then the patch types (a lost polyMesh before
+    `run --resume`).  FileNotFoundError where the mesh file is gone too."""
+    case = Path(case)
+    if not (case / MESH_MSH).exists():
+        raise FileNotFoundError(f"{case}: constant/polyMesh and {MESH_MSH} are both missing: "
+                                "`hopperfoam case --force` writes the case again")
+    foam.run_step(case, ["gmshToFoam", MESH_MSH], overwrite=True)
+    set_patch_types(case, patch_types(shape_of(scene.geometry, scene.numerics.mesh_3d)))
+
+
 def build(scene: Scene, case: Path) -> MeshReport:
     """Write constant/polyMesh of ``case`` for ``scene`` and check it (within the mesh
     budget, check_budget)."""

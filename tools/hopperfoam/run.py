@@ -23,7 +23,7 @@ import time
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
-from . import faults, fill, foam, monitor, series, stop
+from . import faults, fill, foam, mesh, monitor, series, stop
 from .analysis import stop_window
 from .case import apply_edits, refuse_edits
 from .folder import has_mesh, read_run, read_scene, time_dirs
@@ -33,6 +33,7 @@ from .layout import (
     DISCARDED_DIR,
     FIELD_MIN_MAX_DAT,
     KEPT_LOGS,
+    MESH_MSH,
     ORIG_DIR,
     POST_PROCESSING_DIR,
     PREVIOUS_DIR,
@@ -610,6 +611,10 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
     case = Path(case)
     scene = read_scene(case)
     refuse_edits(case, "`run --resume`")
+    if not has_mesh(case):  # e.g. constant/polyMesh deleted by hand
+        print(f"[hopperfoam] {case}: constant/polyMesh is missing: written again from "
+              f"{MESH_MSH}", file=out, flush=True)
+        mesh.poly_mesh_again(scene, case)
     parallel = scene.run.n_procs > 1
     start = latest_complete_time(case, parallel=parallel)
     if start is None:  # stopped before its first write: nothing to go on from
