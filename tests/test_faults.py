@@ -2,6 +2,8 @@
 # Copyright (C) 2026 the hopperfoam authors
 """Failures told apart from the end of the solver's log."""
 
+from pathlib import Path
+
 import pytest
 
 from hopperfoam.faults import classify
@@ -199,3 +201,54 @@ def test_a_read_only_output_folder_is_one_line(read_only_dir, capsys):
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "Read-only file system" in err, err
     assert str(read_only_dir / "c") in err
+
+
+@pytest.mark.parametrize("sig, kind", [("SIGKILL", "killed"), ("SIGTERM", "killed"),
+                                       ("SIGFPE", "numerical"), ("SIGSEGV", "numerical")])
+def test_a_solver_killed_from_outside_is_no_numerical_fault(tmp_path, sig, kind):
+    # issue 42 item 12: an outside SIGKILL was 'numerical' (and retried) with no hint
+    fault = classify("Time = 0.1\n", f"twoPhaseEulerFoam killed by {sig}", tmp_path)
+    assert fault.kind == kind and fault.retry == (kind == "numerical")
+    if kind == "killed":
+        assert f"`hopperfoam run --resume {tmp_path}` continues" in fault.reason
+
+
+@needs_openfoam
+def test_an_outside_sigkill_of_the_solver_stops_the_run_with_the_resume_hint(tmp_path,
+                                                                            smoke_scene):
+    import json
+    import os
+    import signal
+    import threading
+    import time
+
+    from hopperfoam import case, run
+
+    scene = smoke_scene.with_overrides(run={"end_time_s": 0.3, "write_interval_s": 0.05,
+                                            "stop_when_steady": False, "steady_min_window_s": 0.1})
+    path = tmp_path / "c"
+    case.write(scene, path)
+
+    def kill_the_solver():
+        deadline = time.monotonic() + 240
+        while not (path / "0.1").exists() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        pid = next(int(p.name) for p in Path("/proc").iterdir() if p.name.isdigit()
+                   and _cmdline(p).startswith("twoPhaseEulerFoam")
+                   and str(path) in os.readlink(p / "cwd"))
+        os.kill(pid, signal.SIGKILL)
+
+    killer = threading.Thread(target=kill_the_solver)
+    killer.start()
+    with pytest.raises(run.RunError, match="killed by SIGKILL, from outside .*--resume"):
+        run.run(path)
+    killer.join()
+    record = json.loads((path / "run.json").read_text())
+    assert record["status"] == "failed" and record["fault"] == "killed" and not record["retries"]
+
+
+def _cmdline(proc) -> str:
+    try:
+        return (proc / "cmdline").read_bytes().split(b"\0")[0].decode().rsplit("/", 1)[-1]
+    except OSError:
+        return ""

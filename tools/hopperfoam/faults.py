@@ -9,6 +9,9 @@ time step can cure and which it cannot.
     corrupt     a field file that cannot be read (a truncated or damaged time
                 directory): that time is set aside and the run restarts from the
                 complete time before it, with the scene's own limits
+    killed      the solver was killed from outside (SIGKILL, SIGTERM, SIGINT, SIGHUP:
+                the out-of-memory killer, a user, a scheduler): stop, with how to
+                continue (`run --resume`)
     no_space    the disk is full: stop, naming the folder
     launch      MPI or the operating system refused to start the processes (too
                 few slots for --np, a missing library): stop with MPI's own lines
@@ -25,7 +28,9 @@ import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
-KINDS = ("numerical", "corrupt", "no_space", "launch", "missing")
+KINDS = ("numerical", "corrupt", "killed", "no_space", "launch", "missing")
+_KILLED = re.compile(r"killed by (SIGKILL|SIGTERM|SIGINT|SIGHUP)\b")
+"""A signal no numerical failure of the solver raises (those are SIGFPE, SIGSEGV, SIGABRT)."""
 
 _NO_SPACE = re.compile(r"No space left on device|ENOSPC|Disk quota exceeded", re.I)
 _LAUNCH = re.compile(
@@ -59,6 +64,11 @@ def classify(log_text: str, reason: str, case: Path) -> Fault:
     if _NO_SPACE.search(tail) or disk_full(Path(case)):
         return Fault("no_space", f"{reason}: no space left on the device of {case}: free some, "
                                  "then continue with `hopperfoam run --resume`")
+    killed = _KILLED.search(reason)
+    if killed:
+        return Fault("killed", f"{reason}, from outside (the out-of-memory killer, a user or a "
+                               f"scheduler; not a numerical failure): `hopperfoam run --resume "
+                               f"{case}` continues from its latest complete time")
     if _LAUNCH.search(tail):
         lines = [ln.strip() for ln in tail.splitlines() if _LAUNCH.search(ln)]
         hint = (f"; ask for at most {os.cpu_count()} processes (run.n_procs, --np)"
