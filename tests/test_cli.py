@@ -413,3 +413,86 @@ def test_an_end_time_openfoam_cannot_read_is_refused_at_input(tmp_path, capsys):
     assert main(["case", "--alpha", "90", "--level", "smoke", "--out", str(tmp_path / "c"),
                  "--set", "run.end_time_s=1e308"]) == 2
     assert "end_time_s = 1e+308 s: beyond 100000 s" in capsys.readouterr().err
+
+
+def test_the_3d_mesher_message_names_a_fix_every_command_takes(tmp_path, capsys):
+    # issue 42 item 13: `sweep --set numerics.mesh_3d=true` said "use --3d", which sweep
+    # does not accept
+    assert main(["sweep", "--level", "smoke", "--alpha", "90", "--work", str(tmp_path / "w"),
+                 "--set", "numerics.mesh_3d=true"]) == 2
+    err = capsys.readouterr().err
+    assert "--set numerics.mesher=quads" in err and "use --3d" not in err
+
+
+def test_force_on_a_folder_that_is_not_a_case_says_force_does_not_replace_it(tmp_path, capsys):
+    # issue 42 item 13: it said "or --force to replace it" when --force was given
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "thesis.tex").write_text("x")
+    assert main(["case", "--level", "smoke", "--out", str(out), "--force"]) == 2
+    err = capsys.readouterr().err
+    assert "is not a hopperfoam case" in err and "--force replaces only a case folder" in err
+    assert "or --force to replace it" not in err and (out / "thesis.tex").exists()
+
+
+def test_force_on_a_symlinked_case_names_the_link_and_the_folder(tmp_path, capsys):
+    # issue 42 item 13: "Cannot call rmtree on a symbolic link"
+    real = tmp_path / "real"
+    real.mkdir()
+    (real / "scene.json").write_text("{}")
+    link = tmp_path / "link"
+    link.symlink_to(real)
+    assert main(["case", "--level", "smoke", "--out", str(link), "--force"]) == 2
+    err = capsys.readouterr().err
+    assert "is a symbolic link" in err and f"--out {real}" in err and "rmtree" not in err
+    assert (real / "scene.json").exists()
+
+
+@pytest.mark.parametrize("name", ['it"s', "it's", "a;b", "a{b}"])
+def test_a_case_path_openfoam_cannot_name_is_refused_early(tmp_path, capsys, name):
+    # issue 42 item 13: a quote or a semicolon reached OpenFOAM as an "invalid fileName"
+    out = tmp_path / name / "c"
+    assert main(["case", "--level", "smoke", "--out", str(out)]) == 2
+    assert "which OpenFOAM cannot take in a file name" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_a_relative_start_from_is_stored_resolved(tmp_path, monkeypatch):
+    # issue 42 item 13: run.start_from = runs/x was stored as given and failed when read
+    # from another folder
+    from hopperfoam.scene import compose
+
+    monkeypatch.chdir(tmp_path)
+    scene, _ = compose(sets={"run": {"start_from": "runs/x"}})
+    assert scene.run.start_from == str(tmp_path / "runs" / "x")
+
+
+def test_a_lock_path_that_is_a_directory_is_named_with_the_fix(tmp_path, capsys):
+    # issue 42 item 13: "Is a directory"
+    from hopperfoam.lock import lock_path
+
+    case = tmp_path / "c"
+    case.mkdir()
+    lock_path(case).mkdir()
+    assert main(["analyze", str(case)]) == 2
+    err = capsys.readouterr().err
+    assert f"{lock_path(case)}, is a directory, not a lock file" in err and "rmdir" in err
+
+
+def test_vtk_of_a_case_whose_latest_time_is_cut_uses_the_time_before(tmp_path, capsys,
+                                                                     smoke_run):
+    # issue 42 item 13: `vtk` of a truncated field left a partial VTK/
+    import shutil
+
+    from hopperfoam.folder import time_dirs
+
+    source, _, _ = smoke_run
+    case = tmp_path / "c"
+    shutil.copytree(source, case, ignore=shutil.ignore_patterns("VTK"))
+    times = time_dirs(case)
+    f = times[-1] / "alpha.particles"
+    f.write_bytes(f.read_bytes()[: f.stat().st_size // 2])
+    assert main(["vtk", str(case)]) == 0
+    out = capsys.readouterr().out
+    assert f"VTK of t = {times[-2].name} s, the latest time written whole" in out
+    assert list((case / "VTK").glob("*.vt*"))

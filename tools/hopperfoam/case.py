@@ -187,6 +187,11 @@ def scene_dict_text(scene: Scene, non_orthogonality_deg: float | None = None) ->
     return "\n".join(lines) + "\n"
 
 
+FILE_NAME_INVALID = frozenset("\"';{}")
+"""Characters OpenFOAM's fileName refuses (besides whitespace): quotes, the statement end
+and the dictionary braces."""
+
+
 def check_folder(out: Path, option: str = "--out", own: bool = True) -> Path:
     """``out`` as a case folder OpenFOAM can run in, or a SceneError naming the
     option: not empty, not (``own``: a case is a folder of its own) a filesystem
@@ -206,6 +211,11 @@ def check_folder(out: Path, option: str = "--out", own: bool = True) -> Path:
     if any(ch.isspace() for ch in str(path)):
         raise SceneError(f"{option} {text}: the path {path} has whitespace, which OpenFOAM "
                          "cannot take in a case path: choose a path without spaces")
+    bad = sorted({ch for ch in str(path) if ch in FILE_NAME_INVALID})
+    if bad:
+        raise SceneError(f"{option} {text}: the path {path} has {' '.join(bad)}, which OpenFOAM "
+                         "cannot take in a file name (an 'invalid fileName' deep in the mesh "
+                         "tools): choose a path without quotes, ';', '{' or '}'")
     return Path(out)
 
 

@@ -32,6 +32,9 @@ def lock_path(case: Path) -> Path:
 def owned(case: Path, command: str):
     """Hold ``case`` for the duration of the block; CaseBusy if another process does."""
     path = lock_path(case)
+    if path.is_dir():  # the kernel's "Is a directory" would not say which, or what to do
+        raise CaseBusy(f"the lock of {Path(case)}, {path}, is a directory, not a lock file: "
+                       "remove it (rmdir) if nothing of yours is in it, then try again")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)

@@ -94,6 +94,15 @@ def write_case(job: Job, keep_previous: bool = False, out=None) -> Scene:
     out = out or sys.stdout
     scene, folder = job.scene, Path(job.out)
     parameters = job.parameters or compose(options=_as_options(scene))[1]
+    if job.force and folder.is_symlink():
+        raise FileExistsError(f"{folder} is a symbolic link (to {folder.resolve()}): --force "
+                              "replaces a case folder, not a link: give the folder itself "
+                              f"(--out {folder.resolve()}) or a new --out")
+    if job.force and folder.is_dir() and any(folder.iterdir()) \
+            and not (folder / SCENE_JSON).exists():
+        raise FileExistsError(f"{folder} is not a hopperfoam case (no {SCENE_JSON}): --force "
+                              "replaces only a case folder, never another one: choose a new "
+                              "--out, or empty this one yourself")
     if job.force and (folder / SCENE_JSON).exists():
         if keep_previous and not job.from_fill and not scene.run.start_from:
             scene = run_mod.keep_previous(folder, scene)

@@ -661,8 +661,21 @@ def vtk(case: Path) -> None:
     if not any(float(d.name) > 0 for d in time_dirs(case)):
         raise FileNotFoundError(f"{case} has no time past 0 to show (only the mesh and the "
                                 "initial fields): run it first (`hopperfoam run`)")
-    log = foam.run_step(case, ["foamToVTK", "-latestTime"], overwrite=True)
-    print(f"wrote {Path(case) / VTK_DIR} (log: {log})")
+    whole = [d for d in time_dirs(case) if float(d.name) > 0 and written_whole(d)]
+    latest = time_dirs(case)[-1]
+    if not whole:
+        raise FileNotFoundError(f"{case}: no time past 0 is written whole (the latest, "
+                                f"{latest.name}, was cut short): `hopperfoam run --resume` sets "
+                                "it aside and continues")
+    if whole[-1] != latest:
+        print(f"[hopperfoam] {latest} has a file cut short (a run stopped while writing it): "
+              f"VTK of t = {whole[-1].name} s, the latest time written whole")
+    try:
+        log = foam.run_step(case, ["foamToVTK", "-time", whole[-1].name], overwrite=True)
+    except BaseException:
+        shutil.rmtree(Path(case) / VTK_DIR, ignore_errors=True)  # no partial VTK left
+        raise
+    print(f"wrote {Path(case) / VTK_DIR} (t = {whole[-1].name} s; log: {log})")
 
 
 def clean(case: Path, out=None) -> None:

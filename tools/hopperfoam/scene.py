@@ -960,7 +960,8 @@ class Scene:
         n = self.numerics
         if g.shape == "cone" and n.mesh_3d and n.mesher != "quads":
             raise SceneError("mesh_3d = true needs mesher = 'quads' (the 3D mesh revolves the "
-                             "quad profile): use --3d, which selects it")
+                             "quad profile): add --set numerics.mesher=quads (case and all: "
+                             "--3d sets both)")
         if g.shape != "cone" and n.mesher != "structured":
             raise SceneError(f"geometry.shape = {g.shape!r} is meshed by the structured mesher "
                              "only: leave out --3d and --mesher quads (a plane wedge's 3D "
@@ -1145,6 +1146,9 @@ def compose(parameter_set: dict[str, dict] | None = None, parameter_set_name: st
         for group, values in (layer or {}).items():
             source.update({f"{group}.{field_name}": name for field_name in values})
     scene = Scene().with_overrides(**merged(parameter_set or {}, options or {}, sets or {}))
+    start = scene.run.start_from
+    if start and not Path(start).is_absolute():  # given here, read from any folder later
+        scene = scene.with_overrides(run={"start_from": str(Path(start).resolve())})
     table = {}
     for part_field in dataclasses.fields(scene):
         part = getattr(scene, part_field.name)
