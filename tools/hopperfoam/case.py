@@ -43,6 +43,15 @@ def sn_grad_scheme(scene: Scene, non_orthogonality_deg: float | None) -> str:
     return mode
 
 
+def outlet_pressure_Pa(scene: Scene) -> float:
+    """The outlet's static pressure (material.outlet_air_pressure): the top's, or the
+    still air's p_Pa + rho_air g (top - outlet)."""
+    mat, geo = scene.material, scene.geometry
+    if mat.outlet_air_pressure == "ambient":
+        return mat.p_Pa
+    return mat.p_Pa + mat.air_rho_kg_m3 * 9.81 * (geo.top_height_m + geo.tube_length_m)
+
+
 def scene_entries(scene: Scene, non_orthogonality_deg: float | None = None
                   ) -> list[tuple[str, str, str]]:
     """(name, OpenFOAM value, comment) for every template variable; the mesh's
@@ -63,7 +72,9 @@ def scene_entries(scene: Scene, non_orthogonality_deg: float | None = None
          "the air's equation of state"),
         ("airRho", f"{mat.air_rho_kg_m3:.6g}", "air density p M/(R T) (rhoConst), kg/m^3"),
         ("T0", f"{mat.T_K:g}", "temperature of both phases, K"),
-        ("p0", f"{mat.p_Pa:g}", "ambient pressure at outlet and top, Pa"),
+        ("p0", f"{mat.p_Pa:g}", "ambient pressure at the top, Pa"),
+        ("pOutlet", f"{outlet_pressure_Pa(scene):.10g}",
+         f"static pressure at the outlet ({mat.outlet_air_pressure}), Pa"),
         ("alphaMax", f"{gran.phi_max:g}", "packing limit phi_max"),
         ("alphaMinFriction", f"{gran.phi_min:g}", "frictional onset phi_min"),
         ("e_n", f"{mat.e_n:g}", "normal restitution (ChialvoSundaresanKineticTheory stresses)"),

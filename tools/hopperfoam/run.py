@@ -611,10 +611,6 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
     case = Path(case)
     scene = read_scene(case)
     refuse_edits(case, "`run --resume`")
-    if not has_mesh(case):  # e.g. constant/polyMesh deleted by hand
-        print(f"[hopperfoam] {case}: constant/polyMesh is missing: written again from "
-              f"{MESH_MSH}", file=out, flush=True)
-        mesh.poly_mesh_again(scene, case)
     parallel = scene.run.n_procs > 1
     start = latest_complete_time(case, parallel=parallel)
     if start is None:  # stopped before its first write: nothing to go on from
@@ -628,6 +624,10 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
         raise RunError(f"{case} has finished ({previous.get('reason', previous['status'])}, "
                        f"t = {previous.get('sim_time_s', float('nan')):g} s): nothing to resume; "
                        "`hopperfoam analyze` reads it again, `hopperfoam clean` and `run` start over")
+    if not has_mesh(case):  # e.g. constant/polyMesh deleted by hand
+        print(f"[hopperfoam] {case}: constant/polyMesh is missing: written again from "
+              f"{MESH_MSH}", file=out, flush=True)
+        mesh.poly_mesh_again(scene, case)
     log = case / SOLVER_LOG
     steps_before = previous.get("time_steps", 0)
     if log.exists():

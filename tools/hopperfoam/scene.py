@@ -35,6 +35,8 @@ def _positive(name: str, value: float) -> None:
         raise SceneError(f"{name} = {value!r}: must be a positive finite number")
 
 
+OUTLET_AIR_PRESSURES = ("ambient", "hydrostatic")
+"""material.outlet_air_pressure: the outlet at the top's pressure, or at the still air's."""
 MAX_END_TIME_S = 1.0e5
 """run.end_time_s's upper bound: a day of simulated discharge, far past any silo's."""
 HOPPER_SHAPES = ("cone", "wedge", "pyramid")
@@ -231,10 +233,18 @@ class Material:
     with the constant density 8e-7 over the same 0.6 s.  W30 with the perfect gas:
     +0.58 % (4.9 errors), as large as the other numerical levers there while W does
     not converge (issue 26, validation/convergence/numerical_levers.md)."""
+    outlet_air_pressure: str = "ambient"
+    """The outlet's static pressure, one of OUTLET_AIR_PRESSURES: 'ambient' (p_Pa, as at
+    the top) or 'hydrostatic' (p_Pa + rho_air g (top - outlet), the still atmosphere's:
+    with 'ambient' the air's own weight drives it down through a bed at rest at 3e-4
+    m/s; validation/convergence/bed_at_rest.md)."""
 
     def __post_init__(self) -> None:
         for name in ("d_p_m", "rho_p_kg_m3", "air_mu_Pa_s", "air_molar_mass_kg_kmol", "T_K", "p_Pa"):
             _positive(name, getattr(self, name))
+        if self.outlet_air_pressure not in OUTLET_AIR_PRESSURES:
+            raise SceneError(f"outlet_air_pressure = {self.outlet_air_pressure!r}: choose one of "
+                             f"{', '.join(OUTLET_AIR_PRESSURES)}")
         if not 0.0 < self.e_n <= 1.0:
             raise SceneError(f"e_n = {self.e_n}: the restitution coefficient must be in (0, 1]")
         if not 0.0 < self.friction_angle_deg < 90.0:
