@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from hopperfoam import REPO
+from hopperfoam.layout import REPO
 
 VENV = REPO / ".venv"
 

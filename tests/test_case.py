@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from hopperfoam import CASE_TEMPLATE
 from hopperfoam.case import drag_table, scene_dict_text, scene_entries
+from hopperfoam.layout import CASE_TEMPLATE
 from hopperfoam.scene import Scene, SceneError
 
 
@@ -140,7 +140,8 @@ def test_the_layouts_function_objects_are_the_templates():
     """layout.py names the function objects the case template defines."""
     import re
 
-    from hopperfoam import CASE_TEMPLATE, layout
+    from hopperfoam import layout
+    from hopperfoam.layout import CASE_TEMPLATE
 
     text = (CASE_TEMPLATE / "system" / "controlDict").read_text()
     defined = set(re.findall(r"^    (\w+)\s*\n    \{", text, re.M))

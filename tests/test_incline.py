@@ -8,7 +8,8 @@ import shutil
 import numpy as np
 import pytest
 
-from hopperfoam import CASE_TEMPLATE, incline
+from hopperfoam import incline
+from hopperfoam.layout import CASE_TEMPLATE
 from hopperfoam.scene import Scene
 
 

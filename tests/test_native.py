@@ -16,8 +16,9 @@ import numpy as np
 import pytest
 from conftest import needs_openfoam
 
-from hopperfoam import REPO, case, foam, folder, run
+from hopperfoam import case, foam, folder, run
 from hopperfoam.checks import rotated_copy, rotation_about_y
+from hopperfoam.layout import REPO
 from hopperfoam.series import read_field
 
 pytestmark = [needs_openfoam, pytest.mark.solver]

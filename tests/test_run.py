@@ -189,8 +189,8 @@ def test_latest_complete_time_of_a_decomposed_case(tmp_path):
 
 
 def test_set_courant_edits_the_control_dict_not_the_scene_dict(tmp_path, smoke_scene):
-    from hopperfoam import CASE_TEMPLATE
     from hopperfoam.case import scene_dict_text
+    from hopperfoam.layout import CASE_TEMPLATE
 
     (tmp_path / "constant").mkdir()
     (tmp_path / "system").mkdir()

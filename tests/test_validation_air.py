@@ -8,7 +8,7 @@ import importlib.util
 import numpy as np
 import pytest
 
-from hopperfoam import REPO
+from hopperfoam.layout import REPO
 from hopperfoam.scene import Material
 
 spec = importlib.util.spec_from_file_location("air", REPO / "validation" / "air.py")

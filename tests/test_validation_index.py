@@ -7,7 +7,7 @@ question (the superseded in archive/), and every relative link resolves (issue 3
 import importlib.util
 import sys
 
-from hopperfoam import REPO
+from hopperfoam.layout import REPO
 
 spec = importlib.util.spec_from_file_location("validation_index", REPO / "validation" / "index.py")
 index = importlib.util.module_from_spec(spec)

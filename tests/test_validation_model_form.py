@@ -8,7 +8,7 @@ import math
 
 import pytest
 
-from hopperfoam import REPO
+from hopperfoam.layout import REPO
 from hopperfoam.results import RESULTS_JSON
 
 spec = importlib.util.spec_from_file_location("model_form", REPO / "validation" / "model_form.py")

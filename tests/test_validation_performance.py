@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import REPO
+from hopperfoam.layout import REPO
 from hopperfoam.results import RESULTS_JSON
 from hopperfoam.scene import Scene, compose
 

@@ -6,7 +6,8 @@
 import importlib.util
 import sys
 
-from hopperfoam import REPO, stability
+from hopperfoam import stability
+from hopperfoam.layout import REPO
 
 
 def _load(name):

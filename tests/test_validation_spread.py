@@ -8,7 +8,7 @@ import math
 
 import pytest
 
-from hopperfoam import REPO
+from hopperfoam.layout import REPO
 
 spec = importlib.util.spec_from_file_location("spread", REPO / "validation" / "spread.py")
 spread = importlib.util.module_from_spec(spec)

@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 
-from hopperfoam import REPO
+from hopperfoam.layout import REPO
 
 
 def _load(name):

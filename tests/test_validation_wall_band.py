@@ -10,8 +10,8 @@ import math
 
 import pytest
 
-from hopperfoam import REPO, uncertainty
-from hopperfoam.layout import RESULTS_JSON
+from hopperfoam import uncertainty
+from hopperfoam.layout import REPO, RESULTS_JSON
 
 spec = importlib.util.spec_from_file_location("wall_band", REPO / "validation" / "wall_band.py")
 wall_band = importlib.util.module_from_spec(spec)

@@ -8,10 +8,7 @@ Pipeline, one module each: scene -> geometry -> mesh -> case -> run -> analysis 
 from __future__ import annotations
 
 import importlib
-from pathlib import Path
 from typing import TYPE_CHECKING
-
-from .layout import SYSTEM_DIR
 
 if TYPE_CHECKING:  # the public API, imported on first use (below)
     from .pipeline import Job, analyze, run_case, write_case
@@ -29,16 +26,9 @@ API = {
 """What a user of the package imports from ``hopperfoam`` (name -> module[.attribute]):
 a scene, its layers, one case from scene to results, a sweep."""
 __all__ = [
-    "REPO", "CASE_TEMPLATE", "MESH_SKELETON",
     "Scene", "Layers", "compose", "parse_sets", "load_parameter_set", "SceneError",
     "Job", "run_case", "write_case", "analyze", "RunError", "summary_line", "run_sweep",
 ]
-
-REPO = Path(__file__).resolve().parents[2]
-"""The project checkout (the package is installed editable from tools/)."""
-CASE_TEMPLATE = REPO / "cases" / "silo"
-MESH_SKELETON = REPO / "meshes" / SYSTEM_DIR
-
 
 def __getattr__(name: str):
     """The public API's names, each imported from its module on first use (so

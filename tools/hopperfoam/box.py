@@ -26,10 +26,19 @@ from pathlib import Path
 
 import numpy as np
 
-from . import CASE_TEMPLATE, REPO, closures, foam
+from . import closures, foam
 from .case import SCENE_JSON, scene_dict_text
 from .folder import time_dirs
-from .layout import ALPHA_FIELD, CONSTANT_DIR, ORIG_DIR, SCENE_DICT, SYSTEM_DIR, U_FIELD
+from .layout import (
+    ALPHA_FIELD,
+    CASE_TEMPLATE,
+    CONSTANT_DIR,
+    ORIG_DIR,
+    REPO,
+    SCENE_DICT,
+    SYSTEM_DIR,
+    U_FIELD,
+)
 from .scene import Scene
 from .series import read_field
 

@@ -54,9 +54,9 @@ from typing import Any, Callable, TextIO, TypeVar
 
 import numpy as np
 
-from . import REPO, batch
+from . import batch
 from .folder import read_verdict
-from .layout import LOG_SUFFIX, RESULTS_JSON
+from .layout import LOG_SUFFIX, REPO, RESULTS_JSON
 from .reference import PHI_BULK, PHI_BULK_ERR, W90_ERR_G_S, W90_G_S
 from .scene import Scene, SceneError, case_name, compose, load_parameter_set, six_digits
 from .slurm import Slurm

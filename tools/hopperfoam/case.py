@@ -16,9 +16,10 @@ import shutil
 import sys
 from pathlib import Path
 
-from . import CASE_TEMPLATE, closures, foam, mesh
+from . import closures, foam, mesh
 from .folder import has_mesh, read_mesh, read_scene
 from .layout import (
+    CASE_TEMPLATE,
     CONSTANT_DIR,
     MESH_JSON,
     ORIG_DIR,

@@ -32,7 +32,8 @@ import shutil
 import subprocess
 from pathlib import Path
 
-from . import REPO, faults
+from . import faults
+from .layout import REPO
 
 FOAM_ENV = {
     "WM_PROJECT_DIR": "/usr/share/openfoam",

@@ -54,8 +54,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import CASE_TEMPLATE, REPO, box, closures, foam
-from .layout import ALPHA_FIELD, ORIG_DIR, U_FIELD
+from . import box, closures, foam
+from .layout import ALPHA_FIELD, CASE_TEMPLATE, ORIG_DIR, REPO, U_FIELD
 from .scene import Scene
 
 G_M_S2 = 9.81

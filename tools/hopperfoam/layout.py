@@ -6,6 +6,14 @@ are in cases/silo/system/controlDict).  Every module reads them here."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
+# --- where the project is -----------------------------------------------------
+REPO = Path(__file__).resolve().parents[2]
+"""The project checkout (the package is installed editable from tools/)."""
+CASE_TEMPLATE = REPO / "cases" / "silo"
+"""The silo case every case is made from (hopperfoam.case)."""
+
 # --- records hopperfoam writes ------------------------------------------------
 SCENE_JSON = "scene.json"
 """The scene the case was made from (hopperfoam case)."""
@@ -40,6 +48,8 @@ VTK_DIR = "VTK"
 ORIG_DIR = "0.orig"
 """The initial fields, restored to 0/ before each run."""
 SYSTEM_DIR, CONSTANT_DIR = "system", "constant"
+MESH_SKELETON = REPO / "meshes" / SYSTEM_DIR
+"""The mesh tools' system/ files (hopperfoam.mesh)."""
 SCENE_DICT = "sceneDict"
 """constant/sceneDict: the scene's values, included by every dictionary of the case."""
 MESH_MSH = "silo.msh"

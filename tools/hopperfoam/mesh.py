@@ -24,9 +24,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import MESH_SKELETON, foam, structured
+from . import foam, structured
 from .geometry import Grading, graded_edge
-from .layout import CONSTANT_DIR, MESH_JSON, MESH_MSH, MESH_PNG, SYSTEM_DIR
+from .layout import CONSTANT_DIR, MESH_JSON, MESH_MSH, MESH_PNG, MESH_SKELETON, SYSTEM_DIR
 from .scene import Scene, SceneError
 from .shape import HopperShape, shape_of
 

@@ -85,7 +85,7 @@ def code_commit() -> str:
     made a result."""
     import subprocess
 
-    from . import REPO
+    from .layout import REPO
 
     try:
         return subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"],

@@ -25,7 +25,8 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import REPO, convergence
+from . import convergence
+from .layout import REPO
 from .scene import LEVELS, WALL_FRICTION_BAND_DEG, Scene
 
 LADDER_CSV = REPO / "validation" / "convergence" / "grid_convergence.csv"
