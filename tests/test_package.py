@@ -87,7 +87,7 @@ def test_every_source_file_is_under_the_licence():
 def test_the_public_api_is_declared_and_typed():
     import hopperfoam
 
-    assert set(hopperfoam.__all__) == {"REPO", "CASE_TEMPLATE", "MESH_SKELETON", *hopperfoam.API}
+    assert set(hopperfoam.__all__) == set(hopperfoam.API)  # the constants are layout's
     for name in hopperfoam.__all__:
         assert getattr(hopperfoam, name) is not None, name
     from hopperfoam import Job, Scene, compose, run_case  # what the README shows
@@ -97,3 +97,18 @@ def test_the_public_api_is_declared_and_typed():
     assert (PACKAGE / "py.typed").exists()
     with pytest.raises(AttributeError, match="no attribute 'nonesuch'"):
         hopperfoam.nonesuch  # noqa: B018
+
+
+def test_no_module_imports_a_name_from_the_package_face():
+    # issue 43 item 3: six modules imported REPO, CASE_TEMPLATE or MESH_SKELETON from
+    # the package's __init__, which names the public API
+    import ast
+
+    import hopperfoam
+
+    defined = set(hopperfoam.API) | {"REPO", "CASE_TEMPLATE", "MESH_SKELETON"}
+    for path in PACKAGE.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module is None:
+                names = {a.name for a in node.names} & defined
+                assert not names, f"{path.name} imports {names} from the package face"
