@@ -355,3 +355,23 @@ def test_a_non_finite_number_is_refused_at_input_with_the_field_name(text):
     data["granular"]["Fr0_Pa"] = float("nan")
     with pytest.raises(SceneError, match="granular.Fr0_Pa = nan"):
         Scene.from_dict(data)
+
+
+def test_every_parameter_docstring_is_at_most_six_lines():
+    # issue 43 item 4: meaning, unit, source, range and a link; the history of the
+    # measurements that chose a value lives in validation/<question>/README.md
+    import ast
+    from pathlib import Path
+
+    import hopperfoam.scene as scene_mod
+
+    tree = ast.parse(Path(scene_mod.__file__).read_text())
+    long = []
+    for cls in (n for n in tree.body if isinstance(n, ast.ClassDef)):
+        for field, doc in zip(cls.body, cls.body[1:]):
+            if isinstance(field, ast.AnnAssign) and isinstance(doc, ast.Expr) \
+                    and isinstance(doc.value, ast.Constant) and isinstance(doc.value.value, str):
+                lines = doc.end_lineno - doc.lineno + 1
+                if lines > 6:
+                    long.append(f"{cls.name}.{field.target.id}: {lines} lines")
+    assert not long, long

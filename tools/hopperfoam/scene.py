@@ -225,14 +225,9 @@ class Material:
     p_Pa: float = 1.0e5
     air_compressible: bool = False
     """The air's density: the perfect-gas law (true) or constant at p M / (R T) =
-    1.16 kg/m3 (false).  Its compressibility plays no part here (pressure changes
-    of order 100 Pa against 1e5 Pa: 0.1 % in density), but twoPhaseEulerFoam's
-    alpha equation carries it as non-conservative sources (div(phi) alpha and the
-    dgdt terms), and on the structured band mesh they destroyed solid: 0.12 % of
-    the 60 deg fill a second, 8 % of its W, until the monitor stopped the run;
-    with the constant density 8e-7 over the same 0.6 s.  W30 with the perfect gas:
-    +0.58 % (4.9 errors), as large as the other numerical levers there while W does
-    not converge (issue 26, validation/convergence/numerical_levers.md)."""
+    1.16 kg/m3 (false, the default: pressure changes of ~100 Pa are 0.1 % of the
+    density, and the perfect gas's non-conservative alpha sources destroyed solid
+    on the band mesh).  Measured: validation/convergence/README.md#material-air-compressible."""
     outlet_air_pressure: str = "ambient"
     """The outlet's static pressure, one of OUTLET_AIR_PRESSURES: 'ambient' (p_Pa, as at
     the top) or 'hydrostatic' (p_Pa + rho_air g (top - outlet), the still atmosphere's:
@@ -300,14 +295,9 @@ class Granular:
     """JohnsonJacksonFrPhi: Fr = Fr0 phi (seed 002 Eq. 9: Fr = 0.1 phi Pa)."""
     frictional_viscosity: str = "muI"
     """JohnsonJacksonFrPhi viscosity: 'muI' (mu(I) p_f / gammaDot, mu = mu_s +
-    mu_I_slope I, seed 001's fit from DEM of a 15 deg wedge hopper with
-    frictionless walls, in the total mean stress, valid for I > 0.02: not an
-    independent measurement of the glass beads) or 'Schaeffer' (sin(phi_f) p_f /
-    gammaDot, rate-independent).  mu(I) is rate-strengthening: its shear stress
-    mu_s p_f + mu_I_slope d sqrt(rho p_f) gammaDot keeps the yield stress and adds
-    a finite viscosity, the regularisation issue 16 asked for.  With Schaeffer's
-    the steep cones pulsed (W10 swinging 40-300 g/s over ~0.5 s at coarse) and with
-    mu(I) they drain steadily (validation/model/model_form.md)."""
+    mu_I_slope I: seed 001's DEM fit in the total mean stress, valid for I > 0.02,
+    rate-strengthening) or 'Schaeffer' (sin(phi_f) p_f / gammaDot, rate-independent:
+    the steep cones pulsed).  Measured: validation/model/README.md#granular-frictional-viscosity."""
     mu_s: float = 0.365
     """mu(I) static friction coefficient (seed 001, 1 mm glass beads)."""
     mu_I_slope: float = 0.827
@@ -321,12 +311,10 @@ class Granular:
     stress).  frictional_viscosity 'muI' only.  Issue 27's closure (c)."""
     nonlocal_fluidity: bool = False
     """The frictional viscosity from the nonlocal granular fluidity (Henann & Kamrin
-    2013, PNAS 110, 6730): nu_f = (p_f/rho)/g with laplacian(g) = (g - g_loc)/xi^2,
-    xi = fluidity_A d/sqrt|mu - mu_s|, whose local limit is the muI viscosity
-    (mu_s, mu_I_slope); zero normal gradient of g on every boundary, no coupling
-    into cells without frictional pressure (tools/native/kineticTheory).  Needs
-    frictional_viscosity 'muI', mu_I_low 'linear' and the project's kinetic theory.
-    Issue 27's closure (a)."""
+    2013, PNAS 110, 6730): nu_f = (p_f/rho)/g, laplacian(g) = (g - g_loc)/xi^2, xi =
+    fluidity_A d/sqrt|mu - mu_s|, local limit the muI viscosity; zero normal gradient
+    of g on every boundary (tools/native/kineticTheory).  Needs frictional_viscosity
+    'muI', mu_I_low 'linear' and the project's kinetic theory (issue 27's closure a)."""
     fluidity_A: float = 0.48
     """The nonlocal amplitude A: 0.48, Henann & Kamrin's (2013) value for glass
     beads (from split-bottom and other flows of glass beads, not from a hopper)."""
@@ -348,13 +336,11 @@ class Granular:
     specularity: float = 0.1
     """Johnson-Jackson wall specularity coefficient (seed 002 Table 2)."""
     wall_friction_angle_deg: float = 15.3
-    """Angle of wall friction delta_w of the Johnson-Jackson wall's Coulomb part
-    p_f tan(delta_w); 0 = collisional stress only.  A material property measured
-    in a shear cell, never fitted to W: seed 000 Table I gives glass beads on
-    Lucite 15.3 deg and on aluminium 17.7 deg.  The experiment's hoppers are PLA,
-    for which no value is measured; 15.3 deg (Lucite, the other smooth glassy
-    polymer) is taken, and the prediction is reported as the band 15.3-17.7 deg
-    (WALL_FRICTION_BAND_DEG)."""
+    """Angle of wall friction delta_w (deg, 0-90) of the Johnson-Jackson wall's Coulomb
+    part p_f tan(delta_w); 0 = collisional stress only.  A shear-cell measurement,
+    never fitted to W: seed 000 Table I, glass beads on Lucite 15.3 deg (taken for
+    the PLA hoppers), on aluminium 17.7 deg (the band WALL_FRICTION_BAND_DEG).
+    Why: validation/prediction/README.md#granular-wall-friction-angle-deg."""
     front_wall_friction_angle_deg: float | None = None
     """A plane wedge's front and back walls (geometry.front_back_walls): their own
     angle of wall friction, deg (None: wall_friction_angle_deg).  Seed 001's
@@ -377,12 +363,10 @@ class Granular:
     """partialSlip valueFraction (0 = full slip, 1 = no slip), wall_model partialSlip only."""
     mean_free_path_max_d: float = 10.0
     """Largest mean free path of the kinetic (streaming) transport, in particle
-    diameters (0: unlimited, v1912's theory).  Chapman-Enskog needs the mean free
-    path d/(6 sqrt2 phi g0) small against the length over which the mean flow
-    changes; unlimited, the dilute viscosity stays finite as phi -> 0, so nu/phi
-    and the algebraic Theta blow up in the near-empty cells below the orifice.
-    10 d is the orifice radius of the reference experiment (R = 10 mm); the
-    limiter acts below phi ~ 0.01 and leaves phi > 0.12 within 1 %."""
+    diameters (>= 0; 0: unlimited, v1912's theory).  Unlimited, nu/phi and the
+    algebraic Theta blow up in the near-empty cells below the orifice; 10 d is the
+    orifice radius R, and the limiter acts below phi ~ 0.01 (phi > 0.12 within 1 %).
+    Why: validation/model/README.md#granular-mean-free-path-max-d."""
     theta_model: str = "algebraic"
     """The granular temperature: 'algebraic' (the local balance of production and
     dissipation, seed 002's form) or 'transport' (the fluctuation-energy equation
@@ -397,23 +381,17 @@ class Granular:
     finite where the mean flow does not shear; theta_model 'transport' only, as
     MFiX refuses it with the algebraic Theta)."""
     theta_conduction: bool = True
-    """Spread the algebraic granular temperature over the conduction length
-    (about 1.4 d in a dense bed): the linearised, convection-free Theta equation
-    with Gidaspow's conductivity (tools/native/kineticTheory).  Without it the
-    algebraic Theta follows the local strain rate, which at the orifice edge grows
-    as the cells shrink: the flat silo's W90 fell 146.6 -> 134.1 -> 129.3 g/s at
-    2, 1.4, 1 d cells; with it 149.3 -> 141.5 -> 138.7 g/s (same CPU per run;
-    validation/convergence/error_vs_runtime.md)."""
+    """Spread the algebraic granular temperature over the conduction length (about
+    1.4 d in a dense bed): the linearised, convection-free Theta equation with
+    Gidaspow's conductivity (tools/native/kineticTheory).  Without it the algebraic
+    Theta follows the local strain rate at the orifice edge, which grows as the
+    cells shrink.  Measured: validation/convergence/README.md#granular-theta-conduction."""
     max_nut_m2_s: float = 10.0
-    """Cap of the particle viscosity.  Frictional viscosities divide by the strain
-    rate, so the cap binds in the plug, the dead zones and the upper cone.  With
-    1 m2/s (the pre-issue-16 value) 54 % of the flat silo's bed cells sat at the
-    cap and crept at 4.5 mm/s (the descent of the bed is 4.7 mm/s): dead zones
-    flowed.  With 10 m2/s 13-27 % are capped and they move at 0.1-0.7 mm/s
-    (validation/model/model_form.md, coarse).  100 m2/s ran but left the 30 deg cone
-    unsteady with Schaeffer's viscosity (W30/W90 0.59 +- 0.06); 10 m2/s had made
-    the PIMPLE correctors diverge with the pre-issue-16 wall and dilute limit
-    (validation/archive/formulation.md) and runs through with the present ones."""
+    """Cap of the particle viscosity, m2/s (> 0).  Frictional viscosities divide by
+    the strain rate, so the cap binds in the plug, the dead zones and the upper
+    cone: at 10 m2/s 13-27 % of the flat silo's bed cells are capped and creep at
+    0.1-0.7 mm/s against the bed's 4.7 mm/s descent.  Measured:
+    validation/model/README.md#granular-max-nut-m2-s."""
     drag: str = "GidaspowErgunWenYu"
     """Gas-solid drag model, or 'none' for the paper's decoupled phases."""
 
@@ -686,15 +664,10 @@ class Numerics:
     changes with any parameter and moved W by up to 3 %; the 3D mesh uses it)."""
     particle_top: str = "open"
     """The silo top for the particle phase, one of PARTICLE_TOPS (the air's top is
-    open either way): 'open' (outflow) or 'lid' (a slip wall).  The domain ends 6 cm
-    above the fill, and the model's dilute free surface launches particles from the
-    sheared surface at up to 2 m/s with the air barely moving (the algebraic Theta
-    grows as 1/phi in near-empty cells): through the open top 0.4-0.8 % of the fill
-    left in the first second at the 1 d level, even from the balanced fill.  The lid
-    keeps them, but the cloud it traps (phi up to 0.2 under it) made the 60 deg case
-    crash twice on a negative particle temperature and lose 0.12 % of its solid
-    through the alpha equation's compressibility sources (issue 26,
-    validation/model/start_state.md)."""
+    open either way): 'open' (outflow) or 'lid' (a slip wall).  Open: 0.4-0.8 % of
+    the fill leaves in the first second at 1 d (the dilute surface's launched
+    particles); the lid keeps them but crashed the 60 deg case twice.  Measured:
+    validation/model/README.md#numerics-particle-top."""
     particle_outlet: str = "open"
     """The outlet for the particle phase, one of PARTICLE_OUTLETS: 'open' (the
     discharge) or 'shut' (a closed silo whose balanced fill takes the free-fall tube too: the
@@ -746,13 +719,10 @@ class Numerics:
     tutorial's)."""
     sn_grad: str = "auto"
     """Face-normal gradients of the Laplacians, one of SN_GRAD_MODES: 'corrected'
-    (the non-orthogonal correction from the cell gradients), 'uncorrected', or
-    'auto': uncorrected where the mesh's largest non-orthogonality is below
-    ORTHOGONAL_DEG (there the correction is zero but still costs a gradient per
-    Laplacian), corrected elsewhere.  On the flat silo's orthogonal blocks 'auto'
-    gave W = 135.96 +- 0.08 g/s, the same as 'corrected', 16-32 % less CPU per
-    cell-step (issue 29, validation/cost/levers29_parts.md, step_cost.md); the
-    cones keep the correction."""
+    (the non-orthogonal correction), 'uncorrected', or 'auto': uncorrected where the
+    mesh's largest non-orthogonality is below ORTHOGONAL_DEG, corrected elsewhere
+    (on the flat silo W the same, 16-32 % less CPU per cell-step).  Measured:
+    validation/cost/README.md#numerics-sn-grad."""
     theta_tolerance: float = 1e-10
     """Absolute tolerance of the Theta solve (the algebraic model's conduction
     filter, or the transport equation)."""
@@ -847,14 +817,10 @@ class RunControl:
     steady_drift_tol: float = 0.01
     """A trend whose drift across the window is below this fraction of W is negligible."""
     steady_short_window_s: float = 0.0
-    """With a length > 0, the run also stops on a window this long once W's error
-    there is below steady_target_rel_err (0: off, the default).  Replayed on the
-    default level (issue 29, validation/cost/stop_rule.md) 1.0 s stops the 90 and 30
-    deg runs at 0.71 and 0.75 of their steps with W moved by 0.00 and +0.01 %, and
-    never fires at 10 and 60 deg; but in a sweep it stopped the 60 deg case at 1.33 s
-    on a window blind to that flow's slow wander, W 1.9 % below the long run with an
-    error of 0.48 % claimed (validation/cost/README.md).  A rule whose stated error
-    can be three times too small is not a default."""
+    """With a length > 0 (s), the run also stops on a window this long once W's error
+    there is below steady_target_rel_err (0: off, the default: in a sweep 1.0 s
+    stopped the 60 deg case on a window blind to its slow wander, W 1.9 % low with
+    0.48 % claimed).  Measured: validation/cost/README.md#run-steady-short-window-s."""
     steady_target_rel_err: float = 0.005
     """The error of W that makes the short window enough (the answer's 0.5 % budget)."""
     write_closures: bool = False
