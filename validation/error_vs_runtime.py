@@ -220,9 +220,8 @@ def plot(rows: list[dict], path: Path) -> None:
 
 
 def main() -> int:
-    ap = batch.driver_parser(__doc__, work="runs/error_vs_runtime")
-    ap.add_argument("--alphas", type=float, nargs="+", default=[90, 60, 30, 10])
-    ap.add_argument("--out", type=Path, default=HERE / "convergence" / "error_vs_runtime.csv")
+    ap = batch.driver_parser(__doc__, work="runs/error_vs_runtime", alphas=[90, 60, 30, 10],
+                             out=HERE / "convergence" / "error_vs_runtime.csv")
     ap.add_argument("--subgrain", action="store_true",
                     help="also the 0.7 and 0.5 d rungs (beyond the model's validity; never the "
                          "reference)")

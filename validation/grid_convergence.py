@@ -201,10 +201,8 @@ def plot_meshes(alphas, path: Path, levels=("coarse", "fine")) -> None:
 
 
 def main() -> int:
-    ap = batch.driver_parser(__doc__, work="runs/grid")
-    ap.add_argument("--alphas", type=float, nargs="+", default=[10, 30, 60, 90])
-    ap.add_argument("--levels", nargs="+", default=list(LADDER), choices=list(LEVELS))
-    ap.add_argument("--out", type=Path, default=HERE / "convergence" / "grid_convergence.csv")
+    ap = batch.driver_parser(__doc__, work="runs/grid", alphas=[10, 30, 60, 90],
+                             levels=list(LADDER), out=HERE / "convergence" / "grid_convergence.csv")
     ap.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                     help="scene override of every case (e.g. a model variant)")
     args = ap.parse_args()

@@ -130,12 +130,10 @@ def write(rows: list[dict], out: Path, study: str, command: str) -> None:
 
 
 def main() -> int:
-    ap = batch.driver_parser(__doc__)
+    ap = batch.driver_parser(__doc__, alphas=[30, 90], level="fine")
     ap.add_argument("--study", required=True, metavar="FOLDER/NAME",
                     help="the study: validation/FOLDER/NAME.{csv,md} (FOLDER the question's, "
                          "e.g. model/packing_limits)")
-    ap.add_argument("--alphas", type=float, nargs="+", default=[30, 90])
-    ap.add_argument("--level", default="fine")
     ap.add_argument("--lever", nargs="+", action="append", default=[],
                     metavar=("NAME", "GROUP.FIELD=VALUE"),
                     help="a named variant and its settings (repeat the option for more)")

@@ -175,8 +175,7 @@ def plot(rows: list[dict], path: Path, level: str) -> None:
 
 
 def main() -> int:
-    ap = batch.driver_parser(__doc__, work="runs/model_form")
-    ap.add_argument("--level", default="coarse")
+    ap = batch.driver_parser(__doc__, work="runs/model_form", level="coarse")
     ap.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
     ap.add_argument("--out", type=Path, default=HERE / "model" / "model_form.csv")
     args = ap.parse_args()

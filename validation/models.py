@@ -108,10 +108,8 @@ def write(rows: list[dict], out: Path, command: str) -> None:
 
 
 def main() -> int:
-    ap = batch.driver_parser(__doc__, work="runs/models")
-    ap.add_argument("--alphas", type=float, nargs="+", default=[90, 30])
-    ap.add_argument("--level", default="coarse")
-    ap.add_argument("--out", type=Path, default=HERE / "archive" / "models.csv")
+    ap = batch.driver_parser(__doc__, work="runs/models", alphas=[90, 30], level="coarse",
+                             out=HERE / "archive" / "models.csv")
     ap.add_argument("--sets", nargs="+", default=list(SETS), choices=list(SETS))
     args = ap.parse_args()
     for name in set(SETS) - set(args.sets):

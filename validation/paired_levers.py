@@ -126,9 +126,7 @@ def write(rows: list[dict], out: Path, command: str, t0: float, t1: float) -> No
 
 
 def main() -> int:
-    ap = batch.driver_parser(__doc__, work="runs/paired_levers")
-    ap.add_argument("--alphas", type=float, nargs="+", default=[10, 60])
-    ap.add_argument("--level", default="fine")
+    ap = batch.driver_parser(__doc__, work="runs/paired_levers", alphas=[10, 60], level="fine")
     ap.add_argument("--lever", nargs="+", action="append", default=[],
                     metavar=("NAME", "GROUP.FIELD=VALUE"),
                     help="a named variant and its settings (repeat the option for more)")

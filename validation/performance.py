@@ -278,8 +278,7 @@ def compare_sweeps(base: Path, new: Path, out: Path, command: str) -> list[dict]
 
 
 def main() -> int:
-    ap = batch.driver_parser(__doc__, work="runs/perf")
-    ap.add_argument("--out", type=Path, default=HERE / "cost" / "performance.csv")
+    ap = batch.driver_parser(__doc__, work="runs/perf", out=HERE / "cost" / "performance.csv")
     ap.add_argument("--levers", nargs="+", default=[lv.name for lv in LEVERS],
                     choices=[lv.name for lv in LEVERS])
     ap.add_argument("--compare", type=Path, nargs=2, metavar=("BASE", "NEW"), default=None,

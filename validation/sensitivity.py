@@ -130,9 +130,8 @@ def plot(rows: list[dict], path: Path, level: str) -> None:
 
 
 def main() -> int:
-    ap = batch.driver_parser(__doc__, work="runs/sensitivity")
+    ap = batch.driver_parser(__doc__, work="runs/sensitivity", level=Numerics().level)
     ap.add_argument("--calibration", type=Path, default=calibrate.DEFAULT_TOML)
-    ap.add_argument("--level", default=Numerics().level)
     ap.add_argument("--sweep-work", type=Path, default=Path("runs/sweep"),
                     help="the sweep's folder: the calibrated set's cases (default %(default)s)")
     ap.add_argument("--out", type=Path, default=HERE / "archive" / "sensitivity.csv")

@@ -782,11 +782,10 @@ def write_md(rows: list[dict], path: Path, command: str) -> None:
 
 
 def main() -> int:
-    ap = batch.driver_parser(__doc__, work="runs/shapes31")
+    ap = batch.driver_parser(__doc__, work="runs/shapes31", out=OUT)
     ap.add_argument("--checks", type=int, nargs="+", default=[1, 2, 3, 4, 5])
     ap.add_argument("--level", default="fine", help="checks 1-4 (fine: 1 d)")
     ap.add_argument("--level5", default="coarse", help="check 5's wide bins (coarse)")
-    ap.add_argument("--out", type=Path, default=OUT)
     ap.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE",
                     help="scene override of every run (e.g. numerics.face_momentum=false)")
     ap.add_argument("--only", nargs="+", default=["*"], metavar="PATTERN",

@@ -103,8 +103,8 @@ def write(rows: list[dict], out: Path, command: str) -> None:
 
 
 def main() -> int:
-    ap = batch.driver_parser(__doc__, work="runs/start_eruption", report_only=False)
-    ap.add_argument("--alphas", type=float, nargs="+", default=[90, 30])
+    ap = batch.driver_parser(__doc__, work="runs/start_eruption", report_only=False,
+                             alphas=[90, 30])
     ap.add_argument("--levels", nargs="+", default=["coarse", "fine"])
     ap.add_argument("--out", type=Path, default=HERE / "model" / "start_eruption.csv")
     args = ap.parse_args()

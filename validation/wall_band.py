@@ -80,10 +80,9 @@ def write(rows: list[dict], out: Path, command: str) -> None:
 
 
 def main() -> int:
-    ap = batch.driver_parser(__doc__, work="runs/wall_band")
-    ap.add_argument("--alphas", type=float, nargs="+", default=[90, 80, 70, 60, 50, 40, 30, 20, 10])
-    ap.add_argument("--level", default="fine")
-    ap.add_argument("--out", type=Path, default=HERE / "prediction" / "wall_band.csv")
+    ap = batch.driver_parser(__doc__, work="runs/wall_band",
+                             alphas=[90, 80, 70, 60, 50, 40, 30, 20, 10], level="fine",
+                             out=HERE / "prediction" / "wall_band.csv")
     ap.add_argument("--set", action="append", default=[], metavar="GROUP.FIELD=VALUE")
     args = ap.parse_args()
     sets = parse_sets(args.set)

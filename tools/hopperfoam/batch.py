@@ -256,12 +256,29 @@ def _last_progress(log: Path) -> str:
 
 
 def driver_parser(doc: str, work: str | None = None, jobs: bool = True,
-                  report_only: bool = True) -> argparse.ArgumentParser:
+                  report_only: bool = True, alphas: list[float] | None = None,
+                  level: str | None = None, levels: list[str] | None = None,
+                  out: Path | None = None) -> argparse.ArgumentParser:
     """The command line every study driver (validation/*.py) shares: its docstring's
     first paragraph as the description, ``-j/--jobs`` (cases at once, default one
     per core), ``--work`` (its cases' folder under runs/) and ``--report-only``
-    (tabulate what has run, run nothing)."""
+    (tabulate what has run, run nothing); given their defaults, ``--alphas`` (deg),
+    ``--level`` or ``--levels`` (scene.LEVELS) and ``--out`` (its table)."""
+    from .scene import LEVELS
+
     ap = argparse.ArgumentParser(description=doc.split("\n\n")[0])
+    if alphas is not None:
+        ap.add_argument("--alphas", type=float, nargs="+", default=list(alphas),
+                        help=f"hopper half-angles, deg (default {' '.join(f'{a:g}' for a in alphas)})")
+    if level is not None:
+        ap.add_argument("--level", default=level, choices=list(LEVELS),
+                        help=f"mesh level (default {level})")
+    if levels is not None:
+        ap.add_argument("--levels", nargs="+", default=list(levels), choices=list(LEVELS),
+                        help=f"mesh levels (default {' '.join(levels)})")
+    if out is not None:
+        ap.add_argument("--out", type=Path, default=Path(out),
+                        help="its table (.csv; the .md and .png beside it)")
     if jobs:
         ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
                         help="cases at once (default: one per core)")
