@@ -45,3 +45,24 @@ def test_a_case_larger_than_the_budget_runs_alone(tmp_path, monkeypatch):
     assert [c.status for c in cases] == ["done"] * 2
     t = sorted(s for s, _ in started)
     assert t[1] - t[0] > 0.5
+
+
+def test_the_sweep_status_gives_an_eta_for_the_whole_sweep(tmp_path):
+    # issue 41 item 3: an ETA for the whole sweep in the status line
+    from hopperfoam.batch import Case, whole_eta
+
+    def case(name, status="running", results=None):
+        return Case(90.0, tmp_path / name, tmp_path / f"{name}.log", status=status,
+                    results=results or {})
+
+    done = case("a", "done", {"wall_time_s": 600.0})
+    run1, run2 = case("b"), case("c")
+    waiting = [case("d", "queued"), case("e", "queued")]
+    lines = {"b": "t = 1.0 / 4 s ( 25.0 %)  dt = 1e-4 s  W = 1 g/s  wall   200 s  ETA <= 10m00s",
+             "c": "meshing / starting"}
+    text = whole_eta([done, run1, run2, *waiting], [run1, run2], waiting, lines, 2, 300.0)
+    # running: 600 s left; waiting: 2 x mean(600, 200 + 600) = 1400 s; over 2 jobs
+    assert text == ("1/5 cases done, 2 running, 2 waiting; elapsed 5m00s; "
+                    "the whole sweep ETA <= 16m40s")
+    assert whole_eta([run2], [run2], [], {"c": "meshing / starting"}, 2, 1.0).endswith(
+        "ETA once a case reports")

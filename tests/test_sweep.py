@@ -242,3 +242,15 @@ def test_a_finished_case_of_another_scene_under_the_same_name_is_not_reused(tmp_
     del data["granular"]["nonlocal_fluidity"]  # a field added since: its default
     (c.path / SCENE_JSON).write_text(json.dumps(data))
     assert batch.unfinished([c]) == []
+
+
+def test_a_sweep_starts_its_costliest_cases_first(tmp_path):
+    # issue 41 item 3: the 50-90 deg meshes (3300-3800 cells) are most of the sweep's time
+    from hopperfoam.scene import Layers
+
+    cases = []
+    for a in sweep.ANGLES_DEG:
+        scene, parameters = Layers().compose(geometry={"alpha_deg": a})
+        cases.append(batch.case_of(tmp_path, scene.case_name(), scene, parameters))
+    order = [c.alpha_deg for c in sweep.costliest_first(cases)]
+    assert order[:5] == [50.0, 60.0, 70.0, 80.0, 90.0] and sorted(order) == sorted(sweep.ANGLES_DEG)

@@ -15,6 +15,7 @@ import argparse
 import dataclasses
 import math
 import os
+import re
 import subprocess
 import sys
 import time
@@ -144,8 +145,11 @@ def run_cases(cases: list[Case], jobs: int = 1, report_s: float = 30.0, out=None
                 _say_finished(c, out)
             if time.monotonic() - last_report >= report_s and running:
                 last_report = time.monotonic()
-                for c in running:
-                    print(f"[sweep] {c.path.name}: {_last_progress(c.log)}", file=out, flush=True)
+                lines = {c.path.name: _last_progress(c.log) for c in running}
+                for name, line in lines.items():
+                    print(f"[sweep] {name}: {line}", file=out, flush=True)
+                print("[sweep] " + whole_eta(cases, running, queue, lines, jobs,
+                                             time.monotonic() - t0), file=out, flush=True)
     except (stop.Stopped, KeyboardInterrupt):  # every case process ends with the driver
         print(f"[sweep] stopping {len(running)} running case(s) and waiting for them",
               file=out, flush=True)
@@ -246,6 +250,40 @@ def _finish(c: Case, returncode: int | None) -> None:
     # the CLI's own one-line verdict ("hopperfoam all: error: ..."), else the last line
     verdicts = [ln for ln in lines if ln.startswith("hopperfoam ") and ": error: " in ln]
     c.reason = (verdicts or lines or ["no output"])[-1][:300] + f" (see {c.log})"
+
+
+_WALL_ETA = re.compile(r"wall\s+(\d+) s\s+ETA <= (?:(\d+)h)?(\d+)m(\d+)s")
+
+
+def whole_eta(cases: list[Case], running: list[Case], queue: list[Case],
+              lines: dict[str, str], jobs: int, elapsed_s: float) -> str:
+    """The sweep's status: cases done, running and waiting, and an ETA for all of
+    them: each running case's own (its run's ETA, an upper bound from the end time),
+    the waiting ones at the mean of the cases' whole walls (finished, or running
+    ones' wall + ETA), shared over ``jobs``."""
+    remaining: list[float] = []
+    whole = [float((c.results or {}).get("wall_time_s", c.wall_s)) for c in cases
+             if c.status in ("done", "failed")]  # a kept run: its own solver's wall
+    whole = [w for w in whole if math.isfinite(w) and w > 0]
+    for c in running:
+        m = _WALL_ETA.search(lines.get(c.path.name, ""))
+        if m:
+            left = 3600 * int(m.group(2) or 0) + 60 * int(m.group(3)) + int(m.group(4))
+            remaining.append(left)
+            whole.append(int(m.group(1)) + left)
+    done = sum(c.status in ("done", "failed") for c in cases)
+    text = (f"{done}/{len(cases)} cases done, {len(running)} running, {len(queue)} waiting; "
+            f"elapsed {_hms(elapsed_s)}")
+    if not whole:
+        return text + "; ETA once a case reports"
+    eta = (sum(remaining) + len(queue) * sum(whole) / len(whole)) / max(1, jobs)
+    return text + f"; the whole sweep ETA <= {_hms(eta)}"
+
+
+def _hms(seconds: float) -> str:
+    seconds = int(max(seconds, 0))
+    h, rem = divmod(seconds, 3600)
+    return f"{h}h{rem // 60:02d}m" if h else f"{rem // 60}m{rem % 60:02d}s"
 
 
 def _last_progress(log: Path) -> str:

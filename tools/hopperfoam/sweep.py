@@ -78,7 +78,22 @@ def run(alphas: list[float], layers: Layers, work: Path, jobs: int = 1,
                 options["run"] = {"start_from": str(source.resolve())}
                 scene, parameters = layers.compose(**options)
             cases.append(case_of(work, name, scene, parameters, from_fill))
-    return run_cases(cases, jobs, report_s, out, resume=resume, slurm=slurm)
+    return run_cases(costliest_first(cases), jobs, report_s, out, resume=resume, slurm=slurm)
+
+
+def costliest_first(cases: list[Case]) -> list[Case]:
+    """The cases by their meshes' cell counts, the largest first (mesh.cell_estimate,
+    before any mesh is built): the longest jobs start first, so that on few cores the
+    sweep does not end waiting for one late large case (issue 41)."""
+    from .mesh import cell_estimate
+    from .shape import shape_of
+
+    def cells(c: Case) -> int:
+        scene = c.job.scene if c.job is not None else None
+        return cell_estimate(scene, shape_of(scene.geometry, scene.numerics.mesh_3d))[0] \
+            if scene is not None else 0
+
+    return sorted(cases, key=cells, reverse=True)
 
 
 def command(alphas: list[float], layers: Layers, work: Path, jobs: int,
