@@ -215,15 +215,15 @@ def test_scene_dict_carries_the_shapes_momentum_formulation():
                                        numerics={"face_momentum": True})) == "yes"
 
 
-def test_the_outlet_pressure_is_the_still_airs_when_asked():
+def test_the_outlet_pressure_is_the_still_airs():
     # issue 40: with the outlet at the top's pressure the air's weight drove it down
     # through a bed at rest at 3e-4 m/s
     from hopperfoam.case import outlet_pressure_Pa, scene_dict_text
     from hopperfoam.scene import compose
 
-    ambient, _ = compose()
+    ambient, _ = compose(sets={"material": {"outlet_air_pressure": "ambient"}})
     assert outlet_pressure_Pa(ambient) == ambient.material.p_Pa
-    still, _ = compose(sets={"material": {"outlet_air_pressure": "hydrostatic"}})
+    still, _ = compose()  # the default
     rise = still.geometry.top_height_m + still.geometry.tube_length_m
     assert outlet_pressure_Pa(still) - still.material.p_Pa == pytest.approx(
         still.material.air_rho_kg_m3 * 9.81 * rise)

@@ -228,11 +228,12 @@ class Material:
     1.16 kg/m3 (false, the default: pressure changes of ~100 Pa are 0.1 % of the
     density, and the perfect gas's non-conservative alpha sources destroyed solid
     on the band mesh).  Measured: validation/convergence/README.md#material-air-compressible."""
-    outlet_air_pressure: str = "ambient"
-    """The outlet's static pressure, one of OUTLET_AIR_PRESSURES: 'ambient' (p_Pa, as at
-    the top) or 'hydrostatic' (p_Pa + rho_air g (top - outlet), the still atmosphere's:
-    with 'ambient' the air's own weight drives it down through a bed at rest at 3e-4
-    m/s; validation/convergence/bed_at_rest.md)."""
+    outlet_air_pressure: str = "hydrostatic"
+    """The outlet's static pressure, one of OUTLET_AIR_PRESSURES: 'hydrostatic' (p_Pa +
+    rho_air g (top - outlet), the still atmosphere's, the default) or 'ambient' (p_Pa,
+    the top's: before issue 40; the air's weight then drives it down through the bed,
+    W30 +1.6 %, W90 +3.9 % at 1 d).  Measured:
+    validation/convergence/README.md#the-outlets-air-pressure."""
 
     def __post_init__(self) -> None:
         for name in ("d_p_m", "rho_p_kg_m3", "air_mu_Pa_s", "air_molar_mass_kg_kmol", "T_K", "p_Pa"):
