@@ -170,8 +170,8 @@ def measure(case: Path) -> dict:
     particles = phi >= PARTICLE_CELLS_PHI
     i_u = int(np.argmax(np.where(particles, speed, -1.0)))
     mesh = case / CONSTANT_DIR / "polyMesh"
-    upper = fill.upper_neighbours(centres, fill.read_labels(mesh / "owner"),
-                                  fill.read_labels(mesh / "neighbour"))
+    upper = fill.upper_neighbours(centres, sampling.read_label_list(mesh / "owner"),
+                                  sampling.read_label_list(mesh / "neighbour"))
     z = centres[:, 2]
     # below the top two rows: a full cell whose upper neighbour is full too (the
     # surface's cut cell and the row under it left out)

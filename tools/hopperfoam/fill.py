@@ -53,7 +53,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import closures, foam, series
+from . import closures, foam, sampling, series
 from .layout import ALPHA_FIELD, CONSTANT_DIR
 from .scene import Scene
 from .shape import HopperShape
@@ -252,25 +252,11 @@ def write_fields(case: Path, scene: Scene) -> None:
     for name in ("C", "Cx", "Cy", "Cz"):
         (case / "0" / name).unlink(missing_ok=True)
     mesh = case / CONSTANT_DIR / "polyMesh"
-    upper = upper_neighbours(centres, read_labels(mesh / "owner"), read_labels(mesh / "neighbour"))
+    upper = upper_neighbours(centres, sampling.read_label_list(mesh / "owner"),
+                             sampling.read_label_list(mesh / "neighbour"))
     phi = discrete_balanced_phi(scene, centres, upper)
     set_internal_field(case / "0" / ALPHA_FIELD, phi)
     set_internal_field(case / "0" / "alpha.air", 1.0 - phi)
-
-
-def read_labels(path: Path) -> np.ndarray:
-    """An ASCII labelList (polyMesh/owner, neighbour)."""
-    text = Path(path).read_text()
-    body = text[text.index("FoamFile"):]
-    body = body[body.index("}") + 1:]
-    m = re.search(r"(\d+)\s*\(", body)
-    if not m:
-        raise foam.FoamError(f"{path}: no label list")
-    n = int(m.group(1))
-    values = np.array(body[m.end(): body.index(")", m.end())].split(), dtype=np.int64)
-    if values.size != n:
-        raise foam.FoamError(f"{path}: {values.size} labels where {n} were announced")
-    return values
 
 
 def set_internal_field(path: Path, values: np.ndarray) -> None:
