@@ -75,3 +75,47 @@ def test_an_executable_off_path_is_named_where_it_is(tmp_path):
         require("sh", {"PATH": str(tmp_path)})
     with pytest.raises(FoamError, match="not found on PATH"):
         require("no-such-program-anywhere", {"PATH": str(tmp_path)})
+
+
+@needs_openfoam
+def test_a_step_ends_with_the_process_that_started_it(tmp_path):
+    # a mesh tool (gmshToFoam, checkMesh, writeCellCentres) outlived a driver killed
+    # with SIGKILL: run_step's child now gets SIGTERM from the kernel (stop.preexec)
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    code = ("import sys; from hopperfoam import foam; "
+            f"foam.run_step({str(tmp_path)!r}, ['sleep', '60'])")
+    parent = subprocess.Popen([sys.executable, "-c", code])
+    deadline = time.monotonic() + 30
+    child = None
+    while child is None and time.monotonic() < deadline:
+        for p in os.listdir("/proc"):
+            if p.isdigit():
+                try:
+                    stat = open(f"/proc/{p}/stat").read().split()
+                except OSError:
+                    continue
+                if stat[1] == "(sleep)" and int(stat[3]) == parent.pid:
+                    child = int(p)
+        time.sleep(0.1)
+    assert child is not None, "run_step did not start its child"
+    os.kill(parent.pid, signal.SIGKILL)
+    parent.wait()
+    deadline = time.monotonic() + 10
+    while os.path.exists(f"/proc/{child}") and time.monotonic() < deadline:
+        try:
+            if open(f"/proc/{child}/stat").read().split()[2] == "Z":
+                break
+        except OSError:
+            break
+        time.sleep(0.1)
+    state = ""
+    try:
+        state = open(f"/proc/{child}/stat").read().split()[2]
+    except OSError:
+        pass
+    assert state in ("", "Z"), f"the step's child {child} outlived its parent (state {state})"

@@ -32,7 +32,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
-from . import faults
+from . import faults, stop
 from .layout import REPO
 
 FOAM_ENV = {
@@ -166,8 +166,8 @@ def run_step(case: Path, args: list[str], name: str | None = None,
     env = foam_env(case)
     require(args[0], env)
     with open(log, "w") as fh:
-        proc = subprocess.run(args, cwd=case, env=env, stdout=fh,
-                              stderr=subprocess.STDOUT)
+        proc = subprocess.run(args, cwd=case, env=env, stdout=fh,  # ends if this process dies
+                              stderr=subprocess.STDOUT, preexec_fn=stop.preexec)
     if proc.returncode != 0:
         if faults.disk_full(case):  # it died writing, often without a word
             raise FoamError(f"{name} failed (exit {proc.returncode}) in {case}: the disk is full "
