@@ -39,14 +39,16 @@ def smoke_run(tmp_path_factory, smoke_scene):
 
 
 def steady_exit(work) -> int:
-    """The exit code a sweep or report of ``work`` must give: 0 if every case's W
-    is steady, else 1 (a short smoke run often is not: no W, issue 28)."""
+    """The exit code a sweep or report of ``work`` must give: 0 if every case has a
+    W (a window that is not steady has one too, with the error of its wander: issue
+    41), else 1."""
     import json
+    import math
     from pathlib import Path
 
     results = [json.loads(p.read_text()) for p in Path(work).glob("*/results.json")]
     assert results, f"no results.json under {work}"
-    return 0 if all(r.get("steady") for r in results) else 1
+    return 0 if all(math.isfinite(r.get("W_g_s", math.nan)) for r in results) else 1
 
 
 def pytest_collection_modifyitems(items):
