@@ -135,7 +135,7 @@ def scene_entries(scene: Scene, non_orthogonality_deg: float | None = None
         ("initialDeltaT", f"{num.initial_dt_s:g}", "first time step, s"),
         ("faceMomentum", "yes" if num.face_momentum else "no",
          "momentum at the faces (twoPhaseEulerFoam pUf)"),
-        ("particlePressureForce", str(num.particle_pressure_force),  # resolved by the Scene
+        ("particlePressureForce", num.particle_pressure_force,
          "particle-pressure face force: linearised (v1912) or consistent (snGrad p_s)"),
         ("nOuter", f"{num.n_outer:d}", "PIMPLE outer correctors"),
         ("nCorr", f"{num.n_corr:d}", "PIMPLE pressure correctors"),

@@ -598,11 +598,6 @@ PARTICLE_TOPS = ("lid", "open")
 PARTICLE_OUTLETS = ("open", "shut")
 """The particle phase at the outlet (cases/silo/constant/particleOutlet/<name>)."""
 PARTICLE_PRESSURE_FORCES = ("linearised", "consistent")
-FORCE_OF_FORMULATION = {True: "consistent", False: "linearised"}
-"""numerics.particle_pressure_force's default per momentum formulation (face_momentum):
-the consistent force with faceMomentum, where the bed at rest verifies it (and the
-stiff smooth-wall case runs stable only with it); the linearised one with the
-cell-centred momentum, where neither force holds the bed at rest (issue 40)."""
 """numerics.particle_pressure_force: the particle phase's face force from its pressure,
 as v1912 forms it (interp(pPrime) snGrad(alpha)) or as the face difference of p_s
 (tools/native/particlePressure, issue 40)."""
@@ -706,12 +701,12 @@ class Numerics:
     (FACE_MOMENTUM_OF_SHAPE: faceMomentum for the cone, the cell-centred momentum for
     the plane wedge and the pyramid), which the Scene writes in: a Scene always holds
     the formulation it runs."""
-    particle_pressure_force: str | None = None
-    """The particle-pressure face force, one of PARTICLE_PRESSURE_FORCES: 'consistent'
-    (snGrad(p_s); verified: a bed at rest stays at rest) or 'linearised' (v1912's
-    interp(dp_s/dphi) snGrad(phi), several times the drop where p_f falls to zero in
-    a cell); None: the formulation's (FORCE_OF_FORMULATION), which the Scene writes in.
-    Issue 40, validation/convergence/README.md#issue-40-the-dense-phases-force-balance-verified."""
+    particle_pressure_force: str = "linearised"
+    """The particle-pressure face force, one of PARTICLE_PRESSURE_FORCES: 'linearised'
+    (v1912's interp(dp_s/dphi) snGrad(phi), several times the pressure drop on faces
+    where p_f falls to zero within a cell) or 'consistent' (snGrad(p_s), the implicit
+    Laplacian of the phi equation kept as a deferred correction).  Issue 40,
+    validation/convergence/face_force.md."""
     n_outer: int = 2
     """PIMPLE outer correctors.  2, not 3: 38 % less CPU per cell-step with W within its
     error at 90 and 30 deg; 1 moves W by 4 % (validation/archive/profile.md)."""
@@ -778,7 +773,7 @@ class Numerics:
         if not isinstance(self.face_momentum, (bool, type(None))):
             raise SceneError(f"face_momentum = {self.face_momentum!r}: must be true, false or "
                              "null (the hopper shape's own)")
-        if self.particle_pressure_force not in (*PARTICLE_PRESSURE_FORCES, None):
+        if self.particle_pressure_force not in PARTICLE_PRESSURE_FORCES:
             raise SceneError(f"particle_pressure_force = {self.particle_pressure_force!r}: "
                              f"choose one of {', '.join(PARTICLE_PRESSURE_FORCES)}")
         for name in ("n_outer", "n_corr", "n_alpha_subcycles"):
@@ -939,10 +934,6 @@ class Scene:
         if self.numerics.face_momentum is None:  # the shape's formulation, written in
             object.__setattr__(self, "numerics", dataclasses.replace(
                 self.numerics, face_momentum=FACE_MOMENTUM_OF_SHAPE[g.shape]))
-        if self.numerics.particle_pressure_force is None:  # the formulation's force
-            object.__setattr__(self, "numerics", dataclasses.replace(
-                self.numerics,
-                particle_pressure_force=FORCE_OF_FORMULATION[bool(self.numerics.face_momentum)]))
         n = self.numerics
         if g.shape == "cone" and n.mesh_3d and n.mesher != "quads":
             raise SceneError("mesh_3d = true needs mesher = 'quads' (the 3D mesh revolves the "
@@ -1021,14 +1012,10 @@ class Scene:
     def with_overrides(self, **groups: dict) -> "Scene":
         """A copy with some fields replaced, e.g. ``geometry={"alpha_deg": 30}``.  A new
         geometry.shape takes its own momentum formulation (numerics.face_momentum)
-        unless ``numerics`` sets one too, and a new formulation its own particle-pressure
-        force (numerics.particle_pressure_force) unless ``numerics`` sets one too."""
+        unless ``numerics`` sets one too."""
         new_shape = groups.get("geometry", {}).get("shape", self.geometry.shape)
         if new_shape != self.geometry.shape and "face_momentum" not in groups.get("numerics", {}):
             groups = {**groups, "numerics": {**groups.get("numerics", {}), "face_momentum": None}}
-        numerics = groups.get("numerics", {})
-        if "face_momentum" in numerics and "particle_pressure_force" not in numerics:
-            groups = {**groups, "numerics": {**numerics, "particle_pressure_force": None}}
         parts = {
             f.name: dataclasses.replace(
                 getattr(self, f.name),
