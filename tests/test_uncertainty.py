@@ -13,8 +13,12 @@ from hopperfoam.scene import LEVELS, compose
 
 
 def scene(alpha=30.0, level="fine", sets=None):
+    """A scene of the stored ladders' model: the defaults they were named against
+    (uncertainty.ID_REFERENCE), with ``sets`` over them."""
+    from hopperfoam.scene import merged
+
     return compose(options={"geometry": {"alpha_deg": alpha}, "numerics": {"level": level}},
-                   sets=sets or {})[0]
+                   sets=merged(uncertainty.ID_REFERENCE, sets or {}))[0]
 
 
 def ladder_rows(alpha, W_by_level, model="default", err=0.1):
@@ -114,3 +118,11 @@ def test_a_models_ladder_is_found_in_whichever_ladder_file_holds_it(tmp_path, mo
     assert got.verdict == "converging" and got.gci_rel == pytest.approx(want.gci_fine, rel=1e-4)
     cone = uncertainty.numerical_uncertainty(scene(90, "fine"))
     assert cone.gci_rel != got.gci_rel  # the default model keeps its own ladder
+
+
+def test_a_scene_at_a_changed_default_finds_no_ladder_of_the_old_one():
+    # issue 40: the outlet's default moved to the still air's pressure; the stored
+    # ladders were made at p0 and must not lend it their GCI
+    today = compose(options={"geometry": {"alpha_deg": 90.0}})[0]
+    assert uncertainty.model_id(today) == "material.outlet_air_pressure=hydrostatic"
+    assert uncertainty.model_id(scene(90.0)) == "default"

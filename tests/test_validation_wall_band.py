@@ -31,7 +31,7 @@ def test_band_rows_and_their_use(tmp_path):
     finished(work, 30, "W_15_3", 150.0)  # the 17.7 deg end not run
     rows = wall_band.rows_of([90, 30], "fine", work, {})
     assert rows[0]["band_g_s"] == pytest.approx(1.0) and rows[0]["status"] == "done"
-    assert rows[0]["model"] == "default"
+    assert rows[0]["model"] == "material.outlet_air_pressure=hydrostatic"  # today's defaults
     assert math.isnan(rows[1]["band_g_s"]) and rows[1]["status"] == "not finished"
     out = tmp_path / "wall_band.csv"
     wall_band.write(rows, out, "test")

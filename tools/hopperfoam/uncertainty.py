@@ -47,11 +47,17 @@ NOT_MODEL = ("run.",)
 """Run control (end time, steady rule, cores, writes) does not change the model."""
 
 
+ID_REFERENCE = {"material": {"outlet_air_pressure": "ambient"}}
+"""The defaults the stored ladders' model ids were named against, where a default has
+changed since: a scene at today's default of such a field is named by it (the outlet
+at the still air's pressure, issue 40), so it finds no ladder made at the old one."""
+
+
 def model_id(scene: Scene, free: tuple[str, ...] = LADDER_FREE) -> str:
-    """The scene's fields that differ from the defaults, 'group.field=value'
-    sorted and joined by spaces, or 'default': which model (and mesh pattern) a
-    ladder row belongs to, whatever its angle and level."""
-    default = Scene()
+    """The scene's fields that differ from the defaults (ID_REFERENCE's where a default
+    has changed), 'group.field=value' sorted and joined by spaces, or 'default': which
+    model (and mesh pattern) a ladder row belongs to, whatever its angle and level."""
+    default = Scene().with_overrides(**ID_REFERENCE)
     out = []
     for part in dataclasses.fields(scene):
         mine, ref = getattr(scene, part.name), getattr(default, part.name)
