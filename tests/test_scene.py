@@ -375,3 +375,12 @@ def test_every_parameter_docstring_is_at_most_six_lines():
                 if lines > 6:
                     long.append(f"{cls.name}.{field.target.id}: {lines} lines")
     assert not long, long
+
+
+def test_a_record_from_before_the_outlet_field_reads_as_it_ran():
+    # issue 40: cases written before material.outlet_air_pressure ran with the outlet at
+    # p0; read with today's default they would claim the still air's pressure
+    data = Scene().to_dict()
+    assert Scene.from_dict(data).material.outlet_air_pressure == "hydrostatic"
+    del data["material"]["outlet_air_pressure"]
+    assert Scene.from_dict(data).material.outlet_air_pressure == "ambient"

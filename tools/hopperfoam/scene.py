@@ -37,6 +37,9 @@ def _positive(name: str, value: float) -> None:
 
 OUTLET_AIR_PRESSURES = ("ambient", "hydrostatic")
 """material.outlet_air_pressure: the outlet at the top's pressure, or at the still air's."""
+RECORD_DEFAULTS = {"material": {"outlet_air_pressure": "ambient"}}
+"""What a scene record without a field meant, where the field came after the record:
+a case written before issue 40's outlet ran with the outlet at p0."""
 MAX_END_TIME_S = 1.0e5
 """run.end_time_s's upper bound: a day of simulated discharge, far past any silo's."""
 HOPPER_SHAPES = ("cone", "wedge", "pyramid")
@@ -998,6 +1001,10 @@ class Scene:
 
     @classmethod
     def from_dict(cls, data: dict) -> "Scene":
+        """A scene record (scene.json); a field it lacks takes the value it had when the
+        record was written (RECORD_DEFAULTS), else today's default."""
+        data = {g: ({**RECORD_DEFAULTS.get(g, {}), **v} if isinstance(v, dict) else v)
+                for g, v in data.items()}
         unknown = [k for k in data if k not in GROUPS]
         if unknown:  # a misspelt group would otherwise be ignored (issue 42)
             raise SceneError("; ".join(
