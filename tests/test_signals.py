@@ -100,8 +100,10 @@ def test_a_stopped_run_ends_its_solver_and_resumes_to_the_same_W(tmp_path, smoke
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
 def test_a_stopped_sweep_ends_its_cases_and_their_solvers(tmp_path, sig):
     work = tmp_path / "sweep"
+    # 0.6 s: under load the flat case ran its 0.3 s out before the 60 deg case wrote
+    # 0.1 s, and was no longer running when the signal came
     args = ["sweep", "--alpha", "90", "60", "--level", "smoke", "-j", "2", "--work", str(work),
-            "--csv", str(tmp_path / "W_alpha.csv"), "--set", "run.end_time_s=0.3",
+            "--csv", str(tmp_path / "W_alpha.csv"), "--set", "run.end_time_s=0.6",
             "--set", "run.stop_when_steady=false", "--set", "run.steady_min_window_s=0.1",
             "--set", "run.write_interval_s=0.1"]
     proc = subprocess.Popen([HOPPERFOAM, *args], stdout=subprocess.PIPE,
