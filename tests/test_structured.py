@@ -201,3 +201,18 @@ def test_the_infinitely_deep_wedge_in_3d_lies_between_two_symmetry_planes():
     assert types["frontPlane"] == types["midDepth"] == "symmetryPlane"
     assert {n for n, f in grid.patches.items() if len(f)} == set(types)
     assert scene.case_name().endswith("_wedge_3d")
+
+
+def test_either_topology_at_any_angle_for_the_seam_study():
+    # issue 41 item 1: the column (up to 45 deg) and the core + band meshes compared
+    # on the same angle
+    from hopperfoam.scene import compose
+    from hopperfoam.shape import shape_of
+
+    for alpha, auto in ((40.0, "column"), (50.0, "band")):
+        for choice in ("auto", "column", "band"):
+            scene, _ = compose(options={"geometry": {"alpha_deg": alpha}},
+                               sets={"numerics": {"profile_topology": choice}})
+            grid = structured.profile_grid(scene, shape_of(scene.geometry))
+            assert grid.topology == (auto if choice == "auto" else choice)
+            assert (grid.signed_areas_m2() > 0).all()

@@ -596,6 +596,8 @@ WALL_MODELS = {
 DRAG_MODELS = {"none", "GidaspowErgunWenYu", "SyamlalOBrien", "WenYu", "Ergun"}
 
 MESHERS = ("structured", "quads")
+PROFILE_TOPOLOGIES = ("auto", "column", "band")
+"""numerics.profile_topology: the angle's own, or one of the two at any angle."""
 PARTICLE_TOPS = ("lid", "open")
 """The particle phase at the silo top (cases/silo/constant/particleTop/<name>)."""
 PARTICLE_OUTLETS = ("open", "shut")
@@ -689,6 +691,10 @@ class Numerics:
     structured mesher scales it with the level's h; the quad mesher does not)."""
     tube_cell_aspect: float = 1.0
     """Height over width of the free-fall tube's cells (structured mesher)."""
+    profile_topology: str = "auto"
+    """The structured profile's blocks, one of PROFILE_TOPOLOGIES: 'auto' (one 'column'
+    block up to structured.COLUMN_MAX_ALPHA_DEG, the 'core' + 'band' above), or either
+    at any angle: the mesh study of the seam between them (issue 41)."""
     max_cells: int = 1_000_000
     """The mesh budget: a scene whose mesh would have more cells is refused before it
     is built (mesh.check_budget).  The finest ladder rungs have 13k (wedge) to 0.3M
@@ -762,6 +768,9 @@ class Numerics:
         if self.particle_outlet not in PARTICLE_OUTLETS:
             raise SceneError(f"particle_outlet = {self.particle_outlet!r}: choose one of "
                              f"{', '.join(PARTICLE_OUTLETS)}")
+        if self.profile_topology not in PROFILE_TOPOLOGIES:
+            raise SceneError(f"profile_topology = {self.profile_topology!r}: choose one of "
+                             f"{', '.join(PROFILE_TOPOLOGIES)}")
         if self.mesher not in MESHERS:
             raise SceneError(f"mesher = {self.mesher!r}: choose one of {', '.join(MESHERS)}")
         if not 1.0 < self.growth <= 1.3:

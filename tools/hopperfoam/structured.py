@@ -162,7 +162,11 @@ def sizes_of(scene: Scene) -> tuple[int, SizeFunction]:
                              plateau_m=ORIFICE_PLATEAU_R * geo.R_m)
 
 
-def topology_of(alpha_deg: float) -> str:
+def topology_of(alpha_deg: float, choice: str = "auto") -> str:
+    """The profile's topology: ``choice`` (numerics.profile_topology) where it names
+    one, else the column up to COLUMN_MAX_ALPHA_DEG and the band above."""
+    if choice != "auto":
+        return choice
     return "column" if alpha_deg <= COLUMN_MAX_ALPHA_DEG else "band"
 
 
@@ -173,7 +177,7 @@ def profile_grid(scene: Scene, shape: HopperShape) -> ProfileGrid:
     pts = shape.profile(scene.h0_m, num.growth, num.max_cell_over_Rs * geo.Rs_m).points
     R, Lt = geo.R_m, geo.tube_length_m
     Hc, Ht, Rs = pts["hopper_top"][1], pts["top_axis"][1], pts["hopper_top"][0]
-    topology = topology_of(geo.alpha_deg)
+    topology = topology_of(geo.alpha_deg, num.profile_topology)
 
     blocks: dict[str, np.ndarray] = {}
     across = np.linspace(0.0, R, n_r + 1)
