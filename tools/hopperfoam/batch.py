@@ -26,6 +26,7 @@ from . import slurm, stop
 from .folder import read_results, read_scene
 from .layout import LOG_SUFFIX, RESULTS_JSON, SLURM_DIR
 from .pipeline import Job, finished, start, write_job
+from .run import hms
 from .scene import Scene, SceneError
 from .slurm import Slurm
 
@@ -273,17 +274,11 @@ def whole_eta(cases: list[Case], running: list[Case], queue: list[Case],
             whole.append(int(m.group(1)) + left)
     done = sum(c.status in ("done", "failed") for c in cases)
     text = (f"{done}/{len(cases)} cases done, {len(running)} running, {len(queue)} waiting; "
-            f"elapsed {_hms(elapsed_s)}")
+            f"elapsed {hms(elapsed_s)}")
     if not whole:
         return text + "; ETA once a case reports"
     eta = (sum(remaining) + len(queue) * sum(whole) / len(whole)) / max(1, jobs)
-    return text + f"; the whole sweep ETA <= {_hms(eta)}"
-
-
-def _hms(seconds: float) -> str:
-    seconds = int(max(seconds, 0))
-    h, rem = divmod(seconds, 3600)
-    return f"{h}h{rem // 60:02d}m" if h else f"{rem // 60}m{rem % 60:02d}s"
+    return text + f"; the whole sweep ETA <= {hms(eta)}"
 
 
 def _last_progress(log: Path) -> str:

@@ -581,10 +581,11 @@ def _progress(log: Path, case: Path, end_time: float, wall: float, to_full: floa
         w = ""
     print(f"[hopperfoam] t = {s.sim_time_s:.4f} / {end_time:g} s "
           f"({100 * s.sim_time_s / end_time:5.1f} %)  dt = {s.last_dt_s:.2e} s  {w}  "
-          f"wall {wall:5.0f} s  ETA <= {_hms(eta)}", file=out, flush=True)
+          f"wall {wall:5.0f} s  ETA <= {hms(eta)}", file=out, flush=True)
 
 
-def _hms(seconds: float) -> str:
+def hms(seconds: float) -> str:
+    """'1h02m03s' or '2m03s' (the status lines' ETA, which batch.whole_eta reads)."""
     seconds = int(max(seconds, 0))
     h, rem = divmod(seconds, 3600)
     m, s = divmod(rem, 60)

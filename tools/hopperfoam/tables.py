@@ -179,7 +179,7 @@ def table(cases: list[Case]) -> list[dict]:
             reason = (f"not steady ({r.get('steady_reason') or 'see results.json'}): W over "
                       f"the whole window, its error {W_err:.1f} g/s covering the wander (the "
                       f"larger of the batch-means error, {r['W_err_g_s']:.1f} g/s, and the "
-                      "thirds' half-range)")
+                      "largest distance of a third from W)")
         ratio = W / W90
         rows.append({
             **eq7_factors(r, flat.results if flat else {}),
