@@ -171,8 +171,9 @@ def analyze(case: Path) -> dict:
     if face_force.written_times(case):  # run.write_closures in the project's build
         results["face_force"] = face_force.case_face_force(case).to_dict()
     old = case / RESULTS_JSON
-    try:  # written anew: an earlier analysis's keys (fits it could make) do not stay
-        read_json(old, "this analysis writes it anew") if old.exists() else {}
+    try:  # written anew: an earlier analysis's keys (fits it could make) do not stay;
+        if old.exists():  # a damaged one is said to be replaced
+            read_json(old, "this analysis writes it anew")
     except CorruptRecord as err:
         print(f"[hopperfoam] warning: {err}", file=sys.stderr)
     old.write_text(json.dumps(results, indent=2) + "\n")

@@ -659,24 +659,24 @@ def resume(case: Path, out=sys.stdout) -> RunRecord:
 def vtk(case: Path) -> None:
     """VTK of the latest time of a case (foamToVTK), for a quick look in ParaView."""
     read_scene(case)  # a hopperfoam case
-    if not any(float(d.name) > 0 for d in time_dirs(case)):
+    times = [d for d in time_dirs(case) if float(d.name) > 0]
+    if not times:
         raise FileNotFoundError(f"{case} has no time past 0 to show (only the mesh and the "
                                 "initial fields): run it first (`hopperfoam run`)")
-    whole = [d for d in time_dirs(case) if float(d.name) > 0 and written_whole(d)]
-    latest = time_dirs(case)[-1]
-    if not whole:
+    shown = next((d for d in reversed(times) if written_whole(d)), None)
+    if shown is None:
         raise FileNotFoundError(f"{case}: no time past 0 is written whole (the latest, "
-                                f"{latest.name}, was cut short): `hopperfoam run --resume` sets "
-                                "it aside and continues")
-    if whole[-1] != latest:
-        print(f"[hopperfoam] {latest} has a file cut short (a run stopped while writing it): "
-              f"VTK of t = {whole[-1].name} s, the latest time written whole")
+                                f"{times[-1].name}, was cut short): `hopperfoam run --resume` "
+                                "sets it aside and continues")
+    if shown != times[-1]:
+        print(f"[hopperfoam] {times[-1]} has a file cut short (a run stopped while writing it): "
+              f"VTK of t = {shown.name} s, the latest time written whole")
     try:
-        log = foam.run_step(case, ["foamToVTK", "-time", whole[-1].name], overwrite=True)
+        log = foam.run_step(case, ["foamToVTK", "-time", shown.name], overwrite=True)
     except BaseException:
         shutil.rmtree(Path(case) / VTK_DIR, ignore_errors=True)  # no partial VTK left
         raise
-    print(f"wrote {Path(case) / VTK_DIR} (t = {whole[-1].name} s; log: {log})")
+    print(f"wrote {Path(case) / VTK_DIR} (t = {shown.name} s; log: {log})")
 
 
 def clean(case: Path, out=None) -> None:
