@@ -39,11 +39,10 @@ from hopperfoam import foam, records, sampling
 from hopperfoam.folder import read_scene, time_dirs
 from hopperfoam.layout import RESULTS_JSON, SCENE_JSON
 from hopperfoam.sampling import read_label_list
-from hopperfoam.scene import Material
+from hopperfoam.scene import G_M_S2, Material
 from hopperfoam.series import read_field
 
 HERE = Path(__file__).resolve().parent
-G_M_S2 = 9.81
 ERGUN_BELOW_ALPHA_AIR = 0.8
 """GidaspowErgunWenYu uses Ergun where the air's fraction is below 0.8."""
 FIELDS = ["case", "z_m", "phi", "p_rel_Pa", "v_z_particles_m_s", "v_z_air_m_s", "slip_z_m_s",

@@ -29,7 +29,15 @@ from .layout import (
     WRITTEN_SCENE_JSON,
 )
 from .records import CorruptRecord, read_json, write_json
-from .scene import CONVECTION_SCHEMES, GRADIENT_SCHEMES, ORTHOGONAL_DEG, Granular, Scene, SceneError
+from .scene import (
+    CONVECTION_SCHEMES,
+    G_M_S2,
+    GRADIENT_SCHEMES,
+    ORTHOGONAL_DEG,
+    Granular,
+    Scene,
+    SceneError,
+)
 
 
 def sn_grad_scheme(scene: Scene, non_orthogonality_deg: float | None) -> str:
@@ -50,7 +58,7 @@ def outlet_pressure_Pa(scene: Scene) -> float:
     mat, geo = scene.material, scene.geometry
     if mat.outlet_air_pressure == "ambient":
         return mat.p_Pa
-    return mat.p_Pa + mat.air_rho_kg_m3 * 9.81 * (geo.top_height_m + geo.tube_length_m)
+    return mat.p_Pa + mat.air_rho_kg_m3 * G_M_S2 * (geo.top_height_m + geo.tube_length_m)
 
 
 def scene_entries(scene: Scene, non_orthogonality_deg: float | None = None
@@ -60,7 +68,7 @@ def scene_entries(scene: Scene, non_orthogonality_deg: float | None = None
     geo, mat, gran, num, run = (scene.geometry, scene.material, scene.granular,
                                 scene.numerics, scene.run)
     return [
-        ("g_z", "-9.81", "gravity along z, m/s^2"),
+        ("g_z", f"{-G_M_S2:g}", "gravity along z, m/s^2"),
         ("d_p", f"{mat.d_p_m:g}", "particle diameter, m"),
         ("rho_p", f"{mat.rho_p_kg_m3:g}", "particle material density, kg/m^3"),
         ("e_eff", f"{mat.e_eff:.6f}",

@@ -55,11 +55,10 @@ import numpy as np
 
 from . import closures, foam, sampling, series
 from .layout import ALPHA_FIELD, CONSTANT_DIR
-from .scene import Scene
+from .scene import G_M_S2, Scene
 from .shape import HopperShape
 
 FILLS = ("balanced", "homogeneous")
-G_M_S2 = 9.81
 SHARE_ROUND_OFF = 1e-5
 """A cell's share below the surface this close to 0 or 1 is 0 or 1 (a surface on a face):
 the cell centres come from writeCellCentres to 8 digits, 2e-7 of a coarse cell's height."""

@@ -56,9 +56,8 @@ import numpy as np
 
 from . import box, closures, foam
 from .layout import ALPHA_FIELD, CASE_TEMPLATE, ORIG_DIR, REPO, U_FIELD
-from .scene import Scene
+from .scene import G_M_S2, Scene
 
-G_M_S2 = 9.81
 INCLINE_TEMPLATE = REPO / "cases" / "incline"
 
 

@@ -24,6 +24,8 @@ if TYPE_CHECKING:
 
 GAS_CONSTANT_J_KMOL_K = 8314.46
 """The universal gas constant."""
+G_M_S2 = 9.81
+"""Gravity, along -z (the case's g, the fill's and the outlet's hydrostatics)."""
 
 
 class SceneError(ValueError):
