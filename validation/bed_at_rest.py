@@ -64,6 +64,7 @@ import numpy as np
 from hopperfoam import batch, fill, sampling, stop, structured
 from hopperfoam.folder import read_scene, time_dirs
 from hopperfoam.layout import ALPHA_FIELD, CONSTANT_DIR, U_FIELD
+from hopperfoam.records import md_number
 from hopperfoam.scene import LEVELS, compose, parse_sets
 from hopperfoam.series import read_field
 from hopperfoam.shape import shape_of
@@ -225,10 +226,6 @@ def row_of(work: Path, force: str, a: float, lv: str, form: str, surface: str) -
     return row
 
 
-def fmt(v, spec: str) -> str:
-    return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else format(v, spec)
-
-
 def write(rows: list[dict], command: str, out: Path) -> None:
     with open(out.with_suffix(".csv"), "w", newline="") as f:
         w = csv.DictWriter(f, FIELDS, extrasaction="ignore")
@@ -263,13 +260,13 @@ def write(rows: list[dict], command: str, out: Path) -> None:
         lines.append(
             f"| {r['force']} | {r['formulation']} | {r['surface']} | {r['alpha_deg']:g} | "
             f"{r['level']} | {r['h_d']:.3g} | "
-            f"{r.get('cells', '-')} | {fmt(s_h, '.2f')} | {fmt(r.get('t_s'), '.3g')} | "
-            f"{fmt(r.get('max_speed_m_s'), '.2e')} | {r.get('max_speed_at', '-')} | "
-            f"{fmt(r.get('max_speed_bed_m_s'), '.2e')} | "
-            f"{fmt(1e3 * r['surface_drift_m'] if 'surface_drift_m' in r else None, '.3f')} | "
-            f"{fmt(r.get('phi_err_max'), '.2e')} | {r.get('phi_err_at', '-')} | "
-            f"{fmt(r.get('phi_err_deep'), '.2e')} | "
-            f"{fmt(r.get('phi_change_max'), '.2e')} | {fmt(r.get('cpu_s'), '.0f')} | "
+            f"{r.get('cells', '-')} | {md_number(s_h, '.2f')} | {md_number(r.get('t_s'), '.3g')} | "
+            f"{md_number(r.get('max_speed_m_s'), '.2e')} | {r.get('max_speed_at', '-')} | "
+            f"{md_number(r.get('max_speed_bed_m_s'), '.2e')} | "
+            f"{md_number(1e3 * r['surface_drift_m'] if 'surface_drift_m' in r else None, '.3f')} | "
+            f"{md_number(r.get('phi_err_max'), '.2e')} | {r.get('phi_err_at', '-')} | "
+            f"{md_number(r.get('phi_err_deep'), '.2e')} | "
+            f"{md_number(r.get('phi_change_max'), '.2e')} | {md_number(r.get('cpu_s'), '.0f')} | "
             f"{r['status']} |")
     lines += ["", "## Observed order of the phi error", "",
               "Between consecutive levels, p = ln(e_coarser / e_finer) / ln(h_coarser / h_finer) "
@@ -287,7 +284,7 @@ def write(rows: list[dict], command: str, out: Path) -> None:
              for f in ("phi_err_max", "phi_err_deep")]
         lines.append(f"| {finer['force']} | {finer['formulation']} | {finer['surface']} | "
                      f"{finer['alpha_deg']:g} | {coarse['level']} -> {finer['level']} | "
-                     f"{fmt(p[0], '.2f')} | {fmt(p[1], '.2f')} |")
+                     f"{md_number(p[0], '.2f')} | {md_number(p[1], '.2f')} |")
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
 
 

@@ -37,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hopperfoam import batch, foam, incline
+from hopperfoam import batch, foam, incline, records
 from hopperfoam.folder import time_dirs
 from hopperfoam.layout import U_FIELD
 from hopperfoam.scene import Scene
@@ -110,7 +110,7 @@ def write(rows: list[dict], command: str, ref: incline.Reference) -> None:
         w = csv.DictWriter(fh, FIELDS, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
-    f = lambda v, s: "-" if v is None or (isinstance(v, float) and math.isnan(v)) else format(v, s)  # noqa: E731
+    f = records.md_number
     lines = [
         "# Code verification: the steady layer on an inclined plane (issue 40)", "",
         f"Made by `{command}` ({time.strftime('%Y-%m-%d')}).", "",

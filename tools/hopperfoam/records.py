@@ -80,6 +80,12 @@ def write_csv(rows: list[dict], path: Path, fields: list[str]) -> None:
             w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
 
 
+def md_number(v, spec: str) -> str:
+    """A table cell of a study's Markdown: ``v`` formatted by ``spec``, or '-' where it
+    is missing (None) or NaN."""
+    return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else format(v, spec)
+
+
 def code_commit() -> str:
     """The project's git commit (short), or "unknown" outside a checkout: which code
     made a result."""
