@@ -27,7 +27,7 @@ from pathlib import Path
 
 from . import convergence
 from .layout import REPO
-from .scene import LEVELS, WALL_FRICTION_BAND_DEG, Scene
+from .scene import LEVELS, RECORD_DEFAULTS, WALL_FRICTION_BAND_DEG, Scene
 
 LADDER_CSV = REPO / "validation" / "convergence" / "grid_convergence.csv"
 """The default model's ladder (issue 26)."""
@@ -47,10 +47,11 @@ NOT_MODEL = ("run.",)
 """Run control (end time, steady rule, cores, writes) does not change the model."""
 
 
-ID_REFERENCE = {"material": {"outlet_air_pressure": "ambient"}}
+ID_REFERENCE = RECORD_DEFAULTS
 """The defaults the stored ladders' model ids were named against, where a default has
-changed since: a scene at today's default of such a field is named by it (the outlet
-at the still air's pressure, issue 40), so it finds no ladder made at the old one."""
+changed since (the former defaults a record without the field meant): a scene at
+today's default of such a field is named by it (the outlet at the still air's
+pressure, issue 40), so it finds no ladder made at the old one."""
 
 
 def model_id(scene: Scene, free: tuple[str, ...] = LADDER_FREE) -> str:
